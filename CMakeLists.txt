@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.16)
+project(Equilibria VERSION 0.1.0 LANGUAGES CXX)
+
+# Equilibria: learning static stimulation policies for redundant musculoskeletal systems
+# (after Driess et al., ICRA 2018). GPL-3.0-or-later.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(EQ_BUILD_GUI "Build the Qt Widgets workbench" ON)
+option(EQ_BUILD_TESTS "Build the tests (Qt Test + CTest)" ON)
+option(EQ_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+option(EQ_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(EQ_NATIVE_ISA "Compile for x86-64-v3 (AVX2 + FMA); off for older CPUs" ON)
+
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  # -O2 -march=x86-64-v3 is the portable fast choice for these machines (BUILD-NOTES.md).
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+endif()
+if(EQ_NATIVE_ISA AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=x86-64-v3)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(EQ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(SUNDIALS REQUIRED)
+find_package(Qt5 REQUIRED COMPONENTS Core Network Concurrent)
+if(EQ_BUILD_GUI)
+  find_package(Qt5 REQUIRED COMPONENTS Gui Widgets PrintSupport)
+  find_package(QCustomPlot REQUIRED)
+endif()
+if(EQ_BUILD_TESTS)
+  find_package(Qt5 REQUIRED COMPONENTS Test)
+  enable_testing()
+endif()
+
+add_subdirectory(core/muscle)
+add_subdirectory(core/plant)
+foreach(dir core/learn core/eval core/project app)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(EQ_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

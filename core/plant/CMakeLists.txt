@@ -1,0 +1,11 @@
+add_library(eq_plant STATIC
+  plant.h plant.cpp settle.h settle.cpp
+  arm2_dynamics.h arm2_dynamics.cpp
+  human_arm_params.h human_arm_params.cpp
+  human_arm_plant.h human_arm_plant.cpp human_arm_statics.cpp
+  cvode_integrator.h cvode_integrator.cpp
+  pneumatic_arm_params.h pam_force.h pam_force.cpp pneumatic_arm_plant.h pneumatic_arm_plant.cpp)
+add_library(eq::plant ALIAS eq_plant)
+target_include_directories(eq_plant PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(eq_plant PUBLIC eq::muscle Eigen3::Eigen PRIVATE SUNDIALS::cvode_shared
+  SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)

@@ -1,0 +1,28 @@
+# One test executable per source file, mirroring the tree (STYLE.md §10).
+# eq_add_test(<name> SOURCES <files...> LIBS <targets...>)
+function(eq_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} Qt5::Test Qt5::Core)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    EQ_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    EQ_PROJECTS_DIR="${PROJECT_SOURCE_DIR}/projects"
+    EQ_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                       TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+foreach(dir core/muscle core/plant core/learn core/eval core/project app)
+  if(TARGET eq_${dir} OR EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(EQ_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
