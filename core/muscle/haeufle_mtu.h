@@ -66,6 +66,7 @@ double serialElasticForce_N(const MtuParams& p, double tendon_length_m);
 /// CE force [N] of the Hill force-velocity relation at a prescribed fiber velocity [m/s]
 /// (muscle-model.md §2.4), on the concentric (`eccentric_branch` false) or eccentric hyperbola.
 /// Both branches give F_max q F_isom at zero velocity; evaluateMtu picks the branch itself.
+/// `activity` is floored at 1e-6 as in evaluateMtu.
 double contractileForce_N(const MtuParams& p, double fiber_length_m,
                           double fiber_velocity_m_per_s, double activity, bool eccentric_branch);
 
@@ -86,7 +87,8 @@ struct MtuResult {
 
 /// Solves the force balance for dl_CE/dt and returns all element forces (muscle-model.md §3),
 /// with the cancellation-free root and the negative-discriminant guard (§7 items 1-2).
-/// `activity` is the CE activity q (Hatze output), expected in (0, 1].
+/// `activity` is the CE activity q (Hatze output), expected in (0, 1]; values below 1e-6 are
+/// raised to 1e-6 (the eccentric branch degenerates at q = 0, muscle-model.md §7 item 4).
 /// `signed_tendon_length` true: l_SEE = l_MTU - l_CE (the arm model, slack tendon gives 0 force);
 /// false: |l_MTU - l_CE| exactly as the authors' 2014 Matlab function (reference vectors).
 MtuResult evaluateMtu(const MtuParams& p, double fiber_length_m, double mtu_length_m,
