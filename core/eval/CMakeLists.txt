@@ -1,1 +1,4 @@
-# core/eval: filled in by the learning-core work (DESIGN.md §1)
+add_library(eq_eval STATIC evaluation.h evaluation.cpp)
+add_library(eq::eval ALIAS eq_eval)
+target_include_directories(eq_eval PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(eq_eval PUBLIC eq::learn eq::plant Eigen3::Eigen)

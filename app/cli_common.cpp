@@ -1,0 +1,71 @@
+#include <QString>
+#include <QStringList>
+#include <algorithm>
+#include <cstdio>
+
+#include "app/cli.h"
+
+namespace eq::cli {
+
+void printUsage() {
+  std::printf(
+      "Equilibria: learn static muscle-stimulation policies (Driess et al., ICRA 2018)\n\n"
+      "usage: equilibria <command> [options]\n\n"
+      "  settle PROJECT --u u1,...,um      settle the plant from rest at u; print the equilibrium\n"
+      "  run PROJECT --out DIR [--samples N] [--seed S] [--set key=value ...]\n"
+      "                                    babble, evaluate (grid, circle, stiffness), write a report\n"
+      "  reach PROJECT --target x,y        solve the policy of a trained project and reach x_ref\n"
+      "  bench PROJECT [--settles N] [--json FILE]\n"
+      "                                    settle benchmark (median/max wall time per settle)\n"
+      "  help                              this text\n\n"
+      "Exit codes: 0 ok, 1 run failed, 2 bad input.\n");
+}
+
+std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  for (const QString& part : QString::fromStdString(text).split(',')) {
+    bool ok = false;
+    const double v = part.trimmed().toDouble(&ok);
+    if (!ok) throw UsageError(option + ": '" + part.toStdString() + "' is not a number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string optionValue(const std::vector<std::string>& args, const std::string& name) {
+  for (size_t i = 0; i < args.size(); ++i)
+    if (args[i] == name) {
+      if (i + 1 >= args.size()) throw UsageError(name + ": missing value");
+      return args[i + 1];
+    }
+  return {};
+}
+
+std::vector<std::string> optionValues(const std::vector<std::string>& args, const std::string& name) {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < args.size(); ++i)
+    if (args[i] == name) {
+      if (i + 1 >= args.size()) throw UsageError(name + ": missing value");
+      out.push_back(args[++i]);
+    }
+  return out;
+}
+
+bool hasFlag(const std::vector<std::string>& args, const std::string& name) {
+  return std::find(args.begin(), args.end(), name) != args.end();
+}
+
+std::string positional(const std::vector<std::string>& args,
+                       const std::vector<std::string>& value_options) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (std::find(value_options.begin(), value_options.end(), args[i]) != value_options.end()) {
+      ++i;
+      continue;
+    }
+    if (args[i].rfind("--", 0) == 0) continue;
+    return args[i];
+  }
+  return {};
+}
+
+}  // namespace eq::cli

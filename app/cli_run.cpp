@@ -1,0 +1,292 @@
+// `equilibria run` (babbling + evaluations + report) and `equilibria reach`.
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTextStream>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "app/cli.h"
+#include "core/eval/evaluation.h"
+#include "core/learn/babbler.h"
+#include "core/plant/human_arm_plant.h"
+#include "core/project/project.h"
+
+namespace eq::cli {
+namespace {
+
+Project loadWithOverrides(const std::vector<std::string>& args, const std::string& file) {
+  Project p = loadProject(file);
+  const std::string samples = optionValue(args, "--samples");
+  if (!samples.empty()) p = applyOverride(p, "babbling.samples=" + samples, file);
+  const std::string seed = optionValue(args, "--seed");
+  if (!seed.empty()) p = applyOverride(p, "seed=" + seed, file);
+  for (const std::string& s : optionValues(args, "--set")) p = applyOverride(p, s, file);
+  return p;
+}
+
+void writeText(const QString& path, const QString& text) {
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Text))
+    throw std::runtime_error(path.toStdString() + ": cannot be written");
+  f.write(text.toUtf8());
+}
+
+QString vecCsv(const Eigen::VectorXd& v) {
+  QStringList parts;
+  for (int i = 0; i < v.size(); ++i) parts << QString::number(v[i], 'g', 10);
+  return parts.join(',');
+}
+
+QString header(const std::string& prefix, int n) {
+  QStringList parts;
+  for (int i = 0; i < n; ++i) parts << QString::fromStdString(prefix) + QString::number(i + 1);
+  return parts.join(',');
+}
+
+QJsonObject summaryJson(const ReachSummary& s) {
+  return {{"count", s.count}, {"failed", s.failed}, {"mean_error_mm", s.mean_error_mm},
+          {"sd_error_mm", s.sd_error_mm}, {"median_error_mm", s.median_error_mm},
+          {"max_error_mm", s.max_error_mm}, {"mean_stimulation", s.mean_stimulation},
+          {"solutions_with_zero_component", s.zero_component_count}};
+}
+
+QJsonObject ellipseJson(int k, const StiffnessResult& r) {
+  return {{"projections", k}, {"ok", r.ok},
+          {"K_N_per_m", QJsonArray{r.stiffness_N_per_m(0, 0), r.stiffness_N_per_m(0, 1),
+                                   r.stiffness_N_per_m(1, 0), r.stiffness_N_per_m(1, 1)}},
+          {"eigenvalues_N_per_m", QJsonArray{r.eigenvalues_N_per_m[0], r.eigenvalues_N_per_m[1]}},
+          {"major_axis_deg", r.major_axis_angle_rad * 180 / M_PI}};
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int runCommand(const std::vector<std::string>& args) {
+  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set"};
+  const std::string file = positional(args, value_options);
+  const std::string out = optionValue(args, "--out");
+  if (file.empty() || out.empty())
+    throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value]");
+  Project project = loadWithOverrides(args, file);
+  if (!QDir().mkpath(QString::fromStdString(out))) throw UsageError("--out: cannot create " + out);
+  const QString dir = QString::fromStdString(out) + "/";
+  const auto t_start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+
+  HumanArmPlant plant(project.human_arm);
+  const PlantInfo info = plant.info();
+  Babbler babbler(plant, project.babbling);
+  std::string failure;
+  if (!babbler.initialise(&failure)) throw std::runtime_error(failure);
+  project.x0_m = babbler.x0();
+  const EvaluationConfig& ev = project.evaluation;
+  const TargetList grid = evaluationGrid(babbler.x0() + ev.grid_center_offset_m, ev.grid_half_width_x_m,
+                                         ev.grid_half_width_y_m, ev.grid_nx, ev.grid_ny);
+  const double grid_clearance_mm = 1e3 * minDistanceToPath(grid, babbler.trainingTargets());
+  std::fprintf(stderr, "%s: x0 = (%.4f, %.4f) m, %d training targets per pass, %zu grid targets "
+               "(>= %.1f mm from any training target), budget %d samples\n",
+               project.name.c_str(), babbler.x0()[0], babbler.x0()[1],
+               static_cast<int>(babbler.trainingTargets().size()), grid.size(), grid_clearance_mm,
+               project.babbling.samples);
+
+  // babbling with the grid evaluated every k samples (error vs samples)
+  double eval_s = 0.0;
+  QString curve = "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
+  QJsonArray curve_json;
+  auto evaluateNow = [&](int n) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const GridEvaluation g = evaluateGrid(plant, babbler.model(), project.babbling.policy, grid,
+                                          project.babbling.settle, ev.grid_from_rest,
+                                          Rng::deriveSeed(project.seed, 7));
+    eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const ReachSummary& s = g.summary;
+    curve += QString("%1,%2,%3,%4,%5,%6\n").arg(n).arg(s.mean_error_mm).arg(s.sd_error_mm)
+                 .arg(s.max_error_mm).arg(s.mean_stimulation).arg(s.zero_component_count);
+    QJsonObject o = summaryJson(s);
+    o.insert("samples", n);
+    curve_json.append(o);
+    project.history.push_back({n, "evaluation", s.mean_error_mm, s.sd_error_mm, s.mean_stimulation, ""});
+    return g;
+  };
+  int failed_samples = 0;
+  babbler.run(project.babbling.samples, [&](const StepReport& r) {
+    if (!r.usable) {
+      ++failed_samples;
+      std::fprintf(stderr, "sample %d excluded: %s\n", r.n, r.failure.c_str());
+    }
+    if (ev.evaluate_every > 0 && r.n % ev.evaluate_every == 0) {
+      const GridEvaluation g = evaluateNow(r.n);
+      const double t = elapsed();
+      const double eta = t / r.n * (project.babbling.samples - r.n);
+      std::fprintf(stderr, "[%5d/%d] grid error %.2f +- %.2f mm, mean u %.3f | %.0f s elapsed, ~%.0f s left\n",
+                   r.n, project.babbling.samples, g.summary.mean_error_mm, g.summary.sd_error_mm,
+                   g.summary.mean_stimulation, t, eta);
+    }
+    return true;
+  });
+  const int n_samples = static_cast<int>(babbler.dataset().samples.size());
+  const double babbling_s = elapsed();
+
+  // final evaluations
+  const GridEvaluation final_grid = evaluateNow(n_samples);
+  CircleEvaluation circle;
+  if (ev.circle_enabled)
+    circle = evaluateCircle(plant, babbler.model(), project.babbling.policy, babbler.x0(),
+                            ev.circle_radius_m, ev.circle_targets, ev.circle_duration_s,
+                            project.babbling.settle);
+  StiffnessRun with_fb, without_fb;
+  if (ev.stiffness_enabled) {
+    with_fb = evaluateStiffnessModulation(plant, babbler.model(), project.babbling.policy,
+                                          ev.stiffness, project.babbling.settle, true);
+    without_fb = evaluateStiffnessModulation(plant, babbler.model(), project.babbling.policy,
+                                             ev.stiffness, project.babbling.settle, false);
+  }
+  const double total_s = elapsed();
+
+  // files
+  const int m = info.controlCount();
+  QString ds = "index," + header("u", m) + "," + header("u_policy", m) + ",x_m,y_m,x_ref_m,y_ref_m,usable,noisy,settle_time_s\n";
+  for (size_t i = 0; i < babbler.dataset().samples.size(); ++i) {
+    const Sample& s = babbler.dataset().samples[i];
+    ds += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(i).arg(vecCsv(s.u)).arg(vecCsv(s.u_policy))
+              .arg(vecCsv(s.x)).arg(vecCsv(s.x_ref)).arg(s.usable ? 1 : 0).arg(s.noisy ? 1 : 0)
+              .arg(s.settle_time_s);
+  }
+  writeText(dir + "dataset.csv", ds);
+  writeText(dir + "error_vs_samples.csv", curve);
+  QString gc = "order,x_ref_m,y_ref_m,x_m,y_m,error_mm,settled," + header("u", m) + "\n";
+  for (size_t i = 0; i < final_grid.reaches.size(); ++i) {
+    const ReachResult& r = final_grid.reaches[i];
+    gc += QString("%1,%2,%3,%4,%5,%6\n").arg(i).arg(vecCsv(r.x_ref)).arg(vecCsv(r.x))
+              .arg(1e3 * r.error_m).arg(r.settled ? 1 : 0).arg(vecCsv(r.u));
+  }
+  writeText(dir + "grid.csv", gc);
+  QString cc = "t_s,x_m,y_m\n";
+  for (size_t i = 0; i < circle.hand_m.size(); ++i)
+    cc += QString("%1,%2,%3\n").arg(circle.time_s[i]).arg(circle.hand_m[i].x(), 0, 'g', 10).arg(circle.hand_m[i].y(), 0, 'g', 10);
+  writeText(dir + "circle.csv", cc);
+  QString sc = "feedback,projection," + header("u", m) + "," + header("force_N_", m) + ",x_m,y_m,drift_x_mm,drift_y_mm\n";
+  for (const StiffnessRun* run : {&with_fb, &without_fb})
+    for (const StiffnessIteration& it : run->iterations)
+      sc += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(run->with_feedback ? 1 : 0).arg(it.k).arg(vecCsv(it.u))
+                .arg(vecCsv(it.force_N)).arg(it.x_m.x(), 0, 'g', 10).arg(it.x_m.y(), 0, 'g', 10)
+                .arg(1e3 * it.drift_m.x()).arg(1e3 * it.drift_m.y());
+  writeText(dir + "stiffness.csv", sc);
+
+  // the trained project
+  project.dataset = babbler.dataset();
+  project.network = babbler.model().weights();
+  saveProject(project, (dir + "trained-project.json").toStdString());
+
+  const BabblingTimings& tm = babbler.timings();
+  const double flop = 3.0 * 2.0 * babbler.model().forwardMacsPerSample() * double(tm.sample_epochs);
+  auto stiffnessJson = [&](const StiffnessRun& r) {
+    QJsonArray ellipses;
+    for (const auto& [k, e] : r.ellipses) ellipses.append(ellipseJson(k, e));
+    QJsonObject o{{"ok", r.ok}, {"message", QString::fromStdString(r.message)},
+                  {"with_feedback", r.with_feedback}, {"max_drift_mm", r.max_drift_mm},
+                  {"final_drift_mm", QJsonArray{r.final_drift_mm.x(), r.final_drift_mm.y()}},
+                  {"ellipses", ellipses}};
+    if (!r.iterations.empty()) {
+      o.insert("stimulation_first", toJsonArray(r.iterations.front().u));
+      o.insert("stimulation_last", toJsonArray(r.iterations.back().u));
+      o.insert("force_first_N", toJsonArray(r.iterations.front().force_N));
+      o.insert("force_last_N", toJsonArray(r.iterations.back().force_N));
+    }
+    return o;
+  };
+  QJsonObject report{
+      {"project", QString::fromStdString(project.name)},
+      {"seed", static_cast<double>(project.seed)},
+      {"samples", n_samples},
+      {"failed_samples", failed_samples},
+      {"x0_m", toJsonArray(Eigen::VectorXd(babbler.x0()))},
+      {"grid_clearance_mm", grid_clearance_mm},
+      {"grid", summaryJson(final_grid.summary)},
+      {"error_vs_samples", curve_json},
+      {"circle", QJsonObject{{"ok", circle.ok}, {"targets", ev.circle_targets},
+                             {"duration_s", ev.circle_duration_s},
+                             {"mean_path_error_mm", circle.mean_path_error_mm},
+                             {"max_path_error_mm", circle.max_path_error_mm},
+                             {"mean_target_error_mm", circle.mean_target_error_mm}}},
+      {"stiffness_with_feedback", stiffnessJson(with_fb)},
+      {"stiffness_without_feedback", stiffnessJson(without_fb)},
+      {"timing", QJsonObject{{"total_s", total_s}, {"babbling_s", babbling_s},
+                             {"simulation_s", tm.simulate_s}, {"training_s", tm.train_s},
+                             {"policy_s", tm.policy_s}, {"evaluation_s", eval_s},
+                             {"median_policy_solve_ms", 1e3 * median(tm.policy_solve_s)},
+                             {"sample_epochs", static_cast<double>(tm.sample_epochs)},
+                             {"minibatch_steps", static_cast<double>(tm.minibatch_steps)},
+                             {"training_sample_epochs_per_s", tm.sample_epochs / std::max(tm.train_s, 1e-9)},
+                             {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9}}},
+      {"paper", QJsonObject{{"grid_mean_error_mm", 1.6}, {"grid_sd_error_mm", 1.1},
+                            {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
+                            {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
+  writeText(dir + "report.json", QJsonDocument(report).toJson());
+
+  const ReachSummary& g = final_grid.summary;
+  std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,
+              failed_samples, static_cast<unsigned long long>(project.seed));
+  std::printf("%-44s %18s %18s\n", "measure", "ours", "paper");
+  std::printf("%-44s %8.2f +- %-7.2f %8.1f +- %-7.1f\n", "grid reaching error (mm)", g.mean_error_mm, g.sd_error_mm, 1.6, 1.1);
+  std::printf("%-44s %18.2f %18s\n", "grid max error (mm)", g.max_error_mm, "-");
+  std::printf("%-44s %18.3f %18s\n", "grid mean stimulation", g.mean_stimulation, "-");
+  std::printf("%-44s %18d %18s\n", "grid solutions with a zero component", g.zero_component_count, "0 of 36");
+  if (circle.ok) {
+    std::printf("%-44s %18.2f %18.1f\n", "circle: mean distance from the circle (mm)", circle.mean_path_error_mm, 8.0);
+    std::printf("%-44s %18.2f %18s\n", "circle: mean distance to active target (mm)", circle.mean_target_error_mm, "-");
+  }
+  for (const StiffnessRun* r : {&with_fb, &without_fb}) {
+    if (!r->ok) continue;
+    std::printf("%-44s %8.2f, %-8.2f %18s\n",
+                r->with_feedback ? "nullspace drift with feedback, x, y (mm)" : "nullspace drift without feedback (mm)",
+                r->final_drift_mm.x(), r->final_drift_mm.y(), r->with_feedback ? "1, 2" : "8, 20");
+    for (const auto& [k, e] : r->ellipses)
+      std::printf("  stiffness eigenvalues after %3d projections: %7.1f %7.1f N/m (axis %.1f deg)\n", k,
+                  e.eigenvalues_N_per_m[1], e.eigenvalues_N_per_m[0], e.major_axis_angle_rad * 180 / M_PI);
+  }
+  std::printf("%-44s %18.1f %18s\n", "wall time total (s)", total_s, "-");
+  std::printf("  simulation %.1f s, training %.1f s (%.1f GFLOP/s), SQP %.1f s (median %.2f ms), evaluation %.1f s\n",
+              tm.simulate_s, tm.train_s, flop / std::max(tm.train_s, 1e-9) / 1e9, tm.policy_s,
+              1e3 * median(tm.policy_solve_s), eval_s);
+  std::printf("report: %sreport.json\n", dir.toStdString().c_str());
+  return 0;
+}
+
+int reachCommand(const std::vector<std::string>& args) {
+  const std::string file = positional(args, {"--target", "--set"});
+  const std::string target_text = optionValue(args, "--target");
+  if (file.empty() || target_text.empty())
+    throw UsageError("usage: equilibria reach PROJECT --target x,y");
+  Project project = loadWithOverrides(args, file);
+  const std::vector<double> t = parseNumberList(target_text, "--target");
+  if (t.size() != 2) throw UsageError("--target: expected x,y in metres");
+  if (!project.network)
+    throw UsageError(file + ": has no trained network (state.network); run 'equilibria run' first and use its trained-project.json");
+  HumanArmPlant plant(project.human_arm);
+  ForwardModel model = makeForwardModel(plant.muscleCount(), project.x0_m, project.babbling.model, project.seed);
+  model.setWeights(*project.network);
+  const Eigen::Vector2d x_ref(t[0], t[1]);
+  const PolicyResult p = solvePolicy(model, x_ref, project.babbling.policy);
+  plant.reset(project.seed);
+  const Equilibrium e = settle(plant, p.u, project.babbling.settle);
+  std::printf("target:     (%.5f, %.5f) m\n", x_ref.x(), x_ref.y());
+  std::printf("u*:         %s  (%s, constraint %s, %.2f ms)\n", vecCsv(p.u).toStdString().c_str(),
+              p.status.c_str(), p.constraint_met ? "met" : "NOT met (unreachable?)", 1e3 * p.solve_time_s);
+  std::printf("predicted:  (%.5f, %.5f) m\n", p.predicted_x[0], p.predicted_x[1]);
+  std::printf("reached:    (%.5f, %.5f) m  (%s, error %.2f mm)\n", e.x[0], e.x[1],
+              e.usable() ? "settled" : "did not settle", 1e3 * (e.x - x_ref).norm());
+  return e.usable() ? 0 : 1;
+}
+
+}  // namespace eq::cli

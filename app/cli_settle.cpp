@@ -1,0 +1,107 @@
+// `equilibria settle` and `equilibria bench`: the plant on its own.
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "app/cli.h"
+#include "core/learn/rng.h"
+#include "core/plant/human_arm_plant.h"
+#include "core/plant/settle.h"
+#include "core/project/project.h"
+
+namespace eq::cli {
+
+int settleCommand(const std::vector<std::string>& args) {
+  const std::string file = positional(args, {"--u"});
+  if (file.empty()) throw UsageError("usage: equilibria settle PROJECT --u u1,...,um");
+  const Project project = loadProject(file);
+  HumanArmPlant plant(project.human_arm);
+  const int m = plant.muscleCount();
+  const std::string u_text = optionValue(args, "--u");
+  Eigen::VectorXd u = project.babbling.policy.u0;
+  if (!u_text.empty()) {
+    const std::vector<double> v = parseNumberList(u_text, "--u");
+    if (static_cast<int>(v.size()) != m)
+      throw UsageError("--u: expected " + std::to_string(m) + " stimulations (one per muscle), got " +
+                       std::to_string(v.size()));
+    for (int i = 0; i < m; ++i) {
+      if (!(v[i] >= 0.0 && v[i] <= 1.0))
+        throw UsageError("--u: entry " + std::to_string(i + 1) + " (" + plant.info().control_names[i] +
+                         ") = " + std::to_string(v[i]) + " is out of range [0, 1]");
+      u[i] = v[i];
+    }
+  }
+  plant.reset(project.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Equilibrium e = settle(plant, u, project.human_arm.settle);
+  const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const PlantSnapshot s = plant.snapshot();
+  std::printf("%s: %s from rest in %.3f s simulated (%.2f ms wall)\n", project.name.c_str(),
+              e.usable() ? "settled" : "did NOT settle", e.time_s, wall_ms);
+  if (!e.step.ok()) std::printf("failure: %s\n", e.step.message.c_str());
+  std::printf("hand position: x = %.5f m, y = %.5f m\n", e.x[0], e.x[1]);
+  std::printf("joint angles:  shoulder = %.3f deg, elbow = %.3f deg\n",
+              s.joint_angles_rad[0] * 180 / M_PI, s.joint_angles_rad[1] * 180 / M_PI);
+  std::printf("\n%-6s %8s %10s %12s %12s\n", "muscle", "u", "activity", "force [N]", "l_CE [m]");
+  for (const MusclePathSnapshot& mu : s.muscles)
+    std::printf("%-6s %8.4f %10.4f %12.2f %12.5f\n", mu.name.c_str(), mu.stimulation, mu.activation,
+                mu.force_N, mu.fiber_length_m);
+  return e.usable() ? 0 : 1;
+}
+
+int benchCommand(const std::vector<std::string>& args) {
+  const std::string file = positional(args, {"--settles", "--json"});
+  if (file.empty()) throw UsageError("usage: equilibria bench PROJECT [--settles N] [--json FILE]");
+  const Project project = loadProject(file);
+  const std::string n_text = optionValue(args, "--settles");
+  const int n = n_text.empty() ? 200 : std::stoi(n_text);
+  const std::string json = optionValue(args, "--json").empty() ? "bench_settle.json" : optionValue(args, "--json");
+  HumanArmPlant plant(project.human_arm);
+  Rng rng(Rng::deriveSeed(project.seed, 99));
+  std::vector<double> wall_ms, sim_s, rhs, jac;
+  int settled = 0;
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd u(plant.muscleCount());
+    for (int i = 0; i < u.size(); ++i) u[i] = 0.5 * rng.uniform01();  // arm-model.md §15.3 range
+    plant.reset(0);
+    const CvodeStats before = plant.integratorStats();
+    const auto t0 = std::chrono::steady_clock::now();
+    const Equilibrium e = settle(plant, u, project.human_arm.settle);
+    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const CvodeStats after = plant.integratorStats();
+    sim_s.push_back(e.time_s);
+    rhs.push_back(double(after.rhs_evaluations - before.rhs_evaluations));
+    jac.push_back(double(after.jacobian_evaluations - before.jacobian_evaluations));
+    settled += e.usable() ? 1 : 0;
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  double total_wall = 0, total_sim = 0;
+  for (size_t i = 0; i < wall_ms.size(); ++i) total_wall += wall_ms[i] / 1e3, total_sim += sim_s[i];
+  const double med = median(wall_ms), mx = *std::max_element(wall_ms.begin(), wall_ms.end());
+  std::printf("settle benchmark: %d settles from rest, u ~ U[0, 0.5]^%d, one core\n", n, plant.muscleCount());
+  std::printf("  settled:                   %d / %d\n", settled, n);
+  std::printf("  wall time per settle:      median %.3f ms, max %.3f ms\n", med, mx);
+  std::printf("  simulated time per settle: median %.3f s\n", median(sim_s));
+  std::printf("  simulated s per wall s:    %.0f\n", total_sim / total_wall);
+  std::printf("  RHS evaluations / settle:  median %.0f (incl. finite-difference Jacobians)\n", median(rhs));
+  std::printf("  Jacobian evaluations:      median %.0f\n", median(jac));
+  QJsonObject o{{"benchmark", "settle_from_rest"}, {"settles", n}, {"settled", settled},
+                {"median_wall_ms", med}, {"max_wall_ms", mx}, {"median_sim_s", median(sim_s)},
+                {"sim_s_per_wall_s", total_sim / total_wall}, {"median_rhs_evaluations", median(rhs)},
+                {"median_jacobian_evaluations", median(jac)}};
+  QFile f(QString::fromStdString(json));
+  if (f.open(QIODevice::WriteOnly)) f.write(QJsonDocument(o).toJson());
+  std::printf("  written to %s\n", json.c_str());
+  return 0;
+}
+
+}  // namespace eq::cli

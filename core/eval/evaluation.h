@@ -1,0 +1,98 @@
+// Evaluations of a learned policy on a plant (paper Sec. V-A): point reaching on a grid, circle
+// following, and stiffness modulation through the muscle Jacobian's nullspace (eq. 14).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/learn/forward_model.h"
+#include "core/learn/policy.h"
+#include "core/learn/rng.h"
+#include "core/learn/target_paths.h"
+#include "core/plant/plant.h"
+#include "core/plant/settle.h"
+
+namespace eq {
+
+/// One reach of an evaluation.
+struct ReachResult {
+  Eigen::VectorXd x_ref, u, x, predicted_x;
+  double error_m{0.0};
+  bool settled{false};
+  bool policy_constraint_met{false};
+  double policy_s{0.0};
+};
+
+/// Summary of a set of reaches (errors in mm as the paper reports them).
+struct ReachSummary {
+  int count{0};
+  int failed{0};                 ///< reaches that did not settle (excluded from the errors)
+  double mean_error_mm{0.0}, sd_error_mm{0.0}, max_error_mm{0.0}, median_error_mm{0.0};
+  double mean_stimulation{0.0};  ///< mean over reaches and muscles of u
+  int zero_component_count{0};   ///< solutions with at least one u_i < zero_threshold
+  double zero_threshold{1e-3};
+};
+
+struct GridEvaluation {
+  std::vector<ReachResult> reaches;  ///< in the order reached
+  ReachSummary summary;
+};
+
+/// Reaches every target once in an order shuffled with `seed`. from_rest false: each reach starts
+/// at the previous equilibrium (paper, simulation); true: from rest (robot).
+GridEvaluation evaluateGrid(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
+                            const TargetList& targets, const SettleOptions& settle, bool from_rest,
+                            std::uint64_t seed);
+ReachSummary summariseReaches(const std::vector<ReachResult>& reaches);
+
+/// Circle following (paper Fig. 4b): the static policy for each target, switched at equal
+/// intervals over `duration_s`, integrated dynamically from the equilibrium of the first one.
+struct CircleEvaluation {
+  TargetList targets;
+  std::vector<Eigen::VectorXd> stimulations;
+  std::vector<double> time_s;
+  std::vector<Eigen::Vector2d> hand_m;  ///< sampled path
+  double mean_path_error_mm{0.0};       ///< mean distance of the hand path from the circle
+  double max_path_error_mm{0.0};
+  double mean_target_error_mm{0.0};     ///< mean distance to the target active at that time
+  bool ok{false};
+  std::string message;
+};
+CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
+                                const PolicyConfig& policy, const Eigen::Vector2d& center_m,
+                                double radius_m, int count, double duration_s,
+                                const SettleOptions& settle, double sample_interval_s = 0.005);
+
+/// Stiffness modulation (eq. 14) at x_ref from u = pi(x_ref).
+struct StiffnessModulationConfig {
+  Eigen::Vector2d x_ref_m{0.5, 0.0};
+  Eigen::VectorXd delta_a;               ///< paper: (0.1, 0, 0.1, 0, 0.1, 0)
+  double feedback_gain{0.5};
+  double nullspace_step{0.01};
+  int projections{200};
+  std::vector<int> measure_at{0, 100, 200};  ///< projections at which stiffness is measured
+  StiffnessOptions stiffness;
+};
+struct StiffnessIteration {
+  int k{0};
+  Eigen::VectorXd u;
+  Eigen::VectorXd force_N;   ///< muscle forces at the settled state
+  Eigen::Vector2d x_m{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d drift_m{Eigen::Vector2d::Zero()};  ///< x - x_ref
+};
+struct StiffnessRun {
+  bool with_feedback{true};
+  std::vector<StiffnessIteration> iterations;
+  std::vector<std::pair<int, StiffnessResult>> ellipses;
+  double max_drift_mm{0.0};      ///< max |x - x_ref| after the first iteration
+  Eigen::Vector2d final_drift_mm{Eigen::Vector2d::Zero()};
+  bool ok{false};
+  std::string message;
+};
+StiffnessRun evaluateStiffnessModulation(Plant& plant, const ForwardModel& model,
+                                         const PolicyConfig& policy,
+                                         const StiffnessModulationConfig& cfg,
+                                         const SettleOptions& settle, bool with_feedback);
+
+}  // namespace eq

@@ -1,0 +1,194 @@
+#include "core/learn/babbler.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace eq {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// independent random streams of one project seed
+enum Stream : std::uint64_t { kStreamWeights = 1, kStreamNoise = 2, kStreamTraining = 3 };
+
+}  // namespace
+
+int Dataset::usableCount() const {
+  int n = 0;
+  for (const Sample& s : samples) n += s.usable ? 1 : 0;
+  return n;
+}
+
+void Dataset::usableMatrices(Eigen::MatrixXd* inputs, Eigen::MatrixXd* targets) const {
+  const int n = usableCount();
+  const int m = samples.empty() ? 0 : static_cast<int>(samples.front().u.size());
+  const int d = samples.empty() ? 0 : static_cast<int>(samples.front().x.size());
+  inputs->resize(n, m);
+  targets->resize(n, d);
+  int row = 0;
+  for (const Sample& s : samples) {
+    if (!s.usable) continue;
+    inputs->row(row) = s.u.transpose();
+    targets->row(row) = s.x.transpose();
+    ++row;
+  }
+}
+
+ForwardModel makeForwardModel(int controls, const Eigen::Vector2d& x0, const ModelSettings& s,
+                              std::uint64_t seed) {
+  Normalisation norm;
+  norm.input_offset = Eigen::VectorXd::Constant(controls, 0.5);
+  norm.input_scale = Eigen::VectorXd::Constant(controls, 0.5);
+  norm.output_offset = x0;
+  norm.output_scale = Eigen::VectorXd::Constant(2, s.output_scale_m);
+  return ForwardModel(controls, 2, s.mlp, norm, Rng::deriveSeed(seed, kStreamWeights));
+}
+
+Babbler::Babbler(Plant& plant, BabblingConfig config)
+    : plant_(plant),
+      config_(std::move(config)),
+      noise_rng_(Rng::deriveSeed(config_.seed, kStreamNoise)),
+      train_rng_(Rng::deriveSeed(config_.seed, kStreamTraining)) {
+  setConfig(config_);
+}
+
+void Babbler::setConfig(const BabblingConfig& c) {
+  const PlantInfo info = plant_.info();
+  const int m = info.controlCount();
+  validatePolicyConfig(c.policy, m);
+  validateNoiseConfig(c.noise);
+  if (c.samples < 1) throw std::invalid_argument("babbling.samples: must be >= 1");
+  if (c.retrain_every < 1) throw std::invalid_argument("babbling.retrain_every: must be >= 1");
+  if (c.model.output_scale_m <= 0) throw std::invalid_argument("model.output_scale_m: must be > 0");
+  if (info.observation_names.size() != 2)
+    throw std::invalid_argument("plant: babbling needs a 2-D hand observation");
+  noise_factor_ = covarianceFactor(noiseCovariance(m, info.antagonist_pairs, c.noise));
+  // the path is centred on x0 and follows the config; rebuilt when either changes
+  const bool path_changed = initialised_ && (c.targets.shape != config_.targets.shape ||
+                                             c.targets.targets_per_pass != config_.targets.targets_per_pass ||
+                                             c.targets.step_m != config_.targets.step_m ||
+                                             c.targets.rays != config_.targets.rays);
+  config_ = c;
+  if (path_changed) path_ = trainingPath(x0_, config_.targets);
+}
+
+void Babbler::buildModel() {
+  model_ = std::make_unique<ForwardModel>(
+      makeForwardModel(plant_.info().controlCount(), x0_, config_.model, config_.seed));
+}
+
+bool Babbler::initialise(std::string* failure) {
+  const auto t0 = std::chrono::steady_clock::now();
+  plant_.reset(config_.seed);
+  const Equilibrium e = settle(plant_, config_.policy.u0, config_.settle);
+  timings_.simulate_s += secondsSince(t0);
+  if (!e.usable()) {
+    if (failure)
+      *failure = "u0 did not settle (" + (e.step.ok() ? std::string("timeout") : e.step.message) + ")";
+    return false;
+  }
+  x0_ = e.x.head<2>();
+  path_ = trainingPath(x0_, config_.targets);
+  buildModel();
+  Sample s;
+  s.u = s.u_policy = config_.policy.u0;
+  s.x = e.x;
+  s.x_ref = e.x;
+  s.settle_time_s = e.time_s;
+  dataset_.samples.push_back(s);
+  initialised_ = true;
+  retrain();
+  return true;
+}
+
+void Babbler::restore(Dataset dataset, ForwardModel model, const Eigen::Vector2d& x0) {
+  dataset_ = std::move(dataset);
+  model_ = std::make_unique<ForwardModel>(std::move(model));
+  x0_ = x0;
+  path_ = trainingPath(x0_, config_.targets);
+  initialised_ = true;
+}
+
+TrainStats Babbler::retrain() {
+  Eigen::MatrixXd inputs, targets;
+  dataset_.usableMatrices(&inputs, &targets);
+  const auto t0 = std::chrono::steady_clock::now();
+  const TrainStats stats = model_->train(inputs, targets, config_.model.training, train_rng_.engine());
+  timings_.train_s += secondsSince(t0);
+  timings_.sample_epochs += stats.sample_epochs;
+  timings_.minibatch_steps += stats.minibatch_steps;
+  return stats;
+}
+
+StepReport Babbler::step() {
+  if (!initialised_) throw std::logic_error("Babbler::step: initialise() first");
+  StepReport r;
+  const int n = static_cast<int>(dataset_.samples.size());
+  // next target on the path (the initial u0 sample is n = 0, so the path starts at n - 1)
+  r.x_ref = trainingTarget(path_, n - 1);
+
+  auto t0 = std::chrono::steady_clock::now();
+  const PolicyResult policy = solvePolicy(*model_, r.x_ref, config_.policy);
+  r.policy_s = secondsSince(t0);
+  timings_.policy_s += r.policy_s;
+  timings_.policy_solve_s.push_back(r.policy_s);
+  r.policy_constraint_met = policy.constraint_met;
+  r.u_policy = policy.u;
+
+  // exploration noise (eq. 11), then the box
+  r.noise_scale = noiseScale(n, config_.noise);
+  const Eigen::VectorXd noise = explorationNoise(noise_factor_, n, config_.noise, noise_rng_);
+  const Eigen::VectorXd lo = policyLowerBounds(config_.policy, static_cast<int>(r.u_policy.size()));
+  const Eigen::VectorXd hi = policyUpperBounds(config_.policy, static_cast<int>(r.u_policy.size()));
+  r.u = (r.u_policy + noise).cwiseMax(lo).cwiseMin(hi);
+  r.predicted_x = model_->evaluate(r.u);
+
+  t0 = std::chrono::steady_clock::now();
+  if (config_.reach_from_rest) plant_.reset(config_.seed + static_cast<std::uint64_t>(n));
+  const Equilibrium e = settle(plant_, r.u, config_.settle);
+  r.simulate_s = secondsSince(t0);
+  timings_.simulate_s += r.simulate_s;
+
+  Sample s;
+  s.u = r.u;
+  s.u_policy = r.u_policy;
+  s.x = e.x;
+  s.x_ref = r.x_ref;
+  s.noisy = r.noise_scale > 0.0;
+  s.settle_time_s = e.time_s;
+  s.usable = e.usable();
+  if (!s.usable)
+    s.failure = e.step.ok() ? "did not settle within " + std::to_string(config_.settle.timeout_s) + " s"
+                            : std::string(stepStatusName(e.step.status)) + ": " + e.step.message;
+  dataset_.samples.push_back(s);
+  r.n = static_cast<int>(dataset_.samples.size());
+  r.x = e.x;
+  r.usable = s.usable;
+  r.failure = s.failure;
+  r.reach_error_m = (e.x - r.x_ref).norm();
+  r.model_error_m = (r.predicted_x - e.x).norm();
+
+  if (s.usable && (r.n % config_.retrain_every == 0 || r.n >= config_.samples)) {
+    t0 = std::chrono::steady_clock::now();
+    r.train_loss = retrain().final_loss;
+    r.train_s = secondsSince(t0);
+  }
+  return r;
+}
+
+int Babbler::run(int max_steps, const BabblingProgressFn& progress,
+                 const std::atomic<bool>* cancel) {
+  int steps = 0;
+  while (steps < max_steps && !budgetReached()) {
+    if (cancel && cancel->load()) break;
+    const StepReport r = step();
+    ++steps;
+    if (progress && !progress(r)) break;
+  }
+  return steps;
+}
+
+}  // namespace eq

@@ -1,0 +1,80 @@
+// A project: plant model, learning and evaluation settings, seed, dataset, network weights and
+// history in one JSON document with a schema version (DESIGN.md §6).
+#pragma once
+
+#include <Eigen/Core>
+#include <QJsonObject>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/eval/evaluation.h"
+#include "core/learn/babbler.h"
+#include "core/plant/human_arm_params.h"
+#include "core/project/json_reader.h"
+
+namespace eq {
+
+constexpr const char* kProjectFormat = "equilibria-project";
+constexpr int kProjectSchemaVersion = 1;
+
+/// Where and how the policy is evaluated (paper Sec. V-A).
+struct EvaluationConfig {
+  Eigen::Vector2d grid_center_offset_m{0.0, 0.0};  ///< grid centre relative to x0
+  double grid_half_width_x_m{0.1};
+  double grid_half_width_y_m{0.1};
+  int grid_nx{6};
+  int grid_ny{6};
+  bool grid_from_rest{false};          ///< robot: every evaluation reach from rest
+  int evaluate_every{100};             ///< grid evaluation during babbling every k samples (0: off)
+  double circle_radius_m{0.05};
+  int circle_targets{50};
+  double circle_duration_s{5.0};
+  bool circle_enabled{true};
+  StiffnessModulationConfig stiffness;
+  bool stiffness_enabled{true};
+};
+
+/// A babbling history entry (error vs samples, setting changes).
+struct HistoryEntry {
+  int samples{0};
+  std::string event;            ///< "evaluation", "setting", ...
+  double grid_mean_error_mm{0.0};
+  double grid_sd_error_mm{0.0};
+  double grid_mean_stimulation{0.0};
+  std::string note;
+};
+
+struct Project {
+  std::string name;
+  std::string description;
+  std::uint64_t seed{1};
+  std::string plant_kind{"human_arm"};
+  HumanArmParams human_arm;
+  BabblingConfig babbling;
+  EvaluationConfig evaluation;
+  // learned state (optional: a fresh project has none)
+  Dataset dataset;
+  std::optional<MlpWeights> network;
+  Eigen::Vector2d x0_m{Eigen::Vector2d::Zero()};
+  std::vector<HistoryEntry> history;
+};
+
+/// Parses and validates a project document; `file` names it in errors.
+/// Throws ProjectError("file: field: problem (allowed range)").
+Project projectFromJson(const QJsonObject& root, const std::string& file);
+QJsonObject projectToJson(const Project& p);
+
+/// Loads a project file. Throws ProjectError for a missing file, malformed JSON (with the
+/// offset), a wrong format name, a newer schema version, or any invalid field.
+Project loadProject(const std::string& path);
+/// Saves atomically (QSaveFile): a failed save leaves the previous file intact.
+/// Throws ProjectError if the file cannot be written.
+void saveProject(const Project& p, const std::string& path);
+
+/// Applies a "key=value" override with a dotted key of the JSON document
+/// (e.g. "babbling.samples=300", "policy.lambda=0"); re-validates the whole project.
+Project applyOverride(const Project& p, const std::string& assignment, const std::string& file);
+
+}  // namespace eq
