@@ -1,0 +1,427 @@
+// Simulated pneumatic arm (spec = shared/reference/pneumatic-robot.md, with its [R] revision).
+#include "core/plant/pneumatic_arm_plant.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/plant/pam_force.h"
+
+namespace eq {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kStateSize = 47;
+
+// throws unless lo <(=) value <(=) hi; names the field, the value and the range
+void checkRange(const std::string& field, double value, double lo, double hi, bool lo_open) {
+  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "PneumaticArmParams." << field << " = " << value << " is out of range "
+      << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
+  throw std::invalid_argument(msg.str());
+}
+
+void checkOrdered(const std::string& lo_field, double lo, const std::string& hi_field, double hi) {
+  if (lo < hi) return;
+  std::ostringstream msg;
+  msg << "PneumaticArmParams." << hi_field << " = " << hi << " must exceed " << lo_field << " = "
+      << lo;
+  throw std::invalid_argument(msg.str());
+}
+
+}  // namespace
+
+void validatePneumaticArmParams(const PneumaticArmParams& p) {
+  // links and inertia (spec §4)
+  checkRange("upper_arm_length_m", p.upper_arm_length_m, 0.0, 10.0, true);
+  checkRange("forearm_length_m", p.forearm_length_m, 0.0, 10.0, true);
+  checkRange("upper_arm_mass_kg", p.upper_arm_mass_kg, 0.0, 1e3, true);
+  checkRange("upper_arm_com_m", p.upper_arm_com_m, 0.0, 10.0, false);
+  checkRange("upper_arm_inertia_kg_m2", p.upper_arm_inertia_kg_m2, 0.0, 1e3, false);
+  checkRange("forearm_mass_kg", p.forearm_mass_kg, 0.0, 1e3, true);
+  checkRange("forearm_com_m", p.forearm_com_m, 0.0, 10.0, false);
+  checkRange("forearm_inertia_kg_m2", p.forearm_inertia_kg_m2, 0.0, 1e3, false);
+  checkRange("gravity_m_per_s2", p.gravity_m_per_s2, 0.0, 100.0, false);
+  // joint ranges, stops, friction (spec §5)
+  checkRange("shoulder_min_rad", p.shoulder_min_rad, -kPi, kPi, false);
+  checkRange("shoulder_max_rad", p.shoulder_max_rad, -kPi, kPi, false);
+  checkOrdered("shoulder_min_rad", p.shoulder_min_rad, "shoulder_max_rad", p.shoulder_max_rad);
+  checkRange("elbow_min_rad", p.elbow_min_rad, -kPi, kPi, false);
+  checkRange("elbow_max_rad", p.elbow_max_rad, -kPi, kPi, false);
+  checkOrdered("elbow_min_rad", p.elbow_min_rad, "elbow_max_rad", p.elbow_max_rad);
+  checkRange("stop_stiffness_Nm_per_rad", p.stop_stiffness_Nm_per_rad, 0.0, 1e6, true);
+  checkRange("stop_damping_Nm_s_per_rad", p.stop_damping_Nm_s_per_rad, 0.0, 1e4, false);
+  checkRange("shoulder_viscous_Nm_s_per_rad", p.shoulder_viscous_Nm_s_per_rad, 0.0, 1e3, false);
+  checkRange("elbow_viscous_Nm_s_per_rad", p.elbow_viscous_Nm_s_per_rad, 0.0, 1e3, false);
+  checkRange("shoulder_coulomb_Nm", p.shoulder_coulomb_Nm, 0.0, 1e3, false);
+  checkRange("elbow_coulomb_Nm", p.elbow_coulomb_Nm, 0.0, 1e3, false);
+  checkRange("friction_element_stiffness_Nm_per_rad", p.friction_element_stiffness_Nm_per_rad, 0.0,
+             1e5, true);
+  // units (spec §6)
+  for (int i = 0; i < 5; ++i) {
+    const PneumaticMsuParams& m = p.msus[i];
+    const std::string f = "msus[" + std::to_string(i) + "].";
+    if (m.name.empty()) throw std::invalid_argument("PneumaticArmParams." + f + "name is empty");
+    checkRange(f + "force_scale", m.force_scale, 0.0, 10.0, true);
+    checkRange(f + "rest_length_m", m.rest_length_m, 0.0, 10.0, true);
+    checkRange(f + "spring_stiffness_N_per_m", m.spring_stiffness_N_per_m, 0.0, 1e7, true);
+    checkRange(f + "shoulder_moment_arm_m", m.shoulder_moment_arm_m, -1.0, 1.0, false);
+    checkRange(f + "elbow_moment_arm_m", m.elbow_moment_arm_m, -1.0, 1.0, false);
+    checkRange(f + "shoulder_anchor_rad", m.shoulder_anchor_rad, -kPi, kPi, false);
+    checkRange(f + "elbow_anchor_rad", m.elbow_anchor_rad, -kPi, kPi, false);
+  }
+  // PAM law, damper, hysteresis (spec §7.2, §8, §9)
+  checkRange("pam_pressure_slope_N_per_bar", p.pam_pressure_slope_N_per_bar, 0.0, 1e5, false);
+  checkRange("pam_membrane_offset_N", p.pam_membrane_offset_N, 0.0, 1e5, false);
+  checkRange("pam_membrane_contraction", p.pam_membrane_contraction, 0.0, 1.0, true);
+  checkRange("pam_zero_slope_contraction", p.pam_zero_slope_contraction, 0.0, 1.0, true);
+  checkRange("pam_stretch_linear_N", p.pam_stretch_linear_N, 0.0, 1e8, false);
+  checkRange("pam_stretch_quadratic_N", p.pam_stretch_quadratic_N, 0.0, 1e9, false);
+  checkRange("pam_contraction_min", p.pam_contraction_min, -0.5, 0.0, false);
+  checkRange("pam_contraction_max", p.pam_contraction_max, 0.0, 0.9, true);
+  checkRange("pam_damping_N_s_per_m", p.pam_damping_N_s_per_m, 0.0, 1e6, true);
+  checkRange("hysteresis_friction_ratio", p.hysteresis_friction_ratio, 0.0, 1.0, false);
+  for (int j = 0; j < 4; ++j) {
+    const std::string idx = "[" + std::to_string(j) + "]";
+    checkRange("hysteresis_presliding_ratios" + idx, p.hysteresis_presliding_ratios[j], 0.0, 1.0,
+               true);
+    checkRange("hysteresis_weights" + idx, p.hysteresis_weights[j], 0.0, 1.0, false);
+  }
+  // valves, sensor, integration, settle (spec §10-§13)
+  checkRange("max_pressure_bar", p.max_pressure_bar, 0.0, 100.0, true);
+  checkRange("valve_fill_time_constant_s", p.valve_fill_time_constant_s, 0.0, 100.0, true);
+  checkRange("valve_vent_time_constant_s", p.valve_vent_time_constant_s, 0.0, 100.0, true);
+  checkRange("valve_dead_band_bar", p.valve_dead_band_bar, 0.0, 10.0, true);
+  checkRange("sensor_noise_sd_m", p.sensor_noise_sd_m, 0.0, 1.0, false);
+  checkRange("temperature_drift_sd", p.temperature_drift_sd, 0.0, 0.5, false);
+  checkRange("time_step_s", p.time_step_s, 0.0, 0.001, true);
+  checkRange("settle_speed_threshold_m_per_s", p.settle_speed_threshold_m_per_s, 0.0, 10.0, true);
+  checkRange("settle_hold_s", p.settle_hold_s, 0.0, 60.0, false);
+  checkRange("settle_timeout_s", p.settle_timeout_s, 0.0, 3600.0, true);
+}
+
+PneumaticArmPlant::PneumaticArmPlant(const PneumaticArmParams& params) : params_(params) {
+  validatePneumaticArmParams(params_);
+  // per-unit constants: moment arms (spec §6), hysteresis stiffness (§9), damper b_m (§8)
+  for (int i = 0; i < 5; ++i) {
+    const PneumaticMsuParams& m = params_.msus[i];
+    moment_arm_m_.row(i) << m.shoulder_moment_arm_m, m.elbow_moment_arm_m;
+    for (int j = 0; j < 4; ++j)
+      hysteresis_k_N_per_m_(i, j) = hysteresisStiffness_N_per_m(params_, m, j);
+    damping_N_s_per_m_[i] = params_.pam_damping_N_s_per_m * m.force_scale;
+  }
+  // nominal initial state on the lower stops, PAMs at rest length (spec §12) ...
+  x_.q_rad << params_.shoulder_min_rad, params_.elbow_min_rad;
+  for (int i = 0; i < 5; ++i) x_.pam_length_m[i] = params_.msus[i].rest_length_m;
+  // ... settled under u = 0; this settled state is what reset() returns to
+  const PneumaticSettleResult r = advanceUntilSettled(Eigen::VectorXd::Zero(5));
+  rest_settle_time_s_ = r.elapsed_s;
+  rest_ = x_;
+  rest_quiet_s_ = quiet_s_;
+  reset(1);
+}
+
+PlantInfo PneumaticArmPlant::info() const {
+  PlantInfo info;
+  info.kind = "pneumatic_arm";
+  for (const PneumaticMsuParams& m : params_.msus) info.control_names.push_back(m.name);
+  info.observation_names = {"hand_x_m", "hand_y_m"};
+  info.control_min = Eigen::VectorXd::Zero(5);
+  info.control_max = Eigen::VectorXd::Ones(5);
+  info.antagonist_pairs = {{0, 1}, {2, 3}};  // (SR, SA), (EE, EF)
+  info.unpaired_controls = {4};              // BI
+  info.has_exact_state = true;
+  info.is_deterministic = params_.sensor_noise_sd_m == 0.0 && params_.temperature_drift_sd == 0.0;
+  return info;
+}
+
+void PneumaticArmPlant::reset(std::uint64_t seed) {
+  x_ = rest_;
+  quiet_s_ = rest_quiet_s_;
+  time_s_ = 0.0;
+  u_.setZero();
+  setpoint_bar_.setZero();
+  seed_ = seed;
+  rng_.seed(seed);
+  draws_ = 0;
+  // temperature drift: one η per episode (spec §11, clarification 8)
+  drift_ = params_.temperature_drift_sd > 0.0
+               ? params_.temperature_drift_sd * nextStandardNormals()[0]
+               : 0.0;
+}
+
+void PneumaticArmPlant::checkedSetControl(const Eigen::VectorXd& control) {
+  if (control.size() != 5) {
+    throw std::invalid_argument("PneumaticArmPlant: control has size " +
+                                std::to_string(control.size()) + ", expected 5");
+  }
+  if (!control.allFinite()) throw std::invalid_argument("PneumaticArmPlant: control is not finite");
+  const Vector5d u = control.cwiseMax(0.0).cwiseMin(1.0);
+  if (u == u_) return;
+  u_ = u;
+  for (int i = 0; i < 5; ++i) setpoint_bar_[i] = pressureSetpoint_bar(params_, u_[i]);
+  // a new set point restarts the quiet window unless the pressures already sit in its band
+  if (!pressuresInBand()) quiet_s_ = 0.0;
+}
+
+StepResult PneumaticArmPlant::advance(const Eigen::VectorXd& control, double dt_s) {
+  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) {
+    throw std::invalid_argument("PneumaticArmPlant::advance: dt_s must be finite and >= 0");
+  }
+  checkedSetControl(control);
+  // whole steps, then one shorter step for the remainder (spec §12 scheme)
+  const double h = params_.time_step_s;
+  const auto n = static_cast<long long>(std::floor(dt_s / h + 1e-9));
+  for (long long k = 0; k < n; ++k) step(h);
+  const double rest_s = dt_s - static_cast<double>(n) * h;
+  if (rest_s > 1e-9 * h) step(rest_s);
+  StepResult r;
+  r.time_s = time_s_;
+  if (!x_.q_rad.allFinite() || !x_.qdot_rad_per_s.allFinite() || !x_.pam_length_m.allFinite() ||
+      x_.q_rad.cwiseAbs().maxCoeff() > 10.0) {
+    r.status = StepStatus::Diverged;
+    r.message = "pneumatic arm state diverged (non-finite or |q| > 10 rad)";
+  }
+  return r;
+}
+
+PneumaticSettleResult PneumaticArmPlant::advanceUntilSettled(const Eigen::VectorXd& control,
+                                                             double timeout_s) {
+  checkedSetControl(control);
+  if (timeout_s < 0.0) timeout_s = params_.settle_timeout_s;
+  const double h = params_.time_step_s;
+  // settled when the spec §13 condition has held for the hold time (half a step of slack)
+  const double hold_s = params_.settle_hold_s - 0.5 * h;
+  PneumaticSettleResult r;
+  const auto max_steps = static_cast<long long>(std::ceil(timeout_s / h - 1e-9));
+  long long k = 0;
+  while (quiet_s_ < hold_s && k < max_steps && x_.q_rad.allFinite()) {
+    step(h);
+    ++k;
+  }
+  r.settled = quiet_s_ >= hold_s;
+  r.elapsed_s = static_cast<double>(k) * h;
+  return r;
+}
+
+void PneumaticArmPlant::step(double h) {
+  const PneumaticArmParams& P = params_;
+  // 1. pressures: valve controller with dead band (spec §10)
+  for (int i = 0; i < 5; ++i) {
+    x_.pressure_bar[i] += h * valvePressureRate_bar_per_s(P, setpoint_bar_[i], x_.pressure_bar[i]);
+  }
+  // 2. units: spring force from the current L, PAM length update, hysteresis (spec §6, §8, §9)
+  Eigen::Vector2d tau = Eigen::Vector2d::Zero();
+  for (int i = 0; i < 5; ++i) {
+    const PneumaticMsuParams& m = P.msus[i];
+    const double d = m.rest_length_m - moment_arm_m_(i, 0) * (x_.q_rad[0] - m.shoulder_anchor_rad) -
+                     moment_arm_m_(i, 1) * (x_.q_rad[1] - m.elbow_anchor_rad);
+    double& L = x_.pam_length_m[i];
+    const double spring_N = m.spring_stiffness_N_per_m * std::max(0.0, d - L);
+    const double pam_N =
+        pamStaticForce_N(P, m, x_.pressure_bar[i], 1.0 - L / m.rest_length_m, drift_);
+    const double hyst_N = hysteresis_k_N_per_m_.row(i).dot(x_.hysteresis_m.row(i));
+    const double dL = h * (spring_N - pam_N - hyst_N) / damping_N_s_per_m_[i];
+    L += dL;
+    for (int j = 0; j < 4; ++j) {
+      const double delta = hysteresisPresliding_m(P, m, j, x_.pressure_bar[i]);
+      x_.hysteresis_m(i, j) = std::clamp(x_.hysteresis_m(i, j) + dL, -delta, delta);
+    }
+    tau += moment_arm_m_.row(i).transpose() * spring_N;
+  }
+  // 3. joints: elastoplastic Coulomb element, viscous friction, one-sided stops (spec §5)
+  const Eigen::Vector2d qd = x_.qdot_rad_per_s;
+  const double kb = P.friction_element_stiffness_Nm_per_rad;
+  const double zb_max[2] = {P.shoulder_coulomb_Nm / kb, P.elbow_coulomb_Nm / kb};
+  const double visc[2] = {P.shoulder_viscous_Nm_s_per_rad, P.elbow_viscous_Nm_s_per_rad};
+  const double q_min[2] = {P.shoulder_min_rad, P.elbow_min_rad};
+  const double q_max[2] = {P.shoulder_max_rad, P.elbow_max_rad};
+  for (int j = 0; j < 2; ++j) {
+    double& zb = x_.joint_friction_rad[j];
+    zb = std::clamp(zb + qd[j] * h, -zb_max[j], zb_max[j]);
+    tau[j] += -kb * zb - visc[j] * qd[j];
+    const double q = x_.q_rad[j];
+    if (q < q_min[j]) {
+      tau[j] += P.stop_stiffness_Nm_per_rad * (q_min[j] - q) -
+                (qd[j] < 0.0 ? P.stop_damping_Nm_s_per_rad * qd[j] : 0.0);
+    } else if (q > q_max[j]) {
+      tau[j] -= P.stop_stiffness_Nm_per_rad * (q - q_max[j]) +
+                (qd[j] > 0.0 ? P.stop_damping_Nm_s_per_rad * qd[j] : 0.0);
+    }
+  }
+  tau += handJacobian().transpose() * external_force_N_;
+  // 4. rigid 2-link arm: M q̈ = τ − h − G (spec §4), then q̇ += q̈·dt, q += q̇·dt
+  const double l1 = P.upper_arm_length_m, m1 = P.upper_arm_mass_kg, lc1 = P.upper_arm_com_m;
+  const double m2 = P.forearm_mass_kg, lc2 = P.forearm_com_m, g = P.gravity_m_per_s2;
+  const double c2 = std::cos(x_.q_rad[1]), s2 = std::sin(x_.q_rad[1]);
+  const double s1 = std::sin(x_.q_rad[0]), s12 = std::sin(x_.q_rad[0] + x_.q_rad[1]);
+  const double I2m = P.forearm_inertia_kg_m2 + m2 * lc2 * lc2;
+  const double M11 =
+      P.upper_arm_inertia_kg_m2 + m1 * lc1 * lc1 + I2m + m2 * l1 * l1 + 2.0 * m2 * l1 * lc2 * c2;
+  const double M12 = I2m + m2 * l1 * lc2 * c2, M22 = I2m;
+  const double hc = m2 * l1 * lc2 * s2;
+  const double r1 = tau[0] + hc * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) -
+                    g * ((m1 * lc1 + m2 * l1) * s1 + m2 * lc2 * s12);
+  const double r2 = tau[1] - hc * qd[0] * qd[0] - g * m2 * lc2 * s12;
+  const double det = M11 * M22 - M12 * M12;
+  const Eigen::Vector2d qdd((M22 * r1 - M12 * r2) / det, (M11 * r2 - M12 * r1) / det);
+  x_.qdot_rad_per_s += h * qdd;
+  x_.q_rad += h * x_.qdot_rad_per_s;
+  time_s_ += h;
+  // settle bookkeeping: the spec §13 condition, continuously
+  const bool quiet = handSpeed_m_per_s() < P.settle_speed_threshold_m_per_s && pressuresInBand();
+  quiet_s_ = quiet ? quiet_s_ + h : 0.0;
+}
+
+Eigen::Matrix2d PneumaticArmPlant::handJacobian() const {
+  // x = l1 sin q1 + l2 sin(q1+q2), y = −l1 cos q1 − l2 cos(q1+q2) (spec §3)
+  const double l1 = params_.upper_arm_length_m, l2 = params_.forearm_length_m;
+  const double q1 = x_.q_rad[0], q12 = x_.q_rad[0] + x_.q_rad[1];
+  Eigen::Matrix2d J;
+  J << l1 * std::cos(q1) + l2 * std::cos(q12), l2 * std::cos(q12),
+      l1 * std::sin(q1) + l2 * std::sin(q12), l2 * std::sin(q12);
+  return J;
+}
+
+Eigen::Vector2d PneumaticArmPlant::trueHand_m() const {
+  const double l1 = params_.upper_arm_length_m, l2 = params_.forearm_length_m;
+  const double q1 = x_.q_rad[0], q12 = x_.q_rad[0] + x_.q_rad[1];
+  return {l1 * std::sin(q1) + l2 * std::sin(q12), -l1 * std::cos(q1) - l2 * std::cos(q12)};
+}
+
+double PneumaticArmPlant::handSpeed_m_per_s() const {
+  return (handJacobian() * x_.qdot_rad_per_s).norm();
+}
+
+bool PneumaticArmPlant::pressuresInBand() const {
+  for (int i = 0; i < 5; ++i) {
+    if (!pressureInBand(params_, setpoint_bar_[i], x_.pressure_bar[i])) return false;
+  }
+  return true;
+}
+
+double PneumaticArmPlant::nextUniform() const {
+  // 53 random bits -> (0, 1]; never 0, so log() in Box-Muller is finite
+  ++draws_;
+  return (static_cast<double>(rng_() >> 11) + 1.0) * 0x1.0p-53;
+}
+
+Eigen::Vector2d PneumaticArmPlant::nextStandardNormals() const {
+  // Box-Muller (own implementation: std::normal_distribution differs between libraries)
+  const double u1 = nextUniform(), u2 = nextUniform();
+  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * kPi * u2;
+  return {r * std::cos(a), r * std::sin(a)};
+}
+
+Eigen::VectorXd PneumaticArmPlant::observe() const {
+  return trueHand_m() + params_.sensor_noise_sd_m * nextStandardNormals();
+}
+
+double PneumaticArmPlant::time_s() const { return time_s_; }
+
+void PneumaticArmPlant::setExternalHandForce(const Eigen::Vector2d& force_N) {
+  if (!force_N.allFinite()) throw std::invalid_argument("PneumaticArmPlant: force not finite");
+  // a new load restarts the quiet window, so a settle afterwards really settles under it
+  if (force_N != external_force_N_) quiet_s_ = 0.0;
+  external_force_N_ = force_N;
+}
+
+PlantSnapshot PneumaticArmPlant::snapshot() const {
+  PlantSnapshot snap;
+  snap.time_s = time_s_;
+  snap.joint_angles_rad = x_.q_rad;
+  snap.joint_velocities_rad_per_s = x_.qdot_rad_per_s;
+  // skeleton: shoulder (origin), elbow, hand; x forward, y up (spec §3)
+  const double q1 = x_.q_rad[0], q12 = x_.q_rad[0] + x_.q_rad[1];
+  const Eigen::Vector2d a1(std::sin(q1), -std::cos(q1)), a2(std::sin(q12), -std::cos(q12));
+  const Eigen::Vector2d n1(std::cos(q1), std::sin(q1)), n2(std::cos(q12), std::sin(q12));
+  const Eigen::Vector2d shoulder = Eigen::Vector2d::Zero();
+  const Eigen::Vector2d elbow = params_.upper_arm_length_m * a1;
+  snap.hand_m = trueHand_m();
+  snap.skeleton_points_m = {shoulder, elbow, snap.hand_m};
+  snap.hand_velocity_m_per_s = handJacobian() * x_.qdot_rad_per_s;
+  snap.external_hand_force_N = external_force_N_;
+  // units: schematic paths over the pulleys (drawing only), base frame above the shoulder
+  const PneumaticMsuOutputs out = msuOutputs();
+  for (int i = 0; i < 5; ++i) {
+    const double r1 = moment_arm_m_(i, 0), r2 = moment_arm_m_(i, 1);
+    MusclePathSnapshot ms;
+    ms.name = params_.msus[i].name;
+    if (r1 != 0.0) {
+      ms.points_m = {Eigen::Vector2d(r1, 0.25), shoulder + r1 * n1};
+      if (r2 == 0.0) ms.points_m.push_back(0.10 * a1 + r1 * n1);
+    } else {
+      ms.points_m = {0.05 * a1 + std::copysign(0.03, r2) * n1};
+    }
+    if (r2 != 0.0) {
+      ms.points_m.push_back(elbow + r2 * n2);
+      ms.points_m.push_back(elbow + 0.06 * a2 + r2 * n2);
+    }
+    ms.activation = x_.pressure_bar[i] / params_.max_pressure_bar;
+    ms.force_N = out.force_N[i];
+    ms.length_m = x_.pam_length_m[i] + out.spring_stretch_m[i];
+    ms.fiber_length_m = x_.pam_length_m[i];
+    ms.stimulation = u_[i];
+    snap.muscles.push_back(ms);
+  }
+  return snap;
+}
+
+PneumaticMsuOutputs PneumaticArmPlant::msuOutputs() const {
+  PneumaticMsuOutputs out;
+  for (int i = 0; i < 5; ++i) {
+    const PneumaticMsuParams& m = params_.msus[i];
+    const double d = m.rest_length_m - moment_arm_m_(i, 0) * (x_.q_rad[0] - m.shoulder_anchor_rad) -
+                     moment_arm_m_(i, 1) * (x_.q_rad[1] - m.elbow_anchor_rad);
+    out.spring_stretch_m[i] = d - x_.pam_length_m[i];
+    out.force_N[i] = m.spring_stiffness_N_per_m * std::max(0.0, out.spring_stretch_m[i]);
+    out.contraction[i] = 1.0 - x_.pam_length_m[i] / m.rest_length_m;
+  }
+  out.setpoint_bar = setpoint_bar_;
+  return out;
+}
+
+Eigen::VectorXd PneumaticArmPlant::saveState() const {
+  Eigen::VectorXd s(kStateSize);
+  s << x_.q_rad, x_.qdot_rad_per_s, x_.pressure_bar, x_.pam_length_m,
+      Eigen::Map<const Eigen::Matrix<double, 20, 1>>(x_.hysteresis_m.data()), x_.joint_friction_rad,
+      u_, time_s_, quiet_s_, drift_, static_cast<double>(seed_ >> 32),
+      static_cast<double>(seed_ & 0xffffffffULL), static_cast<double>(draws_);
+  return s;
+}
+
+void PneumaticArmPlant::restoreState(const Eigen::VectorXd& s) {
+  if (s.size() != kStateSize || !s.allFinite()) {
+    throw std::invalid_argument("PneumaticArmPlant::restoreState: expected " +
+                                std::to_string(kStateSize) + " finite numbers, got " +
+                                std::to_string(s.size()));
+  }
+  const double hi = s[44], lo = s[45], n = s[46];
+  const auto isCount = [](double v, double max) { return v >= 0 && v < max && v == std::floor(v); };
+  if (!isCount(hi, 4294967296.0) || !isCount(lo, 4294967296.0) || !isCount(n, 9007199254740992.0)) {
+    throw std::invalid_argument("PneumaticArmPlant::restoreState: bad noise-stream entries");
+  }
+  x_.q_rad = s.segment<2>(0);
+  x_.qdot_rad_per_s = s.segment<2>(2);
+  x_.pressure_bar = s.segment<5>(4);
+  x_.pam_length_m = s.segment<5>(9);
+  Eigen::Map<Eigen::Matrix<double, 20, 1>>(x_.hysteresis_m.data()) = s.segment<20>(14);
+  x_.joint_friction_rad = s.segment<2>(34);
+  u_ = s.segment<5>(36);
+  for (int i = 0; i < 5; ++i) setpoint_bar_[i] = pressureSetpoint_bar(params_, u_[i]);
+  time_s_ = s[41];
+  quiet_s_ = s[42];
+  drift_ = s[43];
+  seed_ = (static_cast<std::uint64_t>(hi) << 32) | static_cast<std::uint64_t>(lo);
+  draws_ = static_cast<std::uint64_t>(n);
+  rng_.seed(seed_);
+  rng_.discard(draws_);
+}
+
+}  // namespace eq

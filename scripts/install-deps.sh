@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Installs Equilibria's build and test dependencies from Debian 12 packages (nothing vendored).
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  cmake make g++ qtbase5-dev libqt5svg5-dev libeigen3-dev libnlopt-cxx-dev libsundials-dev \
+  libqcustomplot-dev xvfb xauth imagemagick ca-certificates >/dev/null
+echo "dependencies installed"

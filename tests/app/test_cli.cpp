@@ -1,0 +1,75 @@
+// Tests for the `equilibria` CLI: exit codes and messages for good and bad input.
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+struct Result {
+  int code;
+  QString out, err;
+};
+Result run(const QStringList& args) {
+  QProcess p;
+  p.start(EQ_BINARY_DIR "/app/equilibria", args);
+  p.waitForFinished(300000);
+  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+}
+const QString kArm = EQ_PROJECTS_DIR "/human-arm.json";
+}  // namespace
+
+class TestCli : public QObject {
+  Q_OBJECT
+ private slots:
+  void settlePrintsTheU0Equilibrium() {
+    const Result r = run({"settle", kArm, "--u", "0.23,0.1,0.1,0.1,0.2,0.1"});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.out.contains("x = 0.50094 m, y = 0.00088 m"), qPrintable(r.out));
+    QVERIFY(r.out.contains("EF") && r.out.contains("force [N]"));
+  }
+  void badStimulationsExitWithCode2_data() {
+    QTest::addColumn<QString>("u");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("count") << "0.1,0.2" << "expected 6 stimulations";
+    QTest::newRow("range") << "0.1,0.1,0.1,0.1,1.5,0.1" << "entry 5 (SF) = 1.500000 is out of range [0, 1]";
+    QTest::newRow("negative") << "-0.1,0.1,0.1,0.1,0.1,0.1" << "entry 1 (EF)";
+    QTest::newRow("text") << "a,b,c,d,e,f" << "'a' is not a number";
+  }
+  void badStimulationsExitWithCode2() {
+    QFETCH(QString, u);
+    QFETCH(QString, message);
+    const Result r = run({"settle", kArm, "--u", u});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(message), qPrintable(r.err));
+  }
+  void badProjectFilesExitWithCode2() {
+    QTemporaryDir dir;
+    Result r = run({"settle", dir.path() + "/missing.json", "--u", "0,0,0,0,0,0"});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("file not found"));
+    QFile f(dir.path() + "/broken.json");
+    f.open(QIODevice::WriteOnly);
+    f.write("{ not json");
+    f.close();
+    r = run({"settle", f.fileName(), "--u", "0,0,0,0,0,0"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("malformed JSON"), qPrintable(r.err));
+  }
+  void unknownCommandExitsWithCode2() { QCOMPARE(run({"fly"}).code, 2); }
+  void fastRunWritesReportAndTrainedProject() {
+    QTemporaryDir dir;
+    const Result r = run({"run", EQ_PROJECTS_DIR "/human-arm-fast.json", "--samples", "60", "--set",
+                          "evaluation.circle_enabled=false", "--out", dir.path()});
+    QCOMPARE(r.code, 0);
+    for (const char* f : {"report.json", "dataset.csv", "error_vs_samples.csv", "grid.csv",
+                          "circle.csv", "stiffness.csv", "trained-project.json"})
+      QVERIFY2(QFile::exists(dir.path() + "/" + f), f);
+    QVERIFY(r.out.contains("grid reaching error"));
+    // the trained project answers reach queries
+    const Result q = run({"reach", dir.path() + "/trained-project.json", "--target", "0.5,0.0"});
+    QCOMPARE(q.code, 0);
+    QVERIFY2(q.out.contains("reached:"), qPrintable(q.out));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "test_cli.moc"
