@@ -1,0 +1,21 @@
+# eq_learn: the learned forward model (MLP, training, exact input Jacobian) and the tools built on
+# it. Append further sources to EQ_LEARN_SOURCES (or use target_sources(eq_learn ...)).
+set(EQ_LEARN_SOURCES
+  differentiable_map.h
+  forward_model.h forward_model.cpp
+)
+add_library(eq_learn STATIC ${EQ_LEARN_SOURCES})
+add_library(eq::learn ALIAS eq_learn)
+target_include_directories(eq_learn PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(eq_learn PUBLIC Eigen3::Eigen PRIVATE NLopt::nlopt)
+# policy (eq. 4, 7), Jacobian tools (eqs. 8, 10, 14), exploration noise (eqs. 11-12), target paths
+target_sources(eq_learn PRIVATE
+  rng.h rng.cpp
+  policy.h policy.cpp
+  jacobian_tools.h jacobian_tools.cpp
+  exploration_noise.h exploration_noise.cpp
+  target_paths.h target_paths.cpp
+)
+# goal-directed babbling (sees only the Plant interface and settle())
+target_sources(eq_learn PRIVATE babbler.h babbler.cpp)
+target_link_libraries(eq_learn PUBLIC eq::plant)

@@ -1,0 +1,126 @@
+// The learned forward model phi(u) = x: an MLP on normalised inputs and outputs, trained by
+// minibatch SGD (momentum, Adam as options), with the exact input Jacobian (paper eq. 5).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/learn/differentiable_map.h"
+
+namespace eq {
+
+enum class OptimizerKind { Sgd, Momentum, Adam };
+enum class OutputActivation { Linear, Sigmoid };  ///< Sigmoid: inverse models with u in [0,1]
+
+/// Architecture. Hidden layers use ReLU.
+struct MlpConfig {
+  std::vector<int> hidden_sizes{300, 300};
+  OutputActivation output_activation{OutputActivation::Linear};
+};
+
+/// Training schedule for one call of `train` (paper: 20 epochs, batch 32, warm start).
+struct TrainConfig {
+  int epochs{20};
+  int batch_size{32};
+  OptimizerKind optimizer{OptimizerKind::Sgd};
+  double learning_rate{0.01};
+  double momentum{0.9};          ///< Momentum only
+  double adam_beta1{0.9};
+  double adam_beta2{0.999};
+  double adam_epsilon{1e-8};
+  double weight_decay{0.0};
+};
+
+/// Affine normalisation: z = (v - offset) ./ scale, for the network input u and output x.
+/// Fixed for the life of a model so that warm starts stay meaningful. An empty vector means
+/// identity (offset 0, scale 1); scales must be finite and non-zero.
+struct Normalisation {
+  Eigen::VectorXd input_offset, input_scale;    ///< size m (or empty)
+  Eigen::VectorXd output_offset, output_scale;  ///< size d (or empty)
+};
+
+/// Normalisation that maps the box [in_min, in_max] (and [out_min, out_max]) to [-1, 1].
+/// Throws std::invalid_argument if a box is empty (max <= min) or sizes differ.
+Normalisation normalisationFromBounds(const Eigen::VectorXd& in_min, const Eigen::VectorXd& in_max,
+                                      const Eigen::VectorXd& out_min,
+                                      const Eigen::VectorXd& out_max);
+
+/// Plain weights (float32, as trained), serialisable by core/project.
+struct MlpWeights {
+  std::vector<Eigen::MatrixXf> W;  ///< layer l: out_l x in_l
+  std::vector<Eigen::VectorXf> b;
+};
+
+/// What one `train` call did. Losses are (weighted) mean squared errors over samples and output
+/// components in normalised output units, i.e. PyTorch's MSELoss; they are accumulated on the
+/// fly from each minibatch's forward pass, before that minibatch's update.
+struct TrainStats {
+  double final_loss{0.0};   ///< over the last epoch
+  double initial_loss{0.0}; ///< over the first epoch (first minibatch: exactly before training)
+  long long sample_epochs{0};
+  long long minibatch_steps{0};
+  double wall_s{0.0};
+};
+
+/// Multilayer perceptron forward model. Training runs in float32 (the weights are float32);
+/// inference (`evaluate`, `predictBatch`, `meanSquaredError`) runs in float64 on a copy of those
+/// weights, so the Jacobian is exact for the function that is evaluated. Const methods may run
+/// concurrently with each other, not with `train`/`setWeights`/`reinitialise`. A moved-from
+/// model may only be destroyed or assigned to.
+class ForwardModel final : public DifferentiableMap {
+ public:
+  /// He-initialised weights (N(0, 2/fan_in), zero biases) from `seed`, with a bit-reproducible
+  /// sampler. Throws std::invalid_argument on bad sizes or a bad normalisation.
+  ForwardModel(int input_dim, int output_dim, MlpConfig config, Normalisation norm,
+               std::uint64_t seed);
+  ForwardModel(const ForwardModel& other);             // deep copy (weights + optimiser state)
+  ForwardModel& operator=(const ForwardModel& other);
+  ForwardModel(ForwardModel&&) noexcept;
+  ForwardModel& operator=(ForwardModel&&) noexcept;
+  ~ForwardModel() override;
+
+  int inputDim() const override;
+  int outputDim() const override;
+  /// x = phi(u) in physical units; exact Jacobian dphi/du (d x m) if requested (at a ReLU kink,
+  /// pre-activation exactly 0, the one-sided derivative of the inactive side, 0, is used).
+  /// Throws std::invalid_argument if u has the wrong size.
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& u,
+                           Eigen::MatrixXd* jacobian = nullptr) const override;
+  /// Batched prediction: rows of `inputs` (n x m) -> rows (n x d).
+  Eigen::MatrixXd predictBatch(const Eigen::MatrixXd& inputs) const;
+
+  /// `epochs` passes of minibatch training over all rows of (inputs n x m, targets n x d),
+  /// warm-started from the current weights and optimiser state (the state is reset if the
+  /// optimiser kind changes). Each epoch is a fresh Fisher-Yates shuffle drawn from `rng`; the
+  /// last minibatch of an epoch may be short. Optional per-sample weights (size n, >= 0, not all
+  /// 0): loss = sum w_i ||.||^2 / sum w_i; each minibatch's gradient is scaled by the dataset's
+  /// mean weight, so zero-weight samples contribute nothing. n = 0 is a no-op. Throws
+  /// std::invalid_argument on mismatched sizes or bad settings. Single-threaded.
+  TrainStats train(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                   const TrainConfig& config, std::mt19937_64& rng,
+                   const Eigen::VectorXd* sample_weights = nullptr);
+
+  /// Mean over the rows of ||phi(u_i) - x_i||^2 in physical units (sqrt: RMS distance error).
+  double meanSquaredError(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) const;
+
+  const MlpConfig& config() const;
+  const Normalisation& normalisation() const;
+  const MlpWeights& weights() const;
+  /// Replaces the weights and drops the optimiser state (shapes and finiteness checked; throws
+  /// std::invalid_argument naming the layer).
+  void setWeights(const MlpWeights& w);
+  /// Drops optimiser state (momentum / Adam moments) and re-initialises weights from `seed`.
+  void reinitialise(std::uint64_t seed);
+  /// Multiply-accumulate count of one forward pass (for throughput figures).
+  long long forwardMacsPerSample() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace eq

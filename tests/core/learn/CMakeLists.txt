@@ -1,0 +1,7 @@
+# tests for core/learn
+eq_add_test(test_forward_model SOURCES test_forward_model.cpp LIBS eq::learn)
+eq_add_test(test_policy SOURCES test_policy.cpp LIBS eq::learn)
+eq_add_test(test_jacobian_tools SOURCES test_jacobian_tools.cpp LIBS eq::learn)
+eq_add_test(test_exploration_noise SOURCES test_exploration_noise.cpp LIBS eq::learn)
+eq_add_test(test_target_paths SOURCES test_target_paths.cpp LIBS eq::learn)
+eq_add_test(test_babbler SOURCES test_babbler.cpp LIBS eq::project eq::eval eq::learn eq::plant TIMEOUT 600)
