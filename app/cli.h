@@ -1,6 +1,8 @@
 // Headless subcommands of `equilibria` (DESIGN.md §7). Exit codes: 0 ok, 1 run failed, 2 bad input.
 #pragma once
 
+#include <QCoreApplication>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,6 +18,9 @@ int settleCommand(const std::vector<std::string>& args);
 int runCommand(const std::vector<std::string>& args);
 int reachCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
+/// The Qt application object for a command: QCoreApplication, or a QApplication (widgets,
+/// QCustomPlot) when `gui` is true; a QApplication without a display uses the offscreen platform.
+std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv, bool gui);
 /// Prints the usage text to stdout.
 void printUsage();
 

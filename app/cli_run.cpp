@@ -13,7 +13,7 @@
 #include "app/cli.h"
 #include "core/eval/evaluation.h"
 #include "core/learn/babbler.h"
-#include "core/plant/human_arm_plant.h"
+#include "core/project/plant_factory.h"
 #include "core/project/project.h"
 
 namespace eq::cli {
@@ -83,7 +83,8 @@ int runCommand(const std::vector<std::string>& args) {
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
 
-  HumanArmPlant plant(project.human_arm);
+  const std::unique_ptr<Plant> plant_ptr = makePlant(project);
+  Plant& plant = *plant_ptr;
   const PlantInfo info = plant.info();
   Babbler babbler(plant, project.babbling);
   std::string failure;
@@ -273,8 +274,9 @@ int reachCommand(const std::vector<std::string>& args) {
   if (t.size() != 2) throw UsageError("--target: expected x,y in metres");
   if (!project.network)
     throw UsageError(file + ": has no trained network (state.network); run 'equilibria run' first and use its trained-project.json");
-  HumanArmPlant plant(project.human_arm);
-  ForwardModel model = makeForwardModel(plant.muscleCount(), project.x0_m, project.babbling.model, project.seed);
+  const std::unique_ptr<Plant> plant_ptr = makePlant(project);
+  Plant& plant = *plant_ptr;
+  ForwardModel model = makeForwardModel(plant.info().controlCount(), project.x0_m, project.babbling.model, project.seed);
   model.setWeights(*project.network);
   const Eigen::Vector2d x_ref(t[0], t[1]);
   const PolicyResult p = solvePolicy(model, x_ref, project.babbling.policy);

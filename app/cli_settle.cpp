@@ -11,8 +11,9 @@
 
 #include "app/cli.h"
 #include "core/learn/rng.h"
-#include "core/plant/human_arm_plant.h"
 #include "core/plant/settle.h"
+#include "core/plant/human_arm_plant.h"
+#include "core/project/plant_factory.h"
 #include "core/project/project.h"
 
 namespace eq::cli {
@@ -21,8 +22,9 @@ int settleCommand(const std::vector<std::string>& args) {
   const std::string file = positional(args, {"--u"});
   if (file.empty()) throw UsageError("usage: equilibria settle PROJECT --u u1,...,um");
   const Project project = loadProject(file);
-  HumanArmPlant plant(project.human_arm);
-  const int m = plant.muscleCount();
+  const std::unique_ptr<Plant> plant_ptr = makePlant(project);
+  Plant& plant = *plant_ptr;
+  const int m = plant.info().controlCount();
   const std::string u_text = optionValue(args, "--u");
   Eigen::VectorXd u = project.babbling.policy.u0;
   if (!u_text.empty()) {
@@ -39,7 +41,7 @@ int settleCommand(const std::vector<std::string>& args) {
   }
   plant.reset(project.seed);
   const auto t0 = std::chrono::steady_clock::now();
-  const Equilibrium e = settle(plant, u, project.human_arm.settle);
+  const Equilibrium e = settle(plant, u, project.babbling.settle);
   const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const PlantSnapshot s = plant.snapshot();
   std::printf("%s: %s from rest in %.3f s simulated (%.2f ms wall)\n", project.name.c_str(),
@@ -62,19 +64,23 @@ int benchCommand(const std::vector<std::string>& args) {
   const std::string n_text = optionValue(args, "--settles");
   const int n = n_text.empty() ? 200 : std::stoi(n_text);
   const std::string json = optionValue(args, "--json").empty() ? "bench_settle.json" : optionValue(args, "--json");
-  HumanArmPlant plant(project.human_arm);
+  const std::unique_ptr<Plant> plant_ptr = makePlant(project);
+  Plant& plant = *plant_ptr;
+  const int m = plant.info().controlCount();
   Rng rng(Rng::deriveSeed(project.seed, 99));
   std::vector<double> wall_ms, sim_s, rhs, jac;
   int settled = 0;
   for (int k = 0; k < n; ++k) {
-    Eigen::VectorXd u(plant.muscleCount());
+    Eigen::VectorXd u(m);
     for (int i = 0; i < u.size(); ++i) u[i] = 0.5 * rng.uniform01();  // arm-model.md §15.3 range
     plant.reset(0);
-    const CvodeStats before = plant.integratorStats();
+    // solver counters exist for the CVODE-integrated arm only
+    const auto* arm = dynamic_cast<const HumanArmPlant*>(&plant);
+    const CvodeStats before = arm ? arm->integratorStats() : CvodeStats{};
     const auto t0 = std::chrono::steady_clock::now();
-    const Equilibrium e = settle(plant, u, project.human_arm.settle);
+    const Equilibrium e = settle(plant, u, project.babbling.settle);
     wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    const CvodeStats after = plant.integratorStats();
+    const CvodeStats after = arm ? arm->integratorStats() : CvodeStats{};
     sim_s.push_back(e.time_s);
     rhs.push_back(double(after.rhs_evaluations - before.rhs_evaluations));
     jac.push_back(double(after.jacobian_evaluations - before.jacobian_evaluations));
@@ -87,7 +93,7 @@ int benchCommand(const std::vector<std::string>& args) {
   double total_wall = 0, total_sim = 0;
   for (size_t i = 0; i < wall_ms.size(); ++i) total_wall += wall_ms[i] / 1e3, total_sim += sim_s[i];
   const double med = median(wall_ms), mx = *std::max_element(wall_ms.begin(), wall_ms.end());
-  std::printf("settle benchmark: %d settles from rest, u ~ U[0, 0.5]^%d, one core\n", n, plant.muscleCount());
+  std::printf("settle benchmark: %d settles from rest, u ~ U[0, 0.5]^%d, one core\n", n, m);
   std::printf("  settled:                   %d / %d\n", settled, n);
   std::printf("  wall time per settle:      median %.3f ms, max %.3f ms\n", med, mx);
   std::printf("  simulated time per settle: median %.3f s\n", median(sim_s));

@@ -2,14 +2,32 @@
 #include <QCoreApplication>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/cli.h"
 #include "core/project/json_reader.h"
 
+namespace {
+
+// one entry per subcommand; `needs_gui_application` commands get a QApplication (QCustomPlot,
+// widgets), the rest a QCoreApplication so they run without any display
+struct Command {
+  const char* name;
+  int (*run)(const std::vector<std::string>&);
+  bool needs_gui_application;
+};
+const Command kCommands[] = {
+    {"settle", eq::cli::settleCommand, false},
+    {"run", eq::cli::runCommand, false},
+    {"reach", eq::cli::reachCommand, false},
+    {"bench", eq::cli::benchCommand, false},
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  QCoreApplication app(argc, argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     eq::cli::printUsage();
@@ -17,13 +35,16 @@ int main(int argc, char** argv) {
   }
   const std::string command = args[0];
   args.erase(args.begin());
-  try {
-    if (command == "settle") return eq::cli::settleCommand(args);
-    if (command == "run") return eq::cli::runCommand(args);
-    if (command == "reach") return eq::cli::reachCommand(args);
-    if (command == "bench") return eq::cli::benchCommand(args);
+  const Command* found = nullptr;
+  for (const Command& c : kCommands)
+    if (command == c.name) found = &c;
+  if (!found) {
     std::fprintf(stderr, "equilibria: unknown command '%s' (try 'equilibria help')\n", command.c_str());
     return 2;
+  }
+  std::unique_ptr<QCoreApplication> app = eq::cli::makeApplication(argc, argv, found->needs_gui_application);
+  try {
+    return found->run(args);
   } catch (const eq::cli::UsageError& e) {
     std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
     return 2;

@@ -75,6 +75,9 @@ class Plant {
   /// Hand speed [m/s] as the settle detector should see it.
   virtual double handSpeed_m_per_s() const = 0;
   virtual PlantSnapshot snapshot() const = 0;
+  /// Extra settle condition besides a still hand (e.g. pressures inside the valve dead band of
+  /// the pneumatic arm); settle() requires it for the whole hold window.
+  virtual bool settleReady() const { return true; }
   /// Plant time since the last reset [s].
   virtual double time_s() const = 0;
 

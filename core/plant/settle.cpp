@@ -19,7 +19,9 @@ Equilibrium settle(Plant& plant, const Eigen::VectorXd& u, const SettleOptions& 
       eq.trajectory_m.emplace_back(x[0], x.size() > 1 ? x[1] : 0.0);
       eq.trajectory_time_s.push_back(plant.time_s());
     }
-    below_s = plant.handSpeed_m_per_s() < o.speed_threshold_m_per_s ? below_s + dt : 0.0;
+    below_s = plant.handSpeed_m_per_s() < o.speed_threshold_m_per_s && plant.settleReady()
+                  ? below_s + dt
+                  : 0.0;
     if (below_s >= o.hold_time_s - 1e-12) {
       eq.settled = true;
       break;
