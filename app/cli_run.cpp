@@ -91,8 +91,7 @@ int runCommand(const std::vector<std::string>& args) {
   if (!babbler.initialise(&failure)) throw std::runtime_error(failure);
   project.x0_m = babbler.x0();
   const EvaluationConfig& ev = project.evaluation;
-  const TargetList grid = evaluationGrid(babbler.x0() + ev.grid_center_offset_m, ev.grid_half_width_x_m,
-                                         ev.grid_half_width_y_m, ev.grid_nx, ev.grid_ny);
+  const TargetList grid = projectEvaluationGrid(ev, babbler.x0(), babbler.trainingTargets());
   const double grid_clearance_mm = 1e3 * minDistanceToPath(grid, babbler.trainingTargets());
   std::fprintf(stderr, "%s: x0 = (%.4f, %.4f) m, %d training targets per pass, %zu grid targets "
                "(>= %.1f mm from any training target), budget %d samples\n",

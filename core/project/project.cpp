@@ -205,6 +205,15 @@ QJsonArray matrixToJson(const Eigen::MatrixXf& W) {
 
 }  // namespace
 
+TargetList projectEvaluationGrid(const EvaluationConfig& e, const Eigen::Vector2d& x0,
+                                 const TargetList& path) {
+  const Eigen::Vector2d center = x0 + e.grid_center_offset_m;
+  const TargetList grid =
+      evaluationGrid(center, e.grid_half_width_x_m, e.grid_half_width_y_m, e.grid_nx, e.grid_ny);
+  return evaluationGrid(center, e.grid_half_width_x_m, e.grid_half_width_y_m, e.grid_nx, e.grid_ny,
+                        clearanceOffset(grid, path));
+}
+
 Project projectFromJson(const QJsonObject& root, const std::string& file) {
   JsonReader r(root, file, "");
   const std::string format = r.string("format", "");

@@ -61,6 +61,11 @@ struct Project {
   std::vector<HistoryEntry> history;
 };
 
+/// The evaluation grid of a project around x0, shifted (at most 5 mm) so that no grid target lies
+/// within 2 mm of a training target (the grid must test generalisation, paper Sec. V).
+TargetList projectEvaluationGrid(const EvaluationConfig& e, const Eigen::Vector2d& x0_m,
+                                 const TargetList& training_path);
+
 /// Parses and validates a project document; `file` names it in errors.
 /// Throws ProjectError("file: field: problem (allowed range)").
 Project projectFromJson(const QJsonObject& root, const std::string& file);

@@ -1,4 +1,6 @@
 // Tests for the `equilibria` CLI: exit codes and messages for good and bad input.
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -53,6 +55,28 @@ class TestCli : public QObject {
     r = run({"settle", f.fileName(), "--u", "0,0,0,0,0,0"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains("malformed JSON"), qPrintable(r.err));
+  }
+  void sameSeedGivesTheSameReportBitForBit() {
+    QTemporaryDir a, b;
+    const QStringList common{"run", EQ_PROJECTS_DIR "/human-arm-fast.json", "--samples", "40",
+                             "--set", "evaluation.stiffness.projections=5", "--set",
+                             "evaluation.stiffness.measure_at=0,5", "--out"};
+    QCOMPARE(run(common + QStringList{a.path()}).code, 0);
+    QCOMPARE(run(common + QStringList{b.path()}).code, 0);
+    for (const char* f : {"dataset.csv", "grid.csv", "circle.csv", "stiffness.csv", "error_vs_samples.csv"}) {
+      QFile fa(a.path() + "/" + f), fb(b.path() + "/" + f);
+      QVERIFY(fa.open(QIODevice::ReadOnly) && fb.open(QIODevice::ReadOnly));
+      QVERIFY2(fa.readAll() == fb.readAll(), f);
+    }
+    // everything in the report but the wall-clock timings is identical
+    auto report = [](const QString& dir) {
+      QFile f(dir + "/report.json");
+      f.open(QIODevice::ReadOnly);
+      QJsonObject o = QJsonDocument::fromJson(f.readAll()).object();
+      o.remove("timing");
+      return o;
+    };
+    QCOMPARE(report(a.path()), report(b.path()));
   }
   void unknownCommandExitsWithCode2() { QCOMPARE(run({"fly"}).code, 2); }
   void fastRunWritesReportAndTrainedProject() {

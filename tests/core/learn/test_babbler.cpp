@@ -12,8 +12,7 @@ using namespace eq;
 namespace {
 Project fastProject() { return loadProject(EQ_PROJECTS_DIR "/human-arm-fast.json"); }
 TargetList gridOf(const Project& p, const Babbler& b) {
-  const EvaluationConfig& e = p.evaluation;
-  return evaluationGrid(b.x0(), e.grid_half_width_x_m, e.grid_half_width_y_m, e.grid_nx, e.grid_ny);
+  return projectEvaluationGrid(p.evaluation, b.x0(), b.trainingTargets());
 }
 }  // namespace
 
