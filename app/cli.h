@@ -7,6 +7,11 @@
 #include <string>
 #include <vector>
 
+namespace eq {
+struct Project;
+class Plant;
+}  // namespace eq
+
 namespace eq::cli {
 
 /// Bad command-line input: printed and mapped to exit code 2.
@@ -18,6 +23,21 @@ int settleCommand(const std::vector<std::string>& args);
 int runCommand(const std::vector<std::string>& args);
 int reachCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
+/// `equilibria gui [PROJECT] [--screenshot FILE] [--steps N] [--size WxH]`: the workbench.
+int guiCommand(const std::vector<std::string>& args);
+/// True when DISPLAY or WAYLAND_DISPLAY is set.
+bool displayAvailable();
+/// True when this build has the workbench (EQ_BUILD_GUI).
+bool guiAvailable();
+/// `compare PROJECT --out DIR [--methods ...] [--seeds ...]`: the paper's method comparison.
+int compareCommand(const std::vector<std::string>& args);
+/// `figures INPUT... --out DIR`: the paper's figures (PNG + PDF) from run / compare directories.
+int figuresCommand(const std::vector<std::string>& args);
+/// `robot-server PROJECT --port P [--host H] [--once] [--watchdog S] [--inject-fault KIND@N]`:
+/// serves the project's simulated plant over the robot protocol (docs/robot-protocol.md).
+int robotServerCommand(const std::vector<std::string>& args);
+/// `estop HOST:PORT [--timeout S]`: emergency stop of a robot (zero stimulation, latched).
+int estopCommand(const std::vector<std::string>& args);
 /// The Qt application object for a command: QCoreApplication, or a QApplication (widgets,
 /// QCustomPlot) when `gui` is true; a QApplication without a display uses the offscreen platform.
 std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv, bool gui);
@@ -30,6 +50,13 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
 std::string optionValue(const std::vector<std::string>& args, const std::string& name);
 std::vector<std::string> optionValues(const std::vector<std::string>& args, const std::string& name);
 bool hasFlag(const std::vector<std::string>& args, const std::string& name);
+/// The project file with --samples, --seed and --set applied (throws ProjectError).
+eq::Project loadWithOverrides(const std::vector<std::string>& args, const std::string& file);
+/// The project's plant, or with `--robot host:port` a RemotePlant standing in for it (using the
+/// project's plant.connection settings). Throws std::invalid_argument for a bad address and
+/// std::runtime_error if the robot cannot be reached.
+std::unique_ptr<eq::Plant> makePlantFromArgs(const eq::Project& project,
+                                             const std::vector<std::string>& args);
 /// First argument that is not an option or an option's value.
 std::string positional(const std::vector<std::string>& args,
                        const std::vector<std::string>& value_options);

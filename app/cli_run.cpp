@@ -12,12 +12,12 @@
 
 #include "app/cli.h"
 #include "core/eval/evaluation.h"
+#include "core/eval/training_metrics.h"
 #include "core/learn/babbler.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
 
 namespace eq::cli {
-namespace {
 
 Project loadWithOverrides(const std::vector<std::string>& args, const std::string& file) {
   Project p = loadProject(file);
@@ -28,6 +28,8 @@ Project loadWithOverrides(const std::vector<std::string>& args, const std::strin
   for (const std::string& s : optionValues(args, "--set")) p = applyOverride(p, s, file);
   return p;
 }
+
+namespace {
 
 void writeText(const QString& path, const QString& text) {
   QFile f(path);
@@ -63,6 +65,16 @@ QJsonObject ellipseJson(int k, const StiffnessResult& r) {
           {"major_axis_deg", r.major_axis_angle_rad * 180 / M_PI}};
 }
 
+// the paper's grid result for this kind of plant (Sec. V-A: simulation; V-B: the robot)
+struct PaperGrid {
+  double mean_mm, sd_mm;
+  const char* zero_components;
+};
+PaperGrid paperGrid(const Project& p) {
+  if (p.plant_kind == "human_arm") return {1.6, 1.1, "0 of 36"};
+  return {8.0, 4.0, "-"};  // the pneumatic robot (and a remote robot)
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -72,23 +84,58 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int runCommand(const std::vector<std::string>& args) {
-  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set"};
+  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot"};
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
-    throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value]");
+    throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value] "
+                     "[--robot host:port]");
   Project project = loadWithOverrides(args, file);
   if (!QDir().mkpath(QString::fromStdString(out))) throw UsageError("--out: cannot create " + out);
   const QString dir = QString::fromStdString(out) + "/";
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
 
-  const std::unique_ptr<Plant> plant_ptr = makePlant(project);
+  const std::unique_ptr<Plant> plant_ptr = makePlantFromArgs(project, args);
   Plant& plant = *plant_ptr;
   const PlantInfo info = plant.info();
+  const bool remote = info.kind == "remote";
   Babbler babbler(plant, project.babbling);
+  // a lost robot or an emergency stop ends the run cleanly: the data so far is saved, exit 1
+  auto saveSoFar = [&](const std::string& why) {
+    const int m = info.controlCount();
+    QString ds = "index," + header("u", m) + "," + header("u_policy", m) +
+                 ",x_m,y_m,x_ref_m,y_ref_m,usable,noisy,settle_time_s\n";
+    for (size_t i = 0; i < babbler.dataset().samples.size(); ++i) {
+      const Sample& s = babbler.dataset().samples[i];
+      ds += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(i).arg(vecCsv(s.u)).arg(vecCsv(s.u_policy))
+                .arg(vecCsv(s.x)).arg(vecCsv(s.x_ref)).arg(s.usable ? 1 : 0).arg(s.noisy ? 1 : 0)
+                .arg(s.settle_time_s);
+    }
+    writeText(dir + "dataset.csv", ds);
+    project.dataset = babbler.dataset();
+    if (babbler.initialised()) {
+      project.x0_m = babbler.x0();
+      project.network = babbler.model().weights();
+    }
+    saveProject(project, (dir + "trained-project.json").toStdString());
+    const int n = static_cast<int>(babbler.dataset().samples.size());
+    writeText(dir + "report.json",
+              QJsonDocument(QJsonObject{{"project", QString::fromStdString(project.name)},
+                                        {"status", "failed"},
+                                        {"message", QString::fromStdString(why)},
+                                        {"samples", n}})
+                  .toJson());
+    std::fprintf(stderr, "equilibria run: %s\n", why.c_str());
+    std::fprintf(stderr, "equilibria run: the run ended early; the %d samples so far are saved in %s "
+                 "(dataset.csv, trained-project.json)\n", n, dir.toStdString().c_str());
+    return 1;
+  };
   std::string failure;
-  if (!babbler.initialise(&failure)) throw std::runtime_error(failure);
+  if (!babbler.initialise(&failure)) {
+    if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
+    throw std::runtime_error(failure);
+  }
   project.x0_m = babbler.x0();
   const EvaluationConfig& ev = project.evaluation;
   const TargetList grid = projectEvaluationGrid(ev, babbler.x0(), babbler.trainingTargets());
@@ -119,12 +166,21 @@ int runCommand(const std::vector<std::string>& args) {
     return g;
   };
   int failed_samples = 0;
+  std::string fatal;
   babbler.run(project.babbling.samples, [&](const StepReport& r) {
+    if (r.fatal) {
+      fatal = r.failure;
+      return false;
+    }
+    // a robot is slow: say how every sample went
+    if (remote)
+      std::fprintf(stderr, "sample %d/%d: reach error %.1f mm%s\n", r.n, project.babbling.samples,
+                   1e3 * r.reach_error_m, r.noise_scale > 0 ? " (noisy)" : "");
     if (!r.usable) {
       ++failed_samples;
       std::fprintf(stderr, "sample %d excluded: %s\n", r.n, r.failure.c_str());
     }
-    if (ev.evaluate_every > 0 && r.n % ev.evaluate_every == 0) {
+    if (ev.evaluate_every > 0 && r.n % ev.evaluate_every == 0 && plant.fault().ok()) {
       const GridEvaluation g = evaluateNow(r.n);
       const double t = elapsed();
       const double eta = t / r.n * (project.babbling.samples - r.n);
@@ -134,6 +190,8 @@ int runCommand(const std::vector<std::string>& args) {
     }
     return true;
   });
+  if (!fatal.empty() || !plant.fault().ok())
+    return saveSoFar(plant.fault().ok() ? fatal : plant.fault().message);
   const int n_samples = static_cast<int>(babbler.dataset().samples.size());
   const double babbling_s = elapsed();
 
@@ -152,6 +210,13 @@ int runCommand(const std::vector<std::string>& args) {
                                              ev.stiffness, project.babbling.settle, false);
   }
   const double total_s = elapsed();
+  if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
+
+  // the paper's Fig. 8 summaries, for every plant: precision per batch of 100 noise-free
+  // training reaches (8b) and the mean stimulation per muscle (8c)
+  const std::vector<BatchPrecision> batches = precisionPerBatch(babbler.dataset(), 100);
+  const Eigen::VectorXd grid_stimulation = meanStimulationPerMuscle(final_grid.reaches);
+  const Eigen::VectorXd train_stimulation = meanStimulationPerMuscle(babbler.dataset(), true);
 
   // files
   const int m = info.controlCount();
@@ -171,6 +236,31 @@ int runCommand(const std::vector<std::string>& args) {
               .arg(1e3 * r.error_m).arg(r.settled ? 1 : 0).arg(vecCsv(r.u));
   }
   writeText(dir + "grid.csv", gc);
+  QString pb = "first_sample,last_sample,count,mean_error_mm,sd_error_mm,median_error_mm\n";
+  QJsonArray batches_json;
+  for (const BatchPrecision& b : batches) {
+    pb += QString("%1,%2,%3,%4,%5,%6\n").arg(b.first).arg(b.last - 1).arg(b.count)
+              .arg(b.mean_error_mm).arg(b.sd_error_mm).arg(b.median_error_mm);
+    batches_json.append(QJsonObject{{"first_sample", b.first}, {"last_sample", b.last - 1},
+                                    {"count", b.count}, {"mean_error_mm", b.mean_error_mm},
+                                    {"sd_error_mm", b.sd_error_mm},
+                                    {"median_error_mm", b.median_error_mm}});
+  }
+  writeText(dir + "precision_per_batch.csv", pb);
+  QString st = "muscle,grid_mean_u,training_mean_u\n";
+  QJsonArray names_json;
+  for (int i = 0; i < m; ++i) {
+    st += QString("%1,%2,%3\n").arg(QString::fromStdString(info.control_names[i]))
+              .arg(grid_stimulation.size() == m ? grid_stimulation[i] : 0.0)
+              .arg(train_stimulation.size() == m ? train_stimulation[i] : 0.0);
+    names_json.append(QString::fromStdString(info.control_names[i]));
+  }
+  writeText(dir + "stimulation_per_muscle.csv", st);
+  QString tt = "index,x_ref_m,y_ref_m\n";
+  for (size_t i = 0; i < babbler.trainingTargets().size(); ++i)
+    tt += QString("%1,%2,%3\n").arg(i).arg(babbler.trainingTargets()[i].x(), 0, 'g', 10)
+              .arg(babbler.trainingTargets()[i].y(), 0, 'g', 10);
+  writeText(dir + "training_targets.csv", tt);
   QString cc = "t_s,x_m,y_m\n";
   for (size_t i = 0; i < circle.hand_m.size(); ++i)
     cc += QString("%1,%2,%3\n").arg(circle.time_s[i]).arg(circle.hand_m[i].x(), 0, 'g', 10).arg(circle.hand_m[i].y(), 0, 'g', 10);
@@ -207,12 +297,22 @@ int runCommand(const std::vector<std::string>& args) {
   };
   QJsonObject report{
       {"project", QString::fromStdString(project.name)},
+      {"status", "ok"},
+      {"plant", QString::fromStdString(project.plant_kind)},
       {"seed", static_cast<double>(project.seed)},
       {"samples", n_samples},
       {"failed_samples", failed_samples},
       {"x0_m", toJsonArray(Eigen::VectorXd(babbler.x0()))},
       {"grid_clearance_mm", grid_clearance_mm},
       {"grid", summaryJson(final_grid.summary)},
+      {"grid_from_rest", ev.grid_from_rest},
+      {"precision_per_batch", QJsonObject{{"batch_size", 100},
+                                          {"excludes", "noisy and unusable samples, and u0"},
+                                          {"batches", batches_json}}},
+      {"mean_stimulation_per_muscle",
+       QJsonObject{{"muscles", names_json},
+                   {"grid", toJsonArray(grid_stimulation)},
+                   {"training_noise_free", toJsonArray(train_stimulation)}}},
       {"error_vs_samples", curve_json},
       {"circle", QJsonObject{{"ok", circle.ok}, {"targets", ev.circle_targets},
                              {"duration_s", ev.circle_duration_s},
@@ -229,7 +329,8 @@ int runCommand(const std::vector<std::string>& args) {
                              {"minibatch_steps", static_cast<double>(tm.minibatch_steps)},
                              {"training_sample_epochs_per_s", tm.sample_epochs / std::max(tm.train_s, 1e-9)},
                              {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9}}},
-      {"paper", QJsonObject{{"grid_mean_error_mm", 1.6}, {"grid_sd_error_mm", 1.1},
+      {"paper", QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
+                            {"grid_sd_error_mm", paperGrid(project).sd_mm},
                             {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
                             {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
   writeText(dir + "report.json", QJsonDocument(report).toJson());
@@ -238,10 +339,22 @@ int runCommand(const std::vector<std::string>& args) {
   std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,
               failed_samples, static_cast<unsigned long long>(project.seed));
   std::printf("%-44s %18s %18s\n", "measure", "ours", "paper");
-  std::printf("%-44s %8.2f +- %-7.2f %8.1f +- %-7.1f\n", "grid reaching error (mm)", g.mean_error_mm, g.sd_error_mm, 1.6, 1.1);
+  const PaperGrid paper = paperGrid(project);
+  std::printf("%-44s %8.2f +- %-7.2f %8.1f +- %-7.1f\n", "grid reaching error (mm)", g.mean_error_mm,
+              g.sd_error_mm, paper.mean_mm, paper.sd_mm);
   std::printf("%-44s %18.2f %18s\n", "grid max error (mm)", g.max_error_mm, "-");
   std::printf("%-44s %18.3f %18s\n", "grid mean stimulation", g.mean_stimulation, "-");
-  std::printf("%-44s %18d %18s\n", "grid solutions with a zero component", g.zero_component_count, "0 of 36");
+  std::printf("%-44s %18d %18s\n", "grid solutions with a zero component", g.zero_component_count,
+              paper.zero_components);
+  for (const BatchPrecision& b : batches)
+    std::printf("  training precision, samples %3d-%3d (%3d noise-free): %6.2f +- %-6.2f mm\n", b.first,
+                b.last - 1, b.count, b.mean_error_mm, b.sd_error_mm);
+  if (grid_stimulation.size() == m) {
+    std::printf("  mean grid stimulation per muscle:");
+    for (int i = 0; i < m; ++i)
+      std::printf(" %s %.3f", info.control_names[i].c_str(), grid_stimulation[i]);
+    std::printf("\n");
+  }
   if (circle.ok) {
     std::printf("%-44s %18.2f %18.1f\n", "circle: mean distance from the circle (mm)", circle.mean_path_error_mm, 8.0);
     std::printf("%-44s %18.2f %18s\n", "circle: mean distance to active target (mm)", circle.mean_target_error_mm, "-");
@@ -264,7 +377,7 @@ int runCommand(const std::vector<std::string>& args) {
 }
 
 int reachCommand(const std::vector<std::string>& args) {
-  const std::string file = positional(args, {"--target", "--set"});
+  const std::string file = positional(args, {"--target", "--set", "--robot"});
   const std::string target_text = optionValue(args, "--target");
   if (file.empty() || target_text.empty())
     throw UsageError("usage: equilibria reach PROJECT --target x,y");
@@ -273,7 +386,7 @@ int reachCommand(const std::vector<std::string>& args) {
   if (t.size() != 2) throw UsageError("--target: expected x,y in metres");
   if (!project.network)
     throw UsageError(file + ": has no trained network (state.network); run 'equilibria run' first and use its trained-project.json");
-  const std::unique_ptr<Plant> plant_ptr = makePlant(project);
+  const std::unique_ptr<Plant> plant_ptr = makePlantFromArgs(project, args);
   Plant& plant = *plant_ptr;
   ForwardModel model = makeForwardModel(plant.info().controlCount(), project.x0_m, project.babbling.model, project.seed);
   model.setWeights(*project.network);

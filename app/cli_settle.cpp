@@ -19,10 +19,10 @@
 namespace eq::cli {
 
 int settleCommand(const std::vector<std::string>& args) {
-  const std::string file = positional(args, {"--u"});
-  if (file.empty()) throw UsageError("usage: equilibria settle PROJECT --u u1,...,um");
+  const std::string file = positional(args, {"--u", "--robot"});
+  if (file.empty()) throw UsageError("usage: equilibria settle PROJECT --u u1,...,um [--robot host:port]");
   const Project project = loadProject(file);
-  const std::unique_ptr<Plant> plant_ptr = makePlant(project);
+  const std::unique_ptr<Plant> plant_ptr = makePlantFromArgs(project, args);
   Plant& plant = *plant_ptr;
   const int m = plant.info().controlCount();
   const std::string u_text = optionValue(args, "--u");
@@ -98,8 +98,10 @@ int benchCommand(const std::vector<std::string>& args) {
   std::printf("  wall time per settle:      median %.3f ms, max %.3f ms\n", med, mx);
   std::printf("  simulated time per settle: median %.3f s\n", median(sim_s));
   std::printf("  simulated s per wall s:    %.0f\n", total_sim / total_wall);
-  std::printf("  RHS evaluations / settle:  median %.0f (incl. finite-difference Jacobians)\n", median(rhs));
-  std::printf("  Jacobian evaluations:      median %.0f\n", median(jac));
+  if (dynamic_cast<const HumanArmPlant*>(&plant)) {  // CVODE counters exist for the human arm only
+    std::printf("  RHS evaluations / settle:  median %.0f (incl. finite-difference Jacobians)\n", median(rhs));
+    std::printf("  Jacobian evaluations:      median %.0f\n", median(jac));
+  }
   QJsonObject o{{"benchmark", "settle_from_rest"}, {"settles", n}, {"settled", settled},
                 {"median_wall_ms", med}, {"max_wall_ms", mx}, {"median_sim_s", median(sim_s)},
                 {"sim_s_per_wall_s", total_sim / total_wall}, {"median_rhs_evaluations", median(rhs)},

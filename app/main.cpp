@@ -23,12 +23,24 @@ const Command kCommands[] = {
     {"run", eq::cli::runCommand, false},
     {"reach", eq::cli::reachCommand, false},
     {"bench", eq::cli::benchCommand, false},
+    {"compare", eq::cli::compareCommand, false},
+    {"figures", eq::cli::figuresCommand, true},
+    {"robot-server", eq::cli::robotServerCommand, false},
+    {"estop", eq::cli::estopCommand, false},
+    {"gui", eq::cli::guiCommand, true},
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  // on a desktop, `equilibria` and `equilibria PROJECT.json` open the workbench
+  const auto isProjectFile = [](const std::string& a) {
+    return a.size() > 5 && (a.rfind(".json") == a.size() - 5 || a.rfind(".eqproj") == a.size() - 7);
+  };
+  if (eq::cli::guiAvailable() && eq::cli::displayAvailable() &&
+      (args.empty() || (args.size() == 1 && isProjectFile(args[0]))))
+    args.insert(args.begin(), "gui");
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     eq::cli::printUsage();
     return args.empty() ? 2 : 0;

@@ -18,7 +18,7 @@ function(eq_add_test name)
                        TIMEOUT ${T_TIMEOUT})
 endfunction()
 
-foreach(dir core/muscle core/plant core/learn core/eval core/project app)
+foreach(dir core/muscle core/plant core/learn core/eval core/project core/session widgets app)
   if(TARGET eq_${dir} OR EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -9,13 +9,12 @@
 namespace eq {
 namespace {
 
-ReachResult reach(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
-                  const Eigen::Vector2d& target, const SettleOptions& settle_options,
-                  bool from_rest, std::uint64_t seed) {
+ReachResult reach(Plant& plant, const PolicyFn& policy, const Eigen::Vector2d& target,
+                  const SettleOptions& settle_options, bool from_rest, std::uint64_t seed) {
   ReachResult r;
   r.x_ref = target;
   const auto t0 = std::chrono::steady_clock::now();
-  const PolicyResult p = solvePolicy(model, target, policy);
+  const PolicyResult p = policy(target);
   r.policy_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.u = p.u;
   r.predicted_x = p.predicted_x;
@@ -62,6 +61,12 @@ ReachSummary summariseReaches(const std::vector<ReachResult>& reaches) {
 GridEvaluation evaluateGrid(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
                             const TargetList& targets, const SettleOptions& settle, bool from_rest,
                             std::uint64_t seed) {
+  const PolicyFn eq4 = [&](const Eigen::Vector2d& x_ref) { return solvePolicy(model, x_ref, policy); };
+  return evaluateGrid(plant, eq4, targets, settle, from_rest, seed);
+}
+
+GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetList& targets,
+                            const SettleOptions& settle, bool from_rest, std::uint64_t seed) {
   GridEvaluation g;
   std::vector<int> order(targets.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -70,7 +75,7 @@ GridEvaluation evaluateGrid(Plant& plant, const ForwardModel& model, const Polic
   // the first reach starts from rest; later ones from the previous equilibrium unless from_rest
   plant.reset(seed);
   for (size_t k = 0; k < order.size(); ++k)
-    g.reaches.push_back(reach(plant, model, policy, targets[order[k]], settle, from_rest && k > 0,
+    g.reaches.push_back(reach(plant, policy, targets[order[k]], settle, from_rest && k > 0,
                               seed + k));
   g.summary = summariseReaches(g.reaches);
   return g;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,13 @@ struct GridEvaluation {
 GridEvaluation evaluateGrid(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
                             const TargetList& targets, const SettleOptions& settle, bool from_rest,
                             std::uint64_t seed);
+
+/// Any learned policy x_ref -> u (eq. 4 on a model, or a baseline's inverse network, baselines.h);
+/// evaluations use its u, predicted_x (may be NaN) and constraint_met.
+using PolicyFn = std::function<PolicyResult(const Eigen::Vector2d& x_ref)>;
+/// evaluateGrid with any policy; the eq. 4 overload above is this one with solvePolicy.
+GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetList& targets,
+                            const SettleOptions& settle, bool from_rest, std::uint64_t seed);
 ReachSummary summariseReaches(const std::vector<ReachResult>& reaches);
 
 /// Circle following (paper Fig. 4b): the static policy for each target, switched at equal

@@ -19,3 +19,6 @@ target_sources(eq_learn PRIVATE
 # goal-directed babbling (sees only the Plant interface and settle())
 target_sources(eq_learn PRIVATE babbler.h babbler.cpp)
 target_link_libraries(eq_learn PUBLIC eq::plant)
+# baselines of the paper's Sec. IV-E / V-A: inverse networks, distal teacher, weighted regression,
+# uniform babbling, ablations (run inside the babbler's loop through BabblingStrategy)
+target_sources(eq_learn PRIVATE inverse_model.h inverse_model.cpp baselines.h baselines.cpp)

@@ -87,7 +87,10 @@ bool Babbler::initialise(std::string* failure) {
   timings_.simulate_s += secondsSince(t0);
   if (!e.usable()) {
     if (failure)
-      *failure = "u0 did not settle (" + (e.step.ok() ? std::string("timeout") : e.step.message) + ")";
+      *failure = "u0 did not settle (" +
+                 (e.step.ok() ? std::string("timeout")
+                              : std::string(stepStatusName(e.step.status)) + ": " + e.step.message) +
+                 ")";
     return false;
   }
   x0_ = e.x.head<2>();
@@ -116,7 +119,10 @@ TrainStats Babbler::retrain() {
   Eigen::MatrixXd inputs, targets;
   dataset_.usableMatrices(&inputs, &targets);
   const auto t0 = std::chrono::steady_clock::now();
-  const TrainStats stats = model_->train(inputs, targets, config_.model.training, train_rng_.engine());
+  TrainStats stats;
+  if (!strategy_ || strategy_->trainsForwardModel())
+    stats = model_->train(inputs, targets, config_.model.training, train_rng_.engine());
+  if (strategy_) strategy_loss_ = strategy_->learn(*this);
   timings_.train_s += secondsSince(t0);
   timings_.sample_epochs += stats.sample_epochs;
   timings_.minibatch_steps += stats.minibatch_steps;
@@ -130,27 +136,47 @@ StepReport Babbler::step() {
   // next target on the path (the initial u0 sample is n = 0, so the path starts at n - 1)
   r.x_ref = trainingTarget(path_, n - 1);
 
+  // the eq. 4 policy on the current model, or the strategy's choice (baselines)
   auto t0 = std::chrono::steady_clock::now();
-  const PolicyResult policy = solvePolicy(*model_, r.x_ref, config_.policy);
+  bool add_noise = true;
+  if (strategy_) {
+    const StimulationProposal proposal = strategy_->propose(*this, r.x_ref, n);
+    r.policy_constraint_met = proposal.constraint_met;
+    r.u_policy = proposal.u;
+    add_noise = proposal.add_noise;
+  } else {
+    const PolicyResult policy = solvePolicy(*model_, r.x_ref, config_.policy);
+    r.policy_constraint_met = policy.constraint_met;
+    r.u_policy = policy.u;
+  }
   r.policy_s = secondsSince(t0);
   timings_.policy_s += r.policy_s;
   timings_.policy_solve_s.push_back(r.policy_s);
-  r.policy_constraint_met = policy.constraint_met;
-  r.u_policy = policy.u;
 
-  // exploration noise (eq. 11), then the box
-  r.noise_scale = noiseScale(n, config_.noise);
-  const Eigen::VectorXd noise = explorationNoise(noise_factor_, n, config_.noise, noise_rng_);
+  // exploration noise (eq. 11), then the box; the noise stream advances in either case
+  r.noise_scale = add_noise ? noiseScale(n, config_.noise) : 0.0;
+  Eigen::VectorXd noise = explorationNoise(noise_factor_, n, config_.noise, noise_rng_);
+  if (!add_noise) noise.setZero();
   const Eigen::VectorXd lo = policyLowerBounds(config_.policy, static_cast<int>(r.u_policy.size()));
   const Eigen::VectorXd hi = policyUpperBounds(config_.policy, static_cast<int>(r.u_policy.size()));
   r.u = (r.u_policy + noise).cwiseMax(lo).cwiseMin(hi);
-  r.predicted_x = model_->evaluate(r.u);
+  r.predicted_x = !strategy_ || strategy_->trainsForwardModel()
+                      ? model_->evaluate(r.u)
+                      : Eigen::VectorXd::Constant(2, std::nan(""));  // no forward model
 
   t0 = std::chrono::steady_clock::now();
   if (config_.reach_from_rest) plant_.reset(config_.seed + static_cast<std::uint64_t>(n));
   const Equilibrium e = settle(plant_, r.u, config_.settle);
   r.simulate_s = secondsSince(t0);
   timings_.simulate_s += r.simulate_s;
+  // a lost robot or an emergency stop ends the run: nothing was measured, nothing is stored
+  if (isFatalStatus(e.step.status)) {
+    r.fatal = true;
+    r.usable = false;
+    r.n = n;
+    r.failure = std::string(stepStatusName(e.step.status)) + ": " + e.step.message;
+    return r;
+  }
 
   Sample s;
   s.u = r.u;
@@ -173,7 +199,8 @@ StepReport Babbler::step() {
 
   if (s.usable && (r.n % config_.retrain_every == 0 || r.n >= config_.samples)) {
     t0 = std::chrono::steady_clock::now();
-    r.train_loss = retrain().final_loss;
+    const TrainStats stats = retrain();
+    r.train_loss = strategy_ && !strategy_->trainsForwardModel() ? strategy_loss_ : stats.final_loss;
     r.train_s = secondsSince(t0);
   }
   return r;
@@ -187,6 +214,7 @@ int Babbler::run(int max_steps, const BabblingProgressFn& progress,
     const StepReport r = step();
     ++steps;
     if (progress && !progress(r)) break;
+    if (r.fatal) break;
   }
   return steps;
 }

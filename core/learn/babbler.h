@@ -73,6 +73,9 @@ struct StepReport {
   double train_loss{0.0};
   double policy_s{0.0}, simulate_s{0.0}, train_s{0.0};
   std::string failure;
+  /// The plant ended the session (isFatalStatus: a robot connection lost or an emergency
+  /// stop): no sample was stored and run() stops after this step; `failure` says why.
+  bool fatal{false};
 };
 
 /// Accumulated wall time by phase [s].
@@ -86,6 +89,31 @@ struct BabblingTimings {
 /// Progress callback: return false to stop after this step.
 using BabblingProgressFn = std::function<bool(const StepReport&)>;
 
+class Babbler;
+
+/// What a strategy proposes for one babbling step (before exploration noise).
+struct StimulationProposal {
+  Eigen::VectorXd u;            ///< size m, inside the policy box
+  bool constraint_met{false};   ///< eq. 4b met on the model (policy-based strategies)
+  bool add_noise{true};         ///< false: apply u as proposed (uniform babbling)
+};
+
+/// A hook that replaces the eq. 4 policy inside Babbler's loop, so that the baselines of the
+/// paper's Sec. IV-E / V-A (distal teacher, weighted inverse regression, uniform babbling) use the
+/// same targets, noise, settling, dataset and training schedule. Implementations: baselines.h.
+class BabblingStrategy {
+ public:
+  virtual ~BabblingStrategy() = default;
+  /// The stimulation for target x_ref at dataset size n (>= 1); called once per step.
+  virtual StimulationProposal propose(const Babbler& babbler, const Eigen::VectorXd& x_ref,
+                                      int n) = 0;
+  /// Called after every retrain (also the first, in initialise) with the babbler's dataset and
+  /// freshly trained forward model: the strategy trains its own model here. Returns its loss.
+  virtual double learn(const Babbler& babbler) { return 0.0; }
+  /// False: the babbler does not train its forward model (it would be unused).
+  virtual bool trainsForwardModel() const { return true; }
+};
+
 /// Stateful learner; one instance per run. Not thread-safe; the worker owns it.
 class Babbler {
  public:
@@ -98,8 +126,9 @@ class Babbler {
   bool initialised() const { return initialised_; }
   /// One babbling step; requires initialise(). The plant is reset first if reach_from_rest.
   StepReport step();
-  /// Steps until the budget is used, `progress` returns false, or `cancel` becomes true.
-  /// Returns the number of steps taken.
+  /// Steps until the budget is used, `progress` returns false, `cancel` becomes true, or a step
+  /// is fatal (StepReport::fatal, reported to `progress` first). Returns the number of steps
+  /// taken.
   int run(int max_steps, const BabblingProgressFn& progress = {},
           const std::atomic<bool>* cancel = nullptr);
 
@@ -115,8 +144,13 @@ class Babbler {
   const TargetList& trainingTargets() const { return path_; }
   const BabblingTimings& timings() const { return timings_; }
   bool budgetReached() const { return static_cast<int>(dataset_.samples.size()) >= config_.samples; }
-  /// Retrains on the whole usable dataset now (epochs of the config).
+  /// Retrains on the whole usable dataset now (epochs of the config); then lets the strategy
+  /// (if any) learn. The stats are the forward model's (empty if the strategy trains none).
   TrainStats retrain();
+  /// Replaces the eq. 4 policy of step() by `strategy` (nullptr: back to eq. 4). Set it before
+  /// initialise() so that the strategy also learns from the first sample.
+  void setStrategy(std::shared_ptr<BabblingStrategy> strategy) { strategy_ = std::move(strategy); }
+  const BabblingStrategy* strategy() const { return strategy_.get(); }
 
  private:
   void buildModel();
@@ -131,6 +165,8 @@ class Babbler {
   Rng noise_rng_, train_rng_;
   BabblingTimings timings_;
   bool initialised_{false};
+  std::shared_ptr<BabblingStrategy> strategy_;
+  double strategy_loss_{0.0};
 };
 
 /// The forward model a config describes: input box [u_min, u_max] -> [-1, 1], output

@@ -56,9 +56,8 @@ Eigen::MatrixXd noiseCovariance(int m, const std::vector<std::pair<int, int>>& a
   const Eigen::Matrix2d C = antagonistCovariance(cfg.sigma1, cfg.sigma2);
   for (const auto& [i, j] : antagonist_pairs) {
     if (i < 0 || i >= m || j < 0 || j >= m)
-      throw std::invalid_argument("noiseCovariance: antagonist pair (" + std::to_string(i) +
-                                  ", " + std::to_string(j) + ") outside [0, " +
-                                  std::to_string(m) + ")");
+      throw std::invalid_argument("noiseCovariance: antagonist pair (" + std::to_string(i) + ", " +
+                                  std::to_string(j) + ") outside [0, " + std::to_string(m) + ")");
     if (i == j || paired[static_cast<std::size_t>(i)] || paired[static_cast<std::size_t>(j)])
       throw std::invalid_argument("noiseCovariance: muscle index used twice in antagonist pairs");
     paired[static_cast<std::size_t>(i)] = paired[static_cast<std::size_t>(j)] = true;

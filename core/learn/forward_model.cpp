@@ -617,6 +617,8 @@ long long ForwardModel::forwardMacsPerSample() const {
   return macs;
 }
 
+const char* ForwardModel::trainingKernels() { return useAvx512() ? "avx512" : "portable"; }
+
 void ForwardModel::setWeights(const MlpWeights& w) {
   const Impl& s = *impl_;
   const int L = s.layers();

@@ -117,6 +117,9 @@ class ForwardModel final : public DifferentiableMap {
   void reinitialise(std::uint64_t seed);
   /// Multiply-accumulate count of one forward pass (for throughput figures).
   long long forwardMacsPerSample() const;
+  /// Training kernels `train` uses on this machine: "avx512" (run-time CPU check) or "portable"
+  /// (Eigen; also forced by the environment variable EQ_LEARN_KERNELS=portable).
+  static const char* trainingKernels();
 
  private:
   struct Impl;

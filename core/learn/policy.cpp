@@ -33,13 +33,20 @@ bool isBetter(double cost_a, double violation_a, double cost_b, double violation
 
 std::string resultName(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval_reached";
-    case nlopt::FTOL_REACHED: return "ftol_reached";
-    case nlopt::XTOL_REACHED: return "xtol_reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval_reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime_reached";
-    default: return "nlopt_result_" + std::to_string(static_cast<int>(r));
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval_reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol_reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol_reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "maxeval_reached";
+    case nlopt::MAXTIME_REACHED:
+      return "maxtime_reached";
+    default:
+      return "nlopt_result_" + std::to_string(static_cast<int>(r));
   }
 }
 
@@ -98,9 +105,8 @@ void constraintCallback(unsigned d, double* result, unsigned n, const double* x,
     const Eigen::VectorXd c = phi_u - ctx->x_ref;
     Eigen::Map<Eigen::VectorXd>(result, d) = c;
     if (grad) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, d,
-                                                                                        n) =
-          ctx->cached_J;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          grad, d, n) = ctx->cached_J;
     }
     // remember the best point seen, for stops that leave NLopt's x infeasible
     const double violation = c.lpNorm<Eigen::Infinity>();
@@ -129,7 +135,7 @@ int polishConstraint(SolveContext& ctx, const Eigen::VectorXd& lo, const Eigen::
   const Eigen::VectorXd w_lambda_inv =
       (weightDiag(cfg, ctx.m).array() + std::max(cfg.lambda, 1e-12)).inverse().matrix();
   int accepted = 0;
-  for (int k = 0; k < kPolishSteps && *violation > cfg.constraint_tolerance_m; ++k) {
+  for (int k = 0; k<kPolishSteps&& * violation> cfg.constraint_tolerance_m; ++k) {
     // Jacobian at u; free components
     ctx.evaluate(*u, true);
     const Eigen::MatrixXd& J = ctx.cached_J;
@@ -217,11 +223,9 @@ PolicyResult solvePolicy(const DifferentiableMap& phi, const Eigen::VectorXd& x_
   if (d < 1) throw std::invalid_argument("solvePolicy: map has no outputs (d < 1)");
   if (d > m) throw std::invalid_argument("solvePolicy: more constraints than inputs (d > m)");
   if (x_ref.size() != d || !x_ref.allFinite())
-    throw std::invalid_argument("solvePolicy: x_ref must be finite with size " +
-                                std::to_string(d));
+    throw std::invalid_argument("solvePolicy: x_ref must be finite with size " + std::to_string(d));
   if (start && (start->size() != m || !start->allFinite()))
-    throw std::invalid_argument("solvePolicy: start must be finite with size " +
-                                std::to_string(m));
+    throw std::invalid_argument("solvePolicy: start must be finite with size " + std::to_string(m));
 
   // the box (eq. 4c) and a start inside it
   const Eigen::VectorXd lo = policyLowerBounds(cfg, m), hi = policyUpperBounds(cfg, m);
@@ -309,19 +313,18 @@ Eigen::VectorXd linearisedPolicyStep(const Eigen::MatrixXd& J, const Eigen::Vect
   if (x_tilde.size() != d || x_ref.size() != d)
     throw std::invalid_argument("linearisedPolicyStep: x_tilde and x_ref need size J.rows()");
   if (cfg.weight_diag.size() != 0 && cfg.weight_diag.size() != m)
-    throw std::invalid_argument(sizeMessage("weight_diag", cfg.weight_diag.size(),
-                                            static_cast<int>(m)));
+    throw std::invalid_argument(
+        sizeMessage("weight_diag", cfg.weight_diag.size(), static_cast<int>(m)));
 
   // W_lambda = W + lambda I, diagonal and positive definite
-  const Eigen::VectorXd w_lambda =
-      weightDiag(cfg, static_cast<int>(m)).array() + cfg.lambda;
+  const Eigen::VectorXd w_lambda = weightDiag(cfg, static_cast<int>(m)).array() + cfg.lambda;
   if (!(w_lambda.array() > 0.0).all())
     throw std::invalid_argument("linearisedPolicyStep: W + lambda I is not positive definite");
   const Eigen::VectorXd w_lambda_inv = w_lambda.cwiseInverse();
 
   // P = W_l^-1 J^T (J W_l^-1 J^T)^-1  (below eq. 7)
   const Eigen::MatrixXd winv_jt = w_lambda_inv.asDiagonal() * J.transpose();  // m x d
-  const Eigen::MatrixXd s = J * winv_jt;                                       // d x d
+  const Eigen::MatrixXd s = J * winv_jt;                                      // d x d
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(s);
   const double scale = s.diagonal().cwiseAbs().maxCoeff();
   if (ldlt.info() != Eigen::Success || !(scale > 0.0) ||

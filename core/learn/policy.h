@@ -11,28 +11,28 @@ namespace eq {
 
 /// Settings of the policy problem (eq. 4) and of its solver.
 struct PolicyConfig {
-  double lambda{1.0};              ///< regularisation weight of ||u - u0||^2 (eq. 4a), >= 0
-  Eigen::VectorXd weight_diag;     ///< W = diag(weight_diag) >= 0 (eq. 4a); empty => W = I
-  Eigen::VectorXd u0;              ///< regulariser centre and default start (size m, required)
-  Eigen::VectorXd u_min, u_max;    ///< box (eq. 4c); empty => 0 and 1 for every component
+  double lambda{1.0};                   ///< regularisation weight of ||u - u0||^2 (eq. 4a), >= 0
+  Eigen::VectorXd weight_diag;          ///< W = diag(weight_diag) >= 0 (eq. 4a); empty => W = I
+  Eigen::VectorXd u0;                   ///< regulariser centre and default start (size m, required)
+  Eigen::VectorXd u_min, u_max;         ///< box (eq. 4c); empty => 0 and 1 for every component
   double constraint_tolerance_m{1e-6};  ///< |phi(u) - x_ref|_inf below which (4b) counts as met
-  int max_iterations{200};         ///< cap on objective evaluations by SLSQP, > 0
-  double xtol_rel{1e-8};           ///< SLSQP relative step tolerance, >= 0
+  int max_iterations{200};              ///< cap on objective evaluations by SLSQP, > 0
+  double xtol_rel{1e-8};                ///< SLSQP relative step tolerance, >= 0
 };
 
 /// Outcome of one policy solve. An unreachable target or a solver stop is a status, not an
 /// exception: `u` then holds the best point seen (feasible with least cost, else least violation).
 struct PolicyResult {
-  Eigen::VectorXd u;                  ///< stimulation, inside [u_min, u_max]
-  Eigen::VectorXd predicted_x;        ///< phi(u), size d (metres for the arm)
-  double constraint_violation_m{0};   ///< |phi(u) - x_ref|_inf
-  bool constraint_met{false};         ///< violation <= constraint_tolerance_m
-  double cost{0};                     ///< ||u||_W^2 + lambda ||u - u0||^2 at u
-  int iterations{0};                  ///< objective evaluations counted by NLopt
-  int evaluations{0};                 ///< calls of phi.evaluate, the final check included
-  int polish_steps{0};                ///< accepted constraint corrections after SLSQP (0..5)
-  std::string status;                 ///< NLopt result name, e.g. "xtol_reached", "roundoff_limited"
-  double solve_time_s{0};             ///< wall time of the whole call
+  Eigen::VectorXd u;                 ///< stimulation, inside [u_min, u_max]
+  Eigen::VectorXd predicted_x;       ///< phi(u), size d (metres for the arm)
+  double constraint_violation_m{0};  ///< |phi(u) - x_ref|_inf
+  bool constraint_met{false};        ///< violation <= constraint_tolerance_m
+  double cost{0};                    ///< ||u||_W^2 + lambda ||u - u0||^2 at u
+  int iterations{0};                 ///< objective evaluations counted by NLopt
+  int evaluations{0};                ///< calls of phi.evaluate, the final check included
+  int polish_steps{0};               ///< accepted constraint corrections after SLSQP (0..5)
+  std::string status;                ///< NLopt result name, e.g. "xtol_reached", "roundoff_limited"
+  double solve_time_s{0};            ///< wall time of the whole call
 };
 
 /// Throws std::invalid_argument naming the field if `cfg` does not fit a map with `m` inputs:

@@ -29,10 +29,9 @@ TargetList starPath(const Eigen::Vector2d& x0, const TargetPathConfig& cfg) {
   std::vector<int> steps = cfg.ray_steps;
   if (steps.empty()) {
     if (cfg.targets_per_pass % (2 * cfg.rays) != 0)
-      throw std::invalid_argument("TargetPathConfig.targets_per_pass: " +
-                                  std::to_string(cfg.targets_per_pass) +
-                                  " is not a multiple of 2 * rays = " +
-                                  std::to_string(2 * cfg.rays));
+      throw std::invalid_argument(
+          "TargetPathConfig.targets_per_pass: " + std::to_string(cfg.targets_per_pass) +
+          " is not a multiple of 2 * rays = " + std::to_string(2 * cfg.rays));
     steps.assign(static_cast<std::size_t>(cfg.rays), cfg.targets_per_pass / (2 * cfg.rays));
   } else {
     if (static_cast<int>(steps.size()) != cfg.rays)
@@ -41,8 +40,8 @@ TargetList starPath(const Eigen::Vector2d& x0, const TargetPathConfig& cfg) {
       if (k < 1) throw std::invalid_argument("TargetPathConfig.ray_steps: entries must be >= 1");
     const int total = 2 * std::accumulate(steps.begin(), steps.end(), 0);
     if (total != cfg.targets_per_pass)
-      throw std::invalid_argument("TargetPathConfig.ray_steps: 2 * sum = " +
-                                  std::to_string(total) + " differs from targets_per_pass");
+      throw std::invalid_argument("TargetPathConfig.ray_steps: 2 * sum = " + std::to_string(total) +
+                                  " differs from targets_per_pass");
   }
   TargetList path;
   path.reserve(static_cast<std::size_t>(cfg.targets_per_pass));
@@ -168,9 +167,9 @@ TargetList evaluationGrid(const Eigen::Vector2d& center_m, double half_width_x_m
   grid.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
   for (int iy = 0; iy < ny; ++iy)
     for (int ix = 0; ix < nx; ++ix)
-      grid.push_back(center_m + offset_m +
-                     Eigen::Vector2d(coordinate(ix, nx, half_width_x_m),
-                                     coordinate(iy, ny, half_width_y_m)));
+      grid.push_back(
+          center_m + offset_m +
+          Eigen::Vector2d(coordinate(ix, nx, half_width_x_m), coordinate(iy, ny, half_width_y_m)));
   return grid;
 }
 

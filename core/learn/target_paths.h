@@ -26,14 +26,14 @@ using TargetList = std::vector<Eigen::Vector2d>;
 /// Workspace limits (checked, never silently shrunk): every target within max_radius_m of x0
 /// (if > 0) and inside [workspace_min_m, workspace_max_m] (if both have size 2).
 struct TargetPathConfig {
-  std::string shape{"star"};      ///< "star" or "spiral"
-  int targets_per_pass{300};      ///< paper: 300 (robot reference star: 8 rays x 2 steps = 32)
-  double step_m{0.01};            ///< distance between consecutive targets (paper: 1 cm)
-  int rays{15};                   ///< star: ray count; 15 x 10 steps = 10 cm rays for 300 targets
-  std::vector<int> ray_steps;     ///< star: optional steps per ray (size rays), e.g. a band
-  double start_angle_rad{0.0};    ///< star: first ray's angle; spiral: angle of the first step
-  double spiral_pitch_m{0.03};    ///< spiral: radial distance between turns, > step_m
-  double max_radius_m{0.0};       ///< > 0: all targets within this distance of x0
+  std::string shape{"star"};    ///< "star" or "spiral"
+  int targets_per_pass{300};    ///< paper: 300 (robot reference star: 8 rays x 2 steps = 32)
+  double step_m{0.01};          ///< distance between consecutive targets (paper: 1 cm)
+  int rays{15};                 ///< star: ray count; 15 x 10 steps = 10 cm rays for 300 targets
+  std::vector<int> ray_steps;   ///< star: optional steps per ray (size rays), e.g. a band
+  double start_angle_rad{0.0};  ///< star: first ray's angle; spiral: angle of the first step
+  double spiral_pitch_m{0.03};  ///< spiral: radial distance between turns, > step_m
+  double max_radius_m{0.0};     ///< > 0: all targets within this distance of x0
   Eigen::VectorXd workspace_min_m, workspace_max_m;  ///< size 0 (unchecked) or 2 each
 };
 

@@ -9,3 +9,11 @@ add_library(eq::plant ALIAS eq_plant)
 target_include_directories(eq_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(eq_plant PUBLIC eq::muscle Eigen3::Eigen PRIVATE SUNDIALS::cvode_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+
+# the robot bridge (docs/robot-protocol.md): RemotePlant, the reference RobotServer and their
+# line-delimited JSON transport; POSIX sockets, JSON through QtCore, kept out of eq_plant
+add_library(eq_remote STATIC robot_connection.h robot_protocol.h robot_protocol.cpp
+  remote_plant.h remote_plant.cpp robot_server.h robot_server.cpp)
+add_library(eq::remote ALIAS eq_remote)
+target_include_directories(eq_remote PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(eq_remote PUBLIC eq::plant Qt5::Core)

@@ -13,6 +13,11 @@ enum class StepStatus { Ok, SolverFailed, Diverged, Disconnected, Stopped };
 
 /// Human-readable name of a status ("ok", "solver_failed", ...).
 const char* stepStatusName(StepStatus s);
+/// True for the statuses that end a session (Disconnected, Stopped): the plant cannot be used
+/// any more, so a run should stop and keep its data rather than retry.
+inline bool isFatalStatus(StepStatus s) {
+  return s == StepStatus::Disconnected || s == StepStatus::Stopped;
+}
 
 struct StepResult {
   StepStatus status{StepStatus::Ok};
@@ -80,6 +85,10 @@ class Plant {
   virtual bool settleReady() const { return true; }
   /// Plant time since the last reset [s].
   virtual double time_s() const = 0;
+  /// A latched failure that ends the session (RemotePlant: connection lost, timeout, malformed
+  /// or out-of-range reply, emergency stop); status Ok while healthy. observe() cannot return a
+  /// status, so settle() checks this after observing. Simulations never fail this way.
+  virtual StepResult fault() const { return {}; }
 
   // optional capabilities (info().has_exact_state)
   /// Applies a constant external force on the hand [N]; throws std::logic_error if unsupported.

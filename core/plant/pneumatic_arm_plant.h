@@ -73,6 +73,9 @@ class PneumaticArmPlant final : public Plant {
   PlantSnapshot snapshot() const override;
   /// Time since the last reset [s].
   double time_s() const override;
+  /// pressuresInBand(): the valve half of the spec §13 settle criterion, so that the generic
+  /// settle() requires a still hand *and* every pressure in its band for the hold time.
+  bool settleReady() const override { return pressuresInBand(); }
 
   /// Constant external force on the hand marker [N] in (x, y); enters as J^T·F. Not part of
   /// the saved state and kept across reset(). A changed force restarts settledFor_s().

@@ -30,6 +30,12 @@ Equilibrium settle(Plant& plant, const Eigen::VectorXd& u, const SettleOptions& 
   if (eq.settled && o.polish_static) plant.polishEquilibrium(u);
   eq.time_s = held_s;
   eq.x = plant.observe();
+  // a remote plant may lose its connection while observing: the sample is then unusable
+  const StepResult fault = plant.fault();
+  if (!fault.ok()) {
+    eq.step = fault;
+    eq.settled = false;
+  }
   return eq;
 }
 

@@ -12,6 +12,8 @@
 #include "core/eval/evaluation.h"
 #include "core/learn/babbler.h"
 #include "core/plant/human_arm_params.h"
+#include "core/plant/pneumatic_arm_params.h"
+#include "core/plant/robot_connection.h"
 #include "core/project/json_reader.h"
 
 namespace eq {
@@ -50,8 +52,12 @@ struct Project {
   std::string name;
   std::string description;
   std::uint64_t seed{1};
-  std::string plant_kind{"human_arm"};
-  HumanArmParams human_arm;
+  std::string plant_kind{"human_arm"};  ///< "human_arm", "pneumatic_arm" or "remote"
+  HumanArmParams human_arm;              ///< kind "human_arm"
+  PneumaticArmParams pneumatic_arm;      ///< kind "pneumatic_arm"
+  /// plant.connection: the robot of kind "remote" (expected_controls = plant.controls), and
+  /// the settings `--robot host:port` uses with any other kind.
+  RobotConnection robot;
   BabblingConfig babbling;
   EvaluationConfig evaluation;
   // learned state (optional: a fresh project has none)

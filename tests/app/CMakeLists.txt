@@ -1,2 +1,10 @@
 eq_add_test(test_cli SOURCES test_cli.cpp LIBS Qt5::Core)
 add_dependencies(test_cli equilibria)
+eq_add_test(test_robot_bridge SOURCES test_robot_bridge.cpp LIBS eq::project eq::remote)
+add_dependencies(test_robot_bridge equilibria)
+eq_add_test(test_compare SOURCES test_compare.cpp LIBS Qt5::Core Qt5::Gui)
+add_dependencies(test_compare equilibria)
+# the workbench end to end: MainWindow, worker thread, reach, save/load, shutdown mid-run
+if(TARGET eq_gui)
+  eq_add_test(test_main_window SOURCES test_main_window.cpp LIBS eq::gui TIMEOUT 600)
+endif()

@@ -39,18 +39,30 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument("missing value after " + k);
       return argv[++i];
     };
-    if (k == "--net") a.net = next();
-    else if (k == "--json") a.json = next();
-    else if (k == "--targets") a.targets = std::stoi(next());
-    else if (k == "--repeats") a.repeats = std::stoi(next());
-    else if (k == "--train-epochs") a.train_epochs = std::stoi(next());
-    else if (k == "--spread") a.spread = std::stod(next());
-    else if (k == "--lambda") a.lambda = std::stod(next());
-    else if (k == "--tol") a.tol_m = std::stod(next());
-    else if (k == "--xtol") a.xtol_rel = std::stod(next());
-    else if (k == "--max-iterations") a.max_iterations = std::stoi(next());
-    else if (k == "--seed") a.seed = std::stoull(next());
-    else throw std::invalid_argument("unknown option " + k + " (see the header of bench_policy.cpp)");
+    if (k == "--net")
+      a.net = next();
+    else if (k == "--json")
+      a.json = next();
+    else if (k == "--targets")
+      a.targets = std::stoi(next());
+    else if (k == "--repeats")
+      a.repeats = std::stoi(next());
+    else if (k == "--train-epochs")
+      a.train_epochs = std::stoi(next());
+    else if (k == "--spread")
+      a.spread = std::stod(next());
+    else if (k == "--lambda")
+      a.lambda = std::stod(next());
+    else if (k == "--tol")
+      a.tol_m = std::stod(next());
+    else if (k == "--xtol")
+      a.xtol_rel = std::stod(next());
+    else if (k == "--max-iterations")
+      a.max_iterations = std::stoi(next());
+    else if (k == "--seed")
+      a.seed = std::stoull(next());
+    else
+      throw std::invalid_argument("unknown option " + k + " (see the header of bench_policy.cpp)");
   }
   if (a.net != "random" && a.net != "trained")
     throw std::invalid_argument("--net must be random or trained");
@@ -108,9 +120,9 @@ double microseconds(F&& f, int n = 2000) {
 int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
   // the model: random He initialisation, or trained on the peer's map (not timed)
-  const eq::Normalisation norm = eq::normalisationFromBounds(
-      Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6), Eigen::Vector2d(-0.65, -0.65),
-      Eigen::Vector2d(0.65, 0.65));
+  const eq::Normalisation norm =
+      eq::normalisationFromBounds(Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6),
+                                  Eigen::Vector2d(-0.65, -0.65), Eigen::Vector2d(0.65, 0.65));
   eq::ForwardModel model(6, 2, eq::MlpConfig{}, norm, eq::Rng::deriveSeed(a.seed, 1));
   double train_rmse_m = -1.0;
   if (a.net == "trained") {
@@ -152,7 +164,8 @@ int main(int argc, char** argv) try {
     for (const Eigen::VectorXd& x_ref : x_refs) {
       const auto t0 = std::chrono::steady_clock::now();
       const eq::PolicyResult r = eq::solvePolicy(model, x_ref, cfg);
-      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double dt =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       pass.push_back(dt);
       times_s.push_back(dt);
       if (rep == 0) {
@@ -174,20 +187,20 @@ int main(int argc, char** argv) try {
   // report
   const double med_ms = median(pass_medians_ms);
   const double success_rate = static_cast<double>(successes) / a.targets;
-  std::printf("[policy] net=%s targets=%dx%d: median %.3f ms/solve, p90 %.3f ms, evaluations "
-              "median %.0f mean %.1f, success %.1f%% (constraint met %.1f%%), phi %.1f us, "
-              "phi+J %.1f us, 1200 solves %.2f s\n",
-              a.net.c_str(), a.targets, a.repeats, med_ms, 1e3 * percentile(times_s, 90),
-              median(evals), mean(evals), 100.0 * success_rate, 100.0 * met / a.targets, us_phi,
-              us_jac, 1.2 * med_ms);
+  std::printf(
+      "[policy] net=%s targets=%dx%d: median %.3f ms/solve, p90 %.3f ms, evaluations "
+      "median %.0f mean %.1f, success %.1f%% (constraint met %.1f%%), phi %.1f us, "
+      "phi+J %.1f us, 1200 solves %.2f s\n",
+      a.net.c_str(), a.targets, a.repeats, med_ms, 1e3 * percentile(times_s, 90), median(evals),
+      mean(evals), 100.0 * success_rate, 100.0 * met / a.targets, us_phi, us_jac, 1.2 * med_ms);
   std::ostringstream json;
   json.precision(6);
-  json << "{\n  \"bench\": \"bench_policy\", \"net\": \"" << a.net << "\", \"targets\": "
-       << a.targets << ", \"repeats\": " << a.repeats << ", \"spread\": " << a.spread
-       << ", \"lambda\": " << a.lambda << ", \"constraint_tolerance_m\": " << a.tol_m
-       << ", \"xtol_rel\": " << a.xtol_rel << ", \"max_iterations\": " << a.max_iterations
-       << ", \"seed\": " << a.seed << ",\n  \"median_ms\": " << med_ms
-       << ", \"p90_ms\": " << 1e3 * percentile(times_s, 90)
+  json << "{\n  \"bench\": \"bench_policy\", \"net\": \"" << a.net
+       << "\", \"targets\": " << a.targets << ", \"repeats\": " << a.repeats
+       << ", \"spread\": " << a.spread << ", \"lambda\": " << a.lambda
+       << ", \"constraint_tolerance_m\": " << a.tol_m << ", \"xtol_rel\": " << a.xtol_rel
+       << ", \"max_iterations\": " << a.max_iterations << ", \"seed\": " << a.seed
+       << ",\n  \"median_ms\": " << med_ms << ", \"p90_ms\": " << 1e3 * percentile(times_s, 90)
        << ", \"mean_ms\": " << 1e3 * mean(times_s) << ", \"median_ms_per_pass\": [";
   for (std::size_t i = 0; i < pass_medians_ms.size(); ++i)
     json << (i ? ", " : "") << pass_medians_ms[i];

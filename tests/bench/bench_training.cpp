@@ -131,10 +131,12 @@ int main(int argc, char** argv) try {
   std::ostringstream json;
   json.precision(6);
   json << "{\n  \"bench\": \"bench_training\", \"opt\": \"" << a.opt << "\", \"epochs\": " << a.epochs
-       << ", \"batch\": " << a.batch << ", \"threads\": 1, \"flops_per_sample_epoch\": " << flop_se
+       << ", \"batch\": " << a.batch << ", \"threads\": 1, \"kernels\": \""
+       << eq::ForwardModel::trainingKernels() << "\", \"flops_per_sample_epoch\": " << flop_se
        << ", \"loadavg_start\": \"" << loadavg() << "\"";
-  std::printf("bench_training: 6-300-300-2 ReLU, opt=%s, batch %d, %d epochs, %.0f FLOP/sample-epoch"
-              " (load %s)\n", a.opt.c_str(), a.batch, a.epochs, flop_se, loadavg().c_str());
+  std::printf("bench_training: 6-300-300-2 ReLU, opt=%s, batch %d, %d epochs, %.0f FLOP/sample-epoch,"
+              " %s kernels, 1 thread (load %s)\n", a.opt.c_str(), a.batch, a.epochs, flop_se,
+              eq::ForwardModel::trainingKernels(), loadavg().c_str());
 
   if (a.mode != "incremental") {
     // (a) one train call of `epochs` epochs on N points, fresh model each repeat

@@ -1,7 +1,6 @@
 // Tests for core/learn/exploration_noise.h (eqs. 11-12) and core/learn/rng.h (reproducibility).
-#include <QtTest>
-
 #include <Eigen/Dense>
+#include <QtTest>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -68,7 +67,11 @@ class TestExplorationNoise : public QObject {
         const double se = std::sqrt((S(i, i) * S(j, j) + S(i, j) * S(i, j)) / N);
         QVERIFY2(std::abs(second(i, j) - S(i, j)) < 5.0 * se,
                  qPrintable(QString("entry (%1,%2): %3 vs %4, se %5")
-                                .arg(i).arg(j).arg(second(i, j)).arg(S(i, j)).arg(se)));
+                                .arg(i)
+                                .arg(j)
+                                .arg(second(i, j))
+                                .arg(S(i, j))
+                                .arg(se)));
       }
     }
   }
@@ -122,8 +125,8 @@ class TestExplorationNoise : public QObject {
   }
 
   void explorationNoiseAdvancesStreamEvenWhenSilent() {
-    const Eigen::MatrixXd L = eq::covarianceFactor(
-        eq::noiseCovariance(6, {{0, 1}, {2, 3}, {4, 5}}, eq::NoiseConfig{}));
+    const Eigen::MatrixXd L =
+        eq::covarianceFactor(eq::noiseCovariance(6, {{0, 1}, {2, 3}, {4, 5}}, eq::NoiseConfig{}));
     eq::Rng a(7), b(7);
     const Eigen::VectorXd silent = eq::explorationNoise(L, 400, eq::NoiseConfig{}, a);
     QCOMPARE(silent.norm(), 0.0);

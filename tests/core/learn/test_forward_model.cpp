@@ -1,5 +1,6 @@
-// Tests for core/learn/forward_model.cpp: exact Jacobian, training, warm start, determinism,
-// sigmoid output, sample weights, weight shape checks and deep copies.
+// Tests for core/learn/forward_model.cpp: exact Jacobian, the training step against float64
+// backpropagation (both kernel sets), convergence, warm start, determinism, sigmoid output,
+// sample weights, weight shape checks and deep copies.
 #include <QtTest/QtTest>
 
 #include <cmath>
@@ -167,7 +168,8 @@ class TestForwardModel : public QObject {
     const Eigen::MatrixXf& W = f.weights().W[1];  // 300 x 300, fan-in 300
     const double mean = W.cast<double>().mean();
     const double sd = std::sqrt((W.cast<double>().array() - mean).square().mean());
-    QVERIFY(std::abs(mean) < 0.01 * std::sqrt(2.0 / 300.0) * 10);
+    // 90,000 draws: standard errors are 0.33 % of sd for the mean and 0.24 % for sd
+    QVERIFY(std::abs(mean) < 0.02 * std::sqrt(2.0 / 300.0));
     QVERIFY(std::abs(sd / std::sqrt(2.0 / 300.0) - 1.0) < 0.02);
     QVERIFY(f.weights().b[1].isZero(0.0f));
     QCOMPARE(f.forwardMacsPerSample(), 92400LL);
@@ -272,6 +274,27 @@ class TestForwardModel : public QObject {
     QVERIFY(f.meanSquaredError(v, smoothMap(v)) < 0.05 * mse0);
   }
 
+  void modelWithoutHiddenLayersLearnsAnAffineMap() {
+    // no hidden layer: phi is affine, so training must recover A and the Jacobian is A
+    Eigen::MatrixXd A(2, 3);
+    A << 0.5, -1.0, 2.0, 1.5, 0.25, -0.75;
+    const eq::LinearMap truth(A, Eigen::Vector2d(0.1, -0.2));
+    const Eigen::MatrixXd u = uniformRows(200, 3, 0.0, 1.0, 95);
+    Eigen::MatrixXd x(200, 2);
+    for (int i = 0; i < 200; ++i) x.row(i) = truth.evaluate(u.row(i).transpose(), nullptr).transpose();
+    eq::ForwardModel f(3, 2, mlp({}), someNormalisation(3, 2), 17);
+    eq::TrainConfig cfg;
+    cfg.optimizer = eq::OptimizerKind::Adam;
+    cfg.learning_rate = 0.01;
+    cfg.epochs = 150;
+    std::mt19937_64 rng(3);
+    f.train(u, x, cfg, rng);
+    Eigen::MatrixXd J;
+    f.evaluate(Eigen::Vector3d(0.3, 0.6, 0.9), &J);
+    QVERIFY2((J - A).cwiseAbs().maxCoeff() < 1e-3, qPrintable(QString("|J - A| = %1")
+                                                                   .arg((J - A).cwiseAbs().maxCoeff())));
+  }
+
   void warmStartContinuesFromThePreviousLoss() {
     const Eigen::MatrixXd u = uniformRows(300, 6, 0.0, 1.0, 31), x = smoothMap(u);
     eq::ForwardModel f(6, 2, mlp({64, 64}), someNormalisation(6, 2), 3);
@@ -330,6 +353,28 @@ class TestForwardModel : public QObject {
     QVERIFY(sameWeights(a, b));
     QVERIFY(!sameWeights(a, run(70, 8)));  // other init
     QVERIFY(!sameWeights(a, run(7, 80)));  // other shuffles
+    // reinitialise(seed) is a fresh model with that seed
+    eq::ForwardModel f(6, 2, eq::MlpConfig{}, someNormalisation(6, 2), 99);
+    f.reinitialise(7);
+    QVERIFY(sameWeights(f.weights(), eq::ForwardModel(6, 2, eq::MlpConfig{},
+                                                      someNormalisation(6, 2), 7).weights()));
+  }
+
+  void normalisationFromBoundsMapsTheBoxToPlusMinusOne() {
+    const eq::Normalisation n = eq::normalisationFromBounds(
+        Eigen::Vector2d(0, -1), Eigen::Vector2d(1, 3), Eigen::Vector3d(-0.5, 0, 2),
+        Eigen::Vector3d(0.5, 0.2, 4));
+    QCOMPARE(n.input_offset, Eigen::VectorXd(Eigen::Vector2d(0.5, 1.0)));
+    QCOMPARE(n.input_scale, Eigen::VectorXd(Eigen::Vector2d(0.5, 2.0)));
+    QCOMPARE(n.output_offset, Eigen::VectorXd(Eigen::Vector3d(0.0, 0.1, 3.0)));
+    QCOMPARE(n.output_scale, Eigen::VectorXd(Eigen::Vector3d(0.5, 0.1, 1.0)));
+    QVERIFY_EXCEPTION_THROWN(eq::normalisationFromBounds(Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 1),
+                                                         Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)),
+                             std::invalid_argument);
+    // identity by default: empty vectors
+    const eq::ForwardModel f(2, 3, mlp({}), eq::Normalisation{}, 1);
+    QCOMPARE(f.normalisation().input_scale, Eigen::VectorXd(Eigen::Vector2d::Ones()));
+    QCOMPARE(f.normalisation().output_offset, Eigen::VectorXd(Eigen::Vector3d::Zero()));
   }
 
   void sigmoidOutputStaysInTheUnitInterval() {

@@ -1,7 +1,6 @@
 // Tests for core/learn/jacobian_tools.h: feedback (eq. 8), nullspace (eq. 10), combined (eq. 14).
-#include <QtTest>
-
 #include <Eigen/Dense>
+#include <QtTest>
 #include <stdexcept>
 
 #include "core/learn/differentiable_map.h"
@@ -55,8 +54,8 @@ class TestJacobianTools : public QObject {
     QVERIFY((N * N - N).norm() < 1e-13);
     QVERIFY((J_ * N).norm() < 1e-13);
     QVERIFY(std::abs(N.trace() - 4.0) < 1e-12);  // rank m - d
-    const Eigen::MatrixXd textbook = Eigen::MatrixXd::Identity(6, 6) -
-                                     J_.transpose() * (J_ * J_.transpose()).inverse() * J_;
+    const Eigen::MatrixXd textbook =
+        Eigen::MatrixXd::Identity(6, 6) - J_.transpose() * (J_ * J_.transpose()).inverse() * J_;
     QVERIFY((N - textbook).norm() < 1e-12);  // eq. 10 verbatim
   }
 
@@ -101,7 +100,8 @@ class TestJacobianTools : public QObject {
     const Eigen::VectorXd u = Eigen::VectorXd::Constant(6, 0.01);
     const Eigen::VectorXd far = vec({5.0, -5.0});
     const Eigen::VectorXd free = eq::feedbackStep(J_, u, far, Eigen::Vector2d::Zero(), 1.0);
-    const Eigen::VectorXd clamped = eq::feedbackStep(J_, u, far, Eigen::Vector2d::Zero(), 1.0, &box);
+    const Eigen::VectorXd clamped =
+        eq::feedbackStep(J_, u, far, Eigen::Vector2d::Zero(), 1.0, &box);
     QVERIFY(free.minCoeff() < 0.0 || free.maxCoeff() > 1.0);
     QVERIFY(clamped.minCoeff() >= 0.0 && clamped.maxCoeff() <= 1.0);
     QVERIFY((clamped - eq::clampToBounds(free, box)).norm() == 0.0);

@@ -1,7 +1,6 @@
 // Tests for core/learn/policy.h: SLSQP policy (eq. 4) against the closed form (eq. 7) and KKT.
-#include <QtTest>
-
 #include <Eigen/Dense>
+#include <QtTest>
 #include <cmath>
 #include <stdexcept>
 
@@ -55,9 +54,12 @@ double kktResidual(const eq::PolicyConfig& cfg, const Eigen::MatrixXd& J, const 
   const Eigen::VectorXd r = g + J.transpose() * mu;
   double worst = 0.0;
   for (int i = 0; i < u.size(); ++i) {
-    if (u(i) <= lo(i) + active_tol) worst = std::max(worst, -r(i));        // needs r >= 0
-    else if (u(i) >= hi(i) - active_tol) worst = std::max(worst, r(i));    // needs r <= 0
-    else worst = std::max(worst, std::abs(r(i)));
+    if (u(i) <= lo(i) + active_tol)
+      worst = std::max(worst, -r(i));  // needs r >= 0
+    else if (u(i) >= hi(i) - active_tol)
+      worst = std::max(worst, r(i));  // needs r <= 0
+    else
+      worst = std::max(worst, std::abs(r(i)));
   }
   return worst;
 }
@@ -152,9 +154,10 @@ class TestPolicy : public QObject {
     const eq::PolicyConfig cfg = baseConfig(lambda, weighted);
     // a target near the unconstrained minimiser so that the box stays inactive
     const Eigen::VectorXd u_free =
-        (cfg.lambda * cfg.u0).cwiseQuotient(
-            (weighted ? cfg.weight_diag : Eigen::VectorXd::Ones(6)).array().matrix() +
-            Eigen::VectorXd::Constant(6, cfg.lambda));
+        (cfg.lambda * cfg.u0)
+            .cwiseQuotient(
+                (weighted ? cfg.weight_diag : Eigen::VectorXd::Ones(6)).array().matrix() +
+                Eigen::VectorXd::Constant(6, cfg.lambda));
     const Eigen::VectorXd x_ref = A_ * (u_free + vec({0.03, -0.02, 0.01, 0.02, -0.03, 0.01})) + b_;
     const Eigen::VectorXd u_closed = eq::closedFormLinearisedPolicy(phi, x_ref, cfg, cfg.u0);
     QVERIFY2(u_closed.minCoeff() > 0.02 && u_closed.maxCoeff() < 0.98, "bounds must be inactive");
@@ -179,7 +182,8 @@ class TestPolicy : public QObject {
     const eq::PolicyConfig cfg = baseConfig(0.3, true);
     const Eigen::VectorXd x_ref = vec({0.52, 0.03});
     const Eigen::VectorXd a = eq::closedFormLinearisedPolicy(phi, x_ref, cfg, cfg.u0);
-    const Eigen::VectorXd b = eq::closedFormLinearisedPolicy(phi, x_ref, cfg, Eigen::VectorXd::Zero(6));
+    const Eigen::VectorXd b =
+        eq::closedFormLinearisedPolicy(phi, x_ref, cfg, Eigen::VectorXd::Zero(6));
     QVERIFY((a - b).norm() < 1e-12);
     QVERIFY((A_ * a + b_ - x_ref).norm() < 1e-12);
   }
@@ -234,7 +238,8 @@ class TestPolicy : public QObject {
   void nonlinearMapSatisfiesKktAndMatchesIteratedEq7() {
     const WavyMap phi(A_, b_);
     const eq::PolicyConfig cfg = baseConfig(1.0, false);
-    const Eigen::VectorXd x_ref = phi.evaluate(cfg.u0 + vec({0.05, -0.05, 0.02, 0.0, 0.03, -0.02}), nullptr);
+    const Eigen::VectorXd x_ref =
+        phi.evaluate(cfg.u0 + vec({0.05, -0.05, 0.02, 0.0, 0.03, -0.02}), nullptr);
     const eq::PolicyResult r = eq::solvePolicy(phi, x_ref, cfg);
     QVERIFY2(r.constraint_met, qPrintable(QString::fromStdString(r.status)));
     Eigen::MatrixXd J;
@@ -252,7 +257,8 @@ class TestPolicy : public QObject {
     const WavyMap phi(A_, b_);
     eq::PolicyConfig cfg = baseConfig(1.0, false);
     cfg.max_iterations = 2;
-    const Eigen::VectorXd x_ref = phi.evaluate(cfg.u0 + vec({0.1, -0.1, 0.05, 0.0, 0.1, -0.1}), nullptr);
+    const Eigen::VectorXd x_ref =
+        phi.evaluate(cfg.u0 + vec({0.1, -0.1, 0.05, 0.0, 0.1, -0.1}), nullptr);
     const eq::PolicyResult r = eq::solvePolicy(phi, x_ref, cfg);
     QCOMPARE(QString::fromStdString(r.status), QString("maxeval_reached"));
     QVERIFY(r.polish_steps >= 1);
@@ -263,7 +269,8 @@ class TestPolicy : public QObject {
   void startPointIsUsedAndEvaluationsAreCounted() {
     const eq::LinearMap phi(A_, b_);
     const eq::PolicyConfig cfg = baseConfig(1.0, false);
-    const Eigen::VectorXd x_ref = A_ * (0.5 * cfg.u0 + vec({0.02, 0.0, -0.02, 0.0, 0.01, 0.0})) + b_;
+    const Eigen::VectorXd x_ref =
+        A_ * (0.5 * cfg.u0 + vec({0.02, 0.0, -0.02, 0.0, 0.01, 0.0})) + b_;
     const Eigen::VectorXd start = eq::closedFormLinearisedPolicy(phi, x_ref, cfg, cfg.u0);
     QVERIFY2(start.minCoeff() > 0.02 && start.maxCoeff() < 0.98, "bounds must be inactive");
     const eq::PolicyResult warm = eq::solvePolicy(phi, x_ref, cfg, &start);

@@ -1,6 +1,5 @@
 // Tests for core/learn/target_paths.h: training star/spiral, evaluation grid, circle.
 #include <QtTest>
-
 #include <cmath>
 #include <stdexcept>
 
@@ -8,8 +7,8 @@
 
 namespace {
 
-const Eigen::Vector2d kArmX0(0.5009, 0.0009);        // reference/arm-model.md §11: hand(u0)
-const Eigen::Vector2d kRobotX0(0.45736, -0.11013);   // reference/pneumatic-robot.md: hand(u0)
+const Eigen::Vector2d kArmX0(0.5009, 0.0009);       // reference/arm-model.md §11: hand(u0)
+const Eigen::Vector2d kRobotX0(0.45736, -0.11013);  // reference/pneumatic-robot.md: hand(u0)
 
 double maxStepError(const eq::TargetList& path, double step_m) {
   double worst = 0.0;
@@ -99,8 +98,9 @@ class TestTargetPaths : public QObject {
         QCOMPARE(static_cast<int>(grid.size()), 36);
         QVERIFY(offset.cwiseAbs().maxCoeff() <= 0.005 + 1e-15);
         const double d = eq::minDistanceToPath(grid, path);
-        QVERIFY2(d > 1.5e-3, qPrintable(QString("rays %1, half width %2: %3 mm")
-                                            .arg(rays).arg(hw).arg(d * 1e3)));
+        QVERIFY2(
+            d > 1.5e-3,
+            qPrintable(QString("rays %1, half width %2: %3 mm").arg(rays).arg(hw).arg(d * 1e3)));
         if (eq::minDistanceToPath(centred, path) >= 0.002) QVERIFY(offset.norm() == 0.0);
       }
     }

@@ -2,3 +2,5 @@ eq_add_test(test_arm2_dynamics SOURCES test_arm2_dynamics.cpp LIBS eq::plant)
 eq_add_test(test_human_arm_plant SOURCES test_human_arm_plant.cpp LIBS eq::plant)
 eq_add_test(test_cvode_integrator SOURCES test_cvode_integrator.cpp LIBS eq::plant)
 eq_add_test(test_pneumatic_arm_plant SOURCES test_pneumatic_arm_plant.cpp LIBS eq::plant)
+eq_add_test(test_remote_plant SOURCES test_remote_plant.cpp
+  LIBS eq::remote eq::project eq::learn eq::plant)

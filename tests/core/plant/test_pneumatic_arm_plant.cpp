@@ -9,6 +9,7 @@
 
 #include "core/plant/pam_force.h"
 #include "core/plant/pneumatic_arm_plant.h"
+#include "core/plant/settle.h"
 
 using Eigen::Vector2d;
 using Eigen::VectorXd;
@@ -436,6 +437,28 @@ class TestPneumaticArmPlant : public QObject {
         *std::max_element(diff_mm.begin(), diff_mm.end()));
     QVERIFY(std::abs(settle_s[25] - 1.34) < 0.1);
     QVERIFY(*std::max_element(diff_mm.begin(), diff_mm.end()) < 0.5);
+  }
+  void settleReadyRequiresPressuresInTheirBand() {  // §13 step 3 through the Plant seam
+    PneumaticArmPlant plant(noiseless());
+    plant.reset(1);
+    const eq::Plant& seam = plant;
+    QVERIFY(seam.settleReady());  // vented at rest
+    plant.advance(u0(), 0.01);    // the valves are still filling
+    QVERIFY(!seam.settleReady());
+    QCOMPARE(seam.settleReady(), plant.pressuresInBand());
+    // the generic settle() (5 ms samples) stops where the spec's exact criterion does
+    eq::SettleOptions o;
+    o.speed_threshold_m_per_s = 1e-3;
+    o.hold_time_s = 0.3;
+    o.timeout_s = 6.0;
+    o.sample_interval_s = 0.005;
+    plant.reset(1);
+    const eq::Equilibrium e = eq::settle(plant, u0(), o);
+    QVERIFY(e.usable() && seam.settleReady());
+    PneumaticArmPlant exact(noiseless());
+    exact.advanceUntilSettled(u0());
+    QVERIFY(std::abs(e.time_s - exact.time_s()) < 0.01);
+    QVERIFY((plant.trueHand_m() - exact.trueHand_m()).norm() < 1e-5);
   }
 };
 

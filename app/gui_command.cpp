@@ -1,0 +1,77 @@
+// `equilibria gui [PROJECT]`: the desktop workbench (DESIGN.md §5). With --screenshot FILE it runs
+// a short scripted tour and saves a PNG of the main window (works offscreen, without a display).
+#include <cstdlib>
+
+#include "app/cli.h"
+
+#ifdef EQ_HAVE_GUI
+#include <QApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QGuiApplication>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <memory>
+
+#include "app/gui_screenshot.h"
+#include "app/main_window.h"
+
+#endif
+
+namespace eq::cli {
+
+bool displayAvailable() {
+  return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
+}
+
+#ifndef EQ_HAVE_GUI
+bool guiAvailable() { return false; }
+int guiCommand(const std::vector<std::string>&) {
+  throw UsageError("this build has no workbench GUI (configured with -DEQ_BUILD_GUI=OFF)");
+}
+#else
+bool guiAvailable() { return true; }
+
+int guiCommand(const std::vector<std::string>& args) {
+  const std::vector<std::string> value_options{"--screenshot", "--steps", "--size"};
+  std::string file = positional(args, value_options);
+  const std::string screenshot = optionValue(args, "--screenshot");
+  const std::string steps_text = optionValue(args, "--steps");
+  const std::string size_text = optionValue(args, "--size");
+  if (screenshot.empty() && !displayAvailable() && QGuiApplication::platformName() == "offscreen")
+    throw UsageError("no display (DISPLAY / WAYLAND_DISPLAY unset): the workbench needs one; "
+                     "use --screenshot FILE to render it offscreen");
+  QCoreApplication::setOrganizationName("Equilibria");
+  QCoreApplication::setApplicationName("Equilibria");
+  QCoreApplication::setApplicationVersion(EQ_VERSION);
+  QGuiApplication::setDesktopFileName("equilibria");
+  if (file.empty()) file = (eq::MainWindow::projectsDir() + "/human-arm.json").toStdString();
+  const QString path = QFileInfo(QString::fromStdString(file)).absoluteFilePath();
+
+  // a scripted screenshot starts from the default layout, not the user's saved one
+  QTemporaryDir settings_dir;
+  if (!screenshot.empty())
+    QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings_dir.path());
+  int width = 1600, height = 1000;
+  if (!size_text.empty()) {
+    const QStringList wh = QString::fromStdString(size_text).split('x');
+    if (wh.size() != 2 || wh[0].toInt() < 320 || wh[1].toInt() < 240)
+      throw UsageError("--size: expected WIDTHxHEIGHT, e.g. 1600x1000");
+    width = wh[0].toInt();
+    height = wh[1].toInt();
+  }
+  eq::MainWindow window;
+  if (!screenshot.empty() || !QSettings().contains("window/geometry")) window.resize(width, height);
+  std::unique_ptr<eq::ScreenshotTour> tour;
+  if (!screenshot.empty()) {
+    const int steps = steps_text.empty() ? 120 : std::stoi(steps_text);
+    window.setPromptOnClose(false);
+    tour = std::make_unique<eq::ScreenshotTour>(&window, QString::fromStdString(screenshot), steps);
+  }
+  window.show();
+  window.openProject(path);
+  return QApplication::exec();
+}
+#endif
+
+}  // namespace eq::cli

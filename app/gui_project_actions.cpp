@@ -1,0 +1,145 @@
+// MainWindow project files: new from a template, open, save, save as, recent files, the prompt on
+// closing with unsaved changes, the About box.
+#include <QCloseEvent>
+#include <QCoreApplication>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenu>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+
+#include "app/main_window.h"
+
+namespace eq {
+namespace {
+constexpr int kMaxRecent = 8;
+const char* kFilter = "Equilibria projects (*.json *.eqproj);;All files (*)";
+}  // namespace
+
+void MainWindow::openProject(const QString& path) {
+  pending_template_ = false;
+  host_->cancel();
+  host_->openProject(QFileInfo(path).absoluteFilePath());
+}
+
+void MainWindow::newFromTemplate(const QString& template_path) {
+  if (dirty_ && prompt_on_close_ &&
+      QMessageBox::question(this, tr("Unsaved changes"),
+                            tr("Discard the unsaved changes of %1?").arg(project_name_)) != QMessageBox::Yes)
+    return;
+  host_->cancel();
+  pending_template_ = true;
+  host_->openProject(template_path);
+}
+
+void MainWindow::saveProjectAs(const QString& path) { host_->saveProject(QFileInfo(path).absoluteFilePath()); }
+
+void MainWindow::openDialog() {
+  if (dirty_ && prompt_on_close_ &&
+      QMessageBox::question(this, tr("Unsaved changes"),
+                            tr("Discard the unsaved changes of %1?").arg(project_name_)) != QMessageBox::Yes)
+    return;
+  const QString dir = path_.isEmpty() ? projectsDir() : QFileInfo(path_).absolutePath();
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open project"), dir, tr(kFilter));
+  if (!path.isEmpty()) openProject(path);
+}
+
+bool MainWindow::save() {
+  if (path_.isEmpty()) return saveAsDialog();
+  saveProjectAs(path_);
+  return true;
+}
+
+bool MainWindow::saveAsDialog() {
+  const QString suggestion = path_.isEmpty() ? QDir::homePath() + "/untitled.json" : path_;
+  QString path = QFileDialog::getSaveFileName(this, tr("Save project as"), suggestion, tr(kFilter));
+  if (path.isEmpty()) return false;
+  if (QFileInfo(path).suffix().isEmpty()) path += ".json";
+  saveProjectAs(path);
+  return true;
+}
+
+void MainWindow::addRecent(const QString& path) {
+  QSettings settings;
+  QStringList recent = settings.value("recentFiles").toStringList();
+  recent.removeAll(path);
+  recent.prepend(path);
+  while (recent.size() > kMaxRecent) recent.removeLast();
+  settings.setValue("recentFiles", recent);
+  updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+  recent_menu_->clear();
+  const QStringList recent = QSettings().value("recentFiles").toStringList();
+  for (int i = 0; i < recent.size(); ++i) {
+    const QString path = recent[i];
+    QAction* a = recent_menu_->addAction(QString("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()), this,
+                                         [this, path] { openProject(path); });
+    a->setToolTip(path);
+    a->setStatusTip(path);
+  }
+  recent_menu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::setDirty(bool dirty) {
+  if (dirty_ == dirty) return;
+  dirty_ = dirty;
+  updateTitle();
+}
+
+void MainWindow::updateTitle() {
+  const QString file = path_.isEmpty() ? tr("untitled") : QFileInfo(path_).fileName();
+  const QString name = project_name_.isEmpty() ? QString() : project_name_ + " — ";
+  setWindowTitle(QString("%1%2[*] — Equilibria").arg(name, file));
+  setWindowModified(dirty_);
+}
+
+void MainWindow::showError(const QString& title, const QString& message) {
+  statusBar()->showMessage(message, 10000);
+  // non-modal: the event loop (and the session) keep running
+  auto* box = new QMessageBox(QMessageBox::Warning, title, message, QMessageBox::Ok, this);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
+}
+
+void MainWindow::about() {
+  QMessageBox::about(
+      this, tr("About Equilibria"),
+      tr("<h3>Equilibria %1</h3>"
+         "<p>A workbench for learning static muscle-stimulation policies of redundant "
+         "musculoskeletal systems.</p>"
+         "<p>It implements D. Driess, H. Zimmermann, S. Wolfen, D. Suissa, D. Haeufle, D. Hennes, "
+         "M. Toussaint and S. Schmitt, <i>Learning to Control Redundant Musculoskeletal Systems "
+         "with Neural Networks and SQP: Exploiting Muscle Properties</i>, ICRA 2018: goal-directed "
+         "muscle babbling, a neural forward model of the equilibria, an SQP policy, feedback "
+         "through the muscle Jacobian and stiffness control in its nullspace.</p>"
+         "<p>GPL-3.0-or-later. Plots: QCustomPlot. Solvers: SUNDIALS CVODE, NLopt SLSQP.</p>")
+          .arg(QCoreApplication::applicationVersion()));
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (dirty_ && prompt_on_close_ && !close_after_save_) {
+    const auto answer = QMessageBox::question(
+        this, tr("Unsaved changes"), tr("Save the changes to %1 before closing?").arg(project_name_),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Cancel) return event->ignore();
+    if (answer == QMessageBox::Save) {
+      // close once the worker reports the save
+      host_->cancel();
+      if (save()) close_after_save_ = true;
+      return event->ignore();
+    }
+  }
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  closing_ = true;
+  player_->clear();
+  host_->shutdown();  // cancels the running job and joins the worker thread
+  event->accept();
+}
+
+}  // namespace eq

@@ -1,0 +1,208 @@
+// MainWindow construction: widgets, docks, actions and menus.
+#include "app/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCoreApplication>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileInfo>
+#include <QKeySequence>
+#include <QLabel>
+#include <QMenuBar>
+#include <QScrollArea>
+#include <QSettings>
+#include <QStatusBar>
+#include <QUndoStack>
+
+#include "widgets/antagonist_scatter.h"
+#include "widgets/arm_view.h"
+#include "widgets/cocontraction_panel.h"
+#include "widgets/error_curve_plot.h"
+#include "widgets/history_view.h"
+#include "widgets/parameter_panel.h"
+#include "widgets/reach_panel.h"
+#include "widgets/run_controls.h"
+#include "widgets/stiffness_ellipse_plot.h"
+#include "widgets/stimulation_bars.h"
+#include "widgets/stimulation_histogram.h"
+#include "widgets/workspace_plot.h"
+
+// the icon and desktop resources live in a static library: register them explicitly
+static void initEquilibriaResources() { Q_INIT_RESOURCE(equilibria); }
+
+#ifndef EQ_SOURCE_PROJECTS_DIR
+#define EQ_SOURCE_PROJECTS_DIR ""
+#endif
+
+namespace eq {
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  initEquilibriaResources();
+  setObjectName("EquilibriaMainWindow");
+  setWindowIcon(QIcon(":/equilibria/equilibria.svg"));
+  setDockNestingEnabled(true);
+  host_ = new SessionHost(this);
+  player_ = new ReachPlayer(this);
+  undo_ = new QUndoStack(this);
+  step_timer_.setSingleShot(true);
+  step_timer_.setInterval(40);
+  connect(&step_timer_, &QTimer::timeout, this, &MainWindow::flushStep);
+  createWidgets();
+  createDocks();
+  createActions();
+  connectSession();
+  connectViews();
+  activity_ = new QLabel(tr("ready"), this);
+  statusBar()->addPermanentWidget(activity_);
+  // the layout a user arranged last time; "Reset layout" goes back to this default
+  default_layout_ = saveState();
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+  updateRecentMenu();
+  updateTitle();
+}
+
+MainWindow::~MainWindow() { host_->shutdown(); }
+
+QString MainWindow::projectsDir() {
+  // next to the executable (build tree or installed), then the source tree
+  const QString exe = QCoreApplication::applicationDirPath();
+  const QStringList candidates{qEnvironmentVariable("EQ_PROJECTS_DIR"), exe + "/../../projects",
+                               exe + "/../share/equilibria/projects", exe + "/../projects",
+                               QStringLiteral(EQ_SOURCE_PROJECTS_DIR), QDir::currentPath() + "/projects"};
+  for (const QString& c : candidates)
+    if (!c.isEmpty() && QFileInfo::exists(c + "/human-arm.json")) return QDir(c).canonicalPath();
+  return QDir::currentPath() + "/projects";
+}
+
+void MainWindow::createWidgets() {
+  arm_ = new ArmView(this);
+  setCentralWidget(arm_);
+  run_ = new RunControls(this);
+  reach_ = new ReachPanel(this);
+  cocontraction_ = new CocontractionPanel(this);
+  params_ = new ParameterPanel(this);
+  history_ = new HistoryView(this);
+  workspace_ = new WorkspacePlot(this);
+  error_ = new ErrorCurvePlot(this);
+  histogram_ = new StimulationHistogram(this);
+  bars_ = new StimulationBars(this);
+  scatter_ = new AntagonistScatter(this);
+  stiffness_ = new StiffnessEllipsePlot(this);
+}
+
+QDockWidget* MainWindow::addDock(QWidget* widget, const QString& title, const QString& name,
+                                 Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, this);
+  dock->setObjectName(name);
+  dock->setWidget(widget);
+  addDockWidget(area, dock);
+  return dock;
+}
+
+void MainWindow::createDocks() {
+  // left: controls (babbling on top, the other panels as tabs); right: a 2 x 2 grid of live
+  // plots; under the arm view: the current stimulation and the stiffness ellipse
+  setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+  QDockWidget* run = addDock(run_, tr("Babbling"), "dock_run", Qt::LeftDockWidgetArea);
+  QDockWidget* reach = addDock(reach_, tr("Reach"), "dock_reach", Qt::LeftDockWidgetArea);
+  QDockWidget* cc = addDock(cocontraction_, tr("Co-contraction"), "dock_cocontraction", Qt::LeftDockWidgetArea);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidget(params_);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  QDockWidget* params = addDock(scroll, tr("Parameters"), "dock_parameters", Qt::LeftDockWidgetArea);
+  QDockWidget* history = addDock(history_, tr("History"), "dock_history", Qt::LeftDockWidgetArea);
+  setTabPosition(Qt::LeftDockWidgetArea, QTabWidget::North);
+  tabifyDockWidget(run, params);
+  tabifyDockWidget(params, history);
+  tabifyDockWidget(reach, cc);
+  run->raise();
+  reach->raise();
+  QDockWidget* ws = addDock(workspace_, tr("Workspace"), "dock_workspace", Qt::RightDockWidgetArea);
+  QDockWidget* err = addDock(error_, tr("Error curve"), "dock_error", Qt::RightDockWidgetArea);
+  QDockWidget* sc = addDock(scatter_, tr("Flexor vs extensor"), "dock_scatter", Qt::RightDockWidgetArea);
+  QDockWidget* hist = addDock(histogram_, tr("Stimulation histograms"), "dock_histogram", Qt::RightDockWidgetArea);
+  splitDockWidget(ws, err, Qt::Horizontal);
+  splitDockWidget(ws, sc, Qt::Vertical);
+  splitDockWidget(err, hist, Qt::Vertical);
+  QDockWidget* bars = addDock(bars_, tr("Current u"), "dock_bars", Qt::BottomDockWidgetArea);
+  QDockWidget* st = addDock(stiffness_, tr("Stiffness"), "dock_stiffness", Qt::BottomDockWidgetArea);
+  splitDockWidget(bars, st, Qt::Horizontal);
+  resizeDocks({run, ws, err}, {390, 310, 310}, Qt::Horizontal);
+  resizeDocks({run, reach}, {520, 420}, Qt::Vertical);
+  resizeDocks({bars}, {300}, Qt::Vertical);
+}
+
+void MainWindow::createActions() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  QMenu* templates = file->addMenu(tr("&New from template"));
+  const std::pair<QString, QString> bundled[] = {
+      {tr("Human arm (paper simulation, 1200 samples)"), "human-arm.json"},
+      {tr("Human arm, fast (small network, 200 samples)"), "human-arm-fast.json"},
+      {tr("Pneumatic robot (paper robot setup)"), "pneumatic-robot.json"}};
+  for (const auto& [label, file_name] : bundled) {
+    const QString path = projectsDir() + "/" + file_name;
+    QAction* a = templates->addAction(label, this, [this, path] { newFromTemplate(path); });
+    a->setEnabled(QFileInfo::exists(path));
+    if (!a->isEnabled()) a->setText(label + tr(" (not bundled)"));
+  }
+  templates->actions().first()->setShortcut(QKeySequence::New);
+  file->addAction(tr("&Open…"), this, &MainWindow::openDialog, QKeySequence::Open);
+  recent_menu_ = file->addMenu(tr("Open &recent"));
+  file->addAction(tr("&Save"), this, &MainWindow::save, QKeySequence::Save);
+  file->addAction(tr("Save &as…"), this, &MainWindow::saveAsDialog, QKeySequence::SaveAs);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = undo_->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = undo_->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  run->addAction(tr("&Step one sample"), this, [this] { host_->step(); }, Qt::Key_F10);
+  run->addAction(tr("Run &N samples"), this, [this] { host_->runSteps(run_->runLength()); }, Qt::Key_F5);
+  run->addAction(tr("Run to &budget"), this, [this] { host_->runToBudget(); }, Qt::SHIFT | Qt::Key_F5);
+  pause_action_ = run->addAction(tr("&Pause / resume"), this, [this] {
+    if (status_.activity == RunStatus::Activity::Paused) host_->resume();
+    else host_->pause();
+  }, Qt::Key_F6);
+  run->addAction(tr("&Cancel"), this, [this] { host_->cancel(); }, Qt::Key_Escape);
+  run->addSeparator();
+  run->addAction(tr("&Reset learner"), this, [this] { host_->resetLearner(); }, Qt::CTRL | Qt::Key_R);
+
+  QMenu* evaluate = menuBar()->addMenu(tr("E&valuate"));
+  evaluate->addAction(tr("&Grid reaching"), this, [this] { host_->evaluateGrid(); }, Qt::CTRL | Qt::Key_G);
+  evaluate->addAction(tr("&Circle following"), this, [this] { host_->evaluateCircle(); }, Qt::CTRL | Qt::Key_L);
+  evaluate->addAction(tr("&Stiffness modulation"), this, [this] { host_->evaluateStiffness(); }, Qt::CTRL | Qt::Key_K);
+  QAction* compare = evaluate->addAction(tr("Compare &methods"));
+  compare->setEnabled(false);
+  compare->setToolTip(tr("Needs the baselines (distal teacher, weighted inverse, uniform babbling); "
+                         "use 'equilibria compare' when it is available"));
+
+  view_menu_ = menuBar()->addMenu(tr("&View"));
+  QAction* rest = view_menu_->addAction(tr("Show &rest posture"));
+  rest->setCheckable(true);
+  connect(rest, &QAction::toggled, arm_, &ArmView::setShowRest);
+  QAction* u0 = view_menu_->addAction(tr("Show &u0 posture"));
+  u0->setCheckable(true);
+  u0->setChecked(true);
+  connect(u0, &QAction::toggled, arm_, &ArmView::setShowU0);
+  view_menu_->addSeparator();
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view_menu_->addAction(d->toggleViewAction());
+  view_menu_->addSeparator();
+  view_menu_->addAction(tr("Reset &layout"), this, [this] { restoreState(default_layout_); });
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About Equilibria"), this, &MainWindow::about, QKeySequence::HelpContents);
+  help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
+}
+
+}  // namespace eq

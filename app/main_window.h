@@ -1,0 +1,146 @@
+// MainWindow: the Equilibria workbench. It only wires: the session (a SessionWorker on its own
+// thread, through SessionHost) to the small views in widgets/, menus, docks and project files.
+// The GUI thread never simulates, trains or solves.
+#pragma once
+
+#include <QMainWindow>
+#include <QPointer>
+#include <QString>
+#include <QStringList>
+#include <QTimer>
+
+#include "core/session/reach_player.h"
+#include "core/session/session_host.h"
+#include "core/session/session_types.h"
+
+class QAction;
+class QDockWidget;
+class QLabel;
+class QMenu;
+class QUndoStack;
+
+namespace eq {
+
+class AntagonistScatter;
+class ArmView;
+class CocontractionPanel;
+class EqPlot;
+class ErrorCurvePlot;
+class HistoryView;
+class ParameterPanel;
+class ReachPanel;
+class RunControls;
+class StiffnessEllipsePlot;
+class StimulationBars;
+class StimulationHistogram;
+class WorkspacePlot;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Opens a project file (asynchronous; sessionReady or loadFailed follows).
+  void openProject(const QString& path);
+  /// A new untitled project from a bundled template file.
+  void newFromTemplate(const QString& template_path);
+  /// Saves to `path` (asynchronous; saved or a message follows).
+  void saveProjectAs(const QString& path);
+  /// false: closing never asks about unsaved changes (tests, scripted screenshots).
+  void setPromptOnClose(bool prompt) { prompt_on_close_ = prompt; }
+  /// Folder of the bundled projects (templates).
+  static QString projectsDir();
+
+  // for tests and the screenshot script
+  SessionHost* session() const { return host_; }
+  ArmView* armView() const { return arm_; }
+  ParameterPanel* parameterPanel() const { return params_; }
+  CocontractionPanel* cocontractionPanel() const { return cocontraction_; }
+  RunControls* runControls() const { return run_; }
+  ReachPanel* reachPanel() const { return reach_; }
+  QString projectPath() const { return path_; }
+  bool isDirty() const { return dirty_; }
+  QString lastError() const { return last_error_; }
+  const RunStatus& runStatus() const { return status_; }
+  QUndoStack* undoStack() const { return undo_; }
+
+ signals:
+  /// A project was opened, created or reset; the views show it.
+  void sessionReady();
+  void loadFailed(const QString& message);
+  /// The last phase of a reach was shown (the animation ended).
+  void reachShown(const eq::ReachPhase& phase);
+  void projectSaved(const QString& path);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  // construction (main_window.cpp)
+  void createWidgets();
+  void createDocks();
+  void createActions();
+  QDockWidget* addDock(QWidget* widget, const QString& title, const QString& name,
+                       Qt::DockWidgetArea area);
+  // session wiring (gui_session_wiring.cpp)
+  void connectSession();
+  void connectViews();
+  void showSession(const SessionSnapshot& s);
+  void showStep(const StepSnapshot& s);
+  void flushStep();
+  void showEvaluation(const EvaluationSnapshot& e);
+  void showNullspace(const NullspaceState& s);
+  void showStatus(const RunStatus& s);
+  void reachTo(const Eigen::Vector2d& x_ref_m, bool clear);
+  void exportPlot(EqPlot* plot, const QString& format);
+  // project files (gui_project_actions.cpp)
+  void newProject();
+  void openDialog();
+  bool save();
+  bool saveAsDialog();
+  void addRecent(const QString& path);
+  void updateRecentMenu();
+  void updateTitle();
+  void setDirty(bool dirty);
+  void about();
+  void showError(const QString& title, const QString& message);
+
+  SessionHost* host_{nullptr};
+  ReachPlayer* player_{nullptr};
+  QUndoStack* undo_{nullptr};
+  ArmView* arm_{nullptr};
+  RunControls* run_{nullptr};
+  ReachPanel* reach_{nullptr};
+  CocontractionPanel* cocontraction_{nullptr};
+  ParameterPanel* params_{nullptr};
+  HistoryView* history_{nullptr};
+  WorkspacePlot* workspace_{nullptr};
+  ErrorCurvePlot* error_{nullptr};
+  StimulationHistogram* histogram_{nullptr};
+  StimulationBars* bars_{nullptr};
+  AntagonistScatter* scatter_{nullptr};
+  StiffnessEllipsePlot* stiffness_{nullptr};
+  QLabel* activity_{nullptr};
+  QMenu* recent_menu_{nullptr};
+  QMenu* view_menu_{nullptr};
+  QAction* pause_action_{nullptr};
+  QByteArray default_layout_;
+
+  QString path_;               ///< file of the open project (empty: untitled)
+  QString project_name_;
+  bool pending_template_{false};
+  bool dirty_{false};
+  bool prompt_on_close_{true};
+  bool close_after_save_{false};
+  bool closing_{false};
+  QString last_error_;
+  RunStatus status_;
+  int samples_{0}, budget_{0};
+  StepSnapshot pending_step_;
+  bool has_pending_step_{false};
+  QTimer step_timer_;
+};
+
+}  // namespace eq

@@ -1,0 +1,140 @@
+// Values that cross the line between the GUI thread and the SessionWorker (DESIGN.md §5,
+// STYLE.md §8): small copyable structs, registered with Qt's meta-type system so that queued
+// signals can carry them.
+#pragma once
+
+#include <Eigen/Core>
+#include <QMetaType>
+#include <QString>
+#include <vector>
+
+#include "core/eval/evaluation.h"
+#include "core/learn/babbler.h"
+#include "core/plant/plant.h"
+#include "core/plant/settle.h"
+#include "core/project/project.h"
+
+namespace eq {
+
+/// Everything the views need after a project was opened or the learner was reset: the settings
+/// (a Project without dataset and network), the plant's description, the learner's targets, the
+/// dataset so far, and reference postures.
+struct SessionSnapshot {
+  Project settings;            ///< dataset and network stripped; history kept
+  QString file_path;           ///< empty for an unsaved project
+  PlantInfo info;
+  bool initialised{false};     ///< the learner has x0 and a model
+  Eigen::Vector2d x0_m{Eigen::Vector2d::Zero()};
+  TargetList training_targets;
+  TargetList grid_targets;
+  std::vector<Sample> samples;  ///< the dataset
+  PlantSnapshot rest;           ///< rest posture (u = 0)
+  PlantSnapshot u0_posture;     ///< equilibrium of u0
+  PlantSnapshot current;        ///< the plant now
+};
+
+/// One babbling step as the views see it.
+struct StepSnapshot {
+  StepReport report;           ///< target, u before/after noise, reached x, model error, timings
+  Sample sample;               ///< the stored sample
+  PlantSnapshot plant;         ///< the settled posture
+  int samples{0};              ///< dataset size after the step
+  int budget{0};               ///< babbling.samples
+  int run_done{0};             ///< steps done in the current run
+  int run_total{0};            ///< steps requested in the current run
+  double run_elapsed_s{0.0};   ///< wall time since the run started
+  double eta_s{-1.0};          ///< estimated wall time left in the run (< 0: unknown)
+};
+
+/// What the worker is doing (status bar, run controls).
+struct RunStatus {
+  enum class Activity { Idle, Loading, Babbling, Paused, Evaluating, Reaching, Nullspace, Saving };
+  Activity activity{Activity::Idle};
+  QString text;                ///< human-readable, e.g. "babbling 12 / 50"
+  int done{0}, total{0};       ///< progress of the current job (total 0: indeterminate)
+  double eta_s{-1.0};
+  bool busy() const { return activity != Activity::Idle && activity != Activity::Paused; }
+};
+
+/// A request to reach one target: the policy (eq. 4), then `feedback_steps` steps of eq. 8.
+struct ReachRequest {
+  Eigen::Vector2d x_ref_m{Eigen::Vector2d::Zero()};
+  int feedback_steps{3};
+  double feedback_gain{0.8};     ///< alpha of eq. 8
+  double frame_interval_s{1.0 / 60};  ///< simulated time between animation frames
+};
+
+/// One phase of a reach: the policy's stimulation (index 0) or feedback step `index` (eq. 8),
+/// with the simulated transient as animation frames.
+struct ReachPhase {
+  int index{0};
+  int total_phases{1};
+  Eigen::Vector2d x_ref_m{Eigen::Vector2d::Zero()};
+  Eigen::VectorXd u;
+  Eigen::Vector2d x_m{Eigen::Vector2d::Zero()};
+  double error_m{0.0};
+  bool reachable{true};         ///< the policy met eq. 4b on the model
+  double model_gap_m{0.0};      ///< |phi(u) - x_ref| of the policy's answer
+  bool settled{false};
+  std::vector<PlantSnapshot> frames;
+  double frame_interval_s{1.0 / 60};
+  bool last{false};
+};
+
+/// Co-contraction request (eq. 14): `projections` projections of delta_a from the current
+/// reach's stimulation, with or without the feedback term.
+struct NullspaceRequest {
+  Eigen::VectorXd delta_a;
+  int projections{0};
+  bool feedback{true};
+  double feedback_gain{0.5};
+  double nullspace_step{0.01};
+  bool measure_stiffness{true};
+};
+
+/// State of the co-contraction update.
+struct NullspaceState {
+  int projections{0};           ///< done so far
+  int requested{0};
+  Eigen::Vector2d x_ref_m{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d x_m{Eigen::Vector2d::Zero()};
+  Eigen::VectorXd u;
+  double drift_mm{0.0};         ///< |x - x_ref|
+  PlantSnapshot plant;
+  bool has_stiffness{false};
+  StiffnessResult stiffness;
+  bool done{false};             ///< the request is complete
+};
+
+/// Result of an evaluation run from the GUI (or every K samples while babbling).
+struct EvaluationSnapshot {
+  enum class Kind { Grid, Circle, Stiffness };
+  Kind kind{Kind::Grid};
+  int samples{0};
+  bool during_babbling{false};
+  GridEvaluation grid;
+  CircleEvaluation circle;
+  StiffnessRun with_feedback, without_feedback;
+  bool ok{true};
+  QString message;
+};
+
+/// Registers the types above (and Eigen vectors) for queued connections. Idempotent.
+void registerSessionTypes();
+
+/// The settings part of a project (dataset and network removed).
+Project settingsOnly(const Project& p);
+
+}  // namespace eq
+
+Q_DECLARE_METATYPE(eq::Project)
+Q_DECLARE_METATYPE(eq::SessionSnapshot)
+Q_DECLARE_METATYPE(eq::StepSnapshot)
+Q_DECLARE_METATYPE(eq::RunStatus)
+Q_DECLARE_METATYPE(eq::ReachRequest)
+Q_DECLARE_METATYPE(eq::ReachPhase)
+Q_DECLARE_METATYPE(eq::NullspaceRequest)
+Q_DECLARE_METATYPE(eq::NullspaceState)
+Q_DECLARE_METATYPE(eq::EvaluationSnapshot)
+Q_DECLARE_METATYPE(eq::PlantSnapshot)
+Q_DECLARE_METATYPE(eq::HistoryEntry)

@@ -1,0 +1,120 @@
+// SessionWorker (DESIGN.md §5, STYLE.md §8): a QObject on its own QThread that owns the plant,
+// the learner (model + dataset) and the project settings. The GUI sends requests as queued slot
+// calls and receives value snapshots through queued signals; it never touches the plant.
+//
+// Long jobs yield to the worker's event loop between babbling steps, so requests (settings
+// edits, pause, a reach) are handled between steps. A running evaluation, reach or co-contraction
+// update is aborted through requestCancel(), which is deliberately not a slot: it must act while
+// the worker is busy.
+#pragma once
+
+#include <QElapsedTimer>
+#include <QJsonValue>
+#include <QObject>
+#include <QString>
+#include <atomic>
+#include <memory>
+#include <mutex>
+
+#include "core/session/guarded_plant.h"
+#include "core/session/session_types.h"
+
+namespace eq {
+
+class SessionWorker : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit SessionWorker(QObject* parent = nullptr);
+  ~SessionWorker() override;
+
+  // thread-safe; callable from any thread
+  /// Aborts the running job (evaluation, reach, co-contraction update) and the babbling run.
+  void requestCancel();
+  /// Aborts everything for good: later requests do nothing (used when the window closes).
+  void requestShutdown();
+  /// Posts a co-contraction request; only the latest pending one is carried out, and a newer
+  /// one aborts an older one between projections.
+  void postNullspace(const NullspaceRequest& request);
+  /// Test hook: wall time of all babbling steps so far [s].
+  double babblingWallTime_s() const { return babbling_wall_s_.load(); }
+
+ public slots:
+  /// Loads a project file and replaces the session; on failure the session is untouched and
+  /// loadFailed(path, why) is emitted.
+  void openProject(const QString& path);
+  /// Replaces the session by `project` (a template or a project built in memory); `path` may be
+  /// empty (unsaved).
+  void setProject(const eq::Project& project, const QString& path);
+  /// Saves the session (settings, dataset, network, history) atomically.
+  void saveProject(const QString& path);
+  /// Runs `steps` babbling steps (<= 0: up to the budget), one per event-loop turn.
+  void runSteps(int steps);
+  void pauseRun();
+  void resumeRun();
+  /// A new learner with the current settings (dataset and network dropped).
+  void resetLearner();
+  /// Applies one setting (dotted key, see setting_fields.h) from the next step on.
+  void applySetting(const QString& key, const QJsonValue& value);
+  /// Reaches a target: the policy, the transient as frames, then feedback steps (eq. 8).
+  void reach(const eq::ReachRequest& request);
+  void evaluateGrid();
+  void evaluateCircle();
+  void evaluateStiffness();
+
+ signals:
+  void sessionChanged(eq::SessionSnapshot snapshot);
+  void loadFailed(QString path, QString message);
+  void saved(QString path);
+  void saveFailed(QString path, QString message);
+  void stepDone(eq::StepSnapshot step);
+  void statusChanged(eq::RunStatus status);
+  void reachPhase(eq::ReachPhase phase);
+  void nullspaceChanged(eq::NullspaceState state);
+  void evaluationDone(eq::EvaluationSnapshot evaluation);
+  void settingsChanged(eq::Project settings);
+  void historyAppended(eq::HistoryEntry entry);
+  void plantChanged(eq::PlantSnapshot snapshot);
+  /// A request failed; the session stays as it was.
+  void failed(QString message);
+
+ private:
+  struct Session;
+  void babbleNext();
+  void processNullspace();
+  void install(std::unique_ptr<Session> session, const QString& path);
+  std::unique_ptr<Session> buildSession(Project project, QString* error);
+  void setStatus(RunStatus::Activity activity, const QString& text, int done = 0, int total = 0,
+                 double eta_s = -1.0);
+  void idle();
+  bool aborting() const;
+  void beginJob();
+  void endJob();
+  void appendHistory(const HistoryEntry& entry);
+  GridEvaluation runGrid();
+  StiffnessResult measureLiveStiffness(const Eigen::VectorXd& u);
+  SessionSnapshot snapshot() const;
+
+  std::unique_ptr<Session> session_;
+  QString path_;
+  // run state (worker thread only)
+  int run_total_{0}, run_done_{0};
+  bool run_to_budget_{false};
+  bool paused_{false};
+  bool run_scheduled_{false};
+  int run_generation_{0};
+  QElapsedTimer run_clock_, status_clock_;
+  // cancellation
+  std::atomic<bool> shutdown_{false};
+  std::atomic<int> cancel_generation_{0};
+  bool job_active_{false};
+  int job_generation_{0};
+  std::atomic<double> babbling_wall_s_{0.0};
+  // co-contraction requests
+  std::mutex nullspace_mutex_;
+  NullspaceRequest nullspace_latest_;
+  std::atomic<int> nullspace_generation_{0};
+  int nullspace_handled_{0};
+};
+
+}  // namespace eq

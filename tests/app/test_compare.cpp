@@ -1,0 +1,112 @@
+// Tests for `equilibria compare` and `equilibria figures` (app/cli_compare.cpp,
+// app/cli_figures.cpp): a CI-sized comparison (two methods, one seed, small budget) writes its
+// table and files, and the figures of it and of a short run are exported as PNG and PDF.
+#include <QImage>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+struct Result {
+  int code;
+  QString out, err;
+};
+Result run(const QStringList& args) {
+  QProcess p;
+  p.start(EQ_BINARY_DIR "/app/equilibria", args);
+  p.waitForFinished(300000);
+  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+}
+const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
+
+QJsonObject readJson(const QString& path) {
+  QFile f(path);
+  f.open(QIODevice::ReadOnly);
+  return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+/// A PNG that opens, has the asked size and is not blank (several distinct colours).
+bool looksLikeAFigure(const QString& path) {
+  QImage img(path);
+  if (img.isNull() || img.width() < 400 || img.height() < 300) return false;
+  QSet<QRgb> colours;
+  for (int y = 0; y < img.height(); y += 7)
+    for (int x = 0; x < img.width(); x += 7) colours.insert(img.pixel(x, y));
+  return colours.size() > 5;
+}
+}  // namespace
+
+class TestCompare : public QObject {
+  Q_OBJECT
+ private:
+  QTemporaryDir dir_;
+  QString compareDir() const { return dir_.path() + "/cmp"; }
+
+ private slots:
+  void ciSizedCompareWritesTableAndFiles() {
+    QElapsedTimer t;
+    t.start();
+    const Result r = run({"compare", kFast, "--methods", "ours,uniform", "--seeds", "3", "--samples",
+                          "60", "--set", "evaluation.evaluate_every=30", "--out", compareDir()});
+    qInfo("compare took %.1f s", t.elapsed() / 1000.0);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY(t.elapsed() < 60000);
+    QVERIFY2(r.out.contains("| ours (lambda = 1) |") && r.out.contains("| uniform babbling |"), qPrintable(r.out));
+    QVERIFY(r.out.contains("1.6 +- 1.1") && r.out.contains("87.8 +- 48.3"));  // the paper beside ours
+    for (const char* f : {"compare.json", "summary.md", "summary.csv", "error_vs_samples.csv",
+                          "runs/ours-seed3/grid.csv", "runs/ours-seed3/dataset.csv",
+                          "runs/uniform-seed3/error_vs_samples.csv"})
+      QVERIFY2(QFile::exists(compareDir() + "/" + f), f);
+    const QJsonObject report = readJson(compareDir() + "/compare.json");
+    QCOMPARE(report.value("format").toString(), QString("equilibria-compare"));
+    QCOMPARE(report.value("runs").toArray().size(), 2);
+    for (const QJsonValue& v : report.value("runs").toArray()) {
+      const QJsonObject o = v.toObject();
+      QVERIFY(o.value("ok").toBool());
+      QCOMPARE(o.value("samples").toInt(), 60);
+      QCOMPARE(o.value("error_vs_samples").toArray().size(), 2);  // at 30 and 60 samples
+    }
+    const QJsonArray summary = report.value("summary").toArray();
+    QCOMPARE(summary.size(), 2);
+    QCOMPARE(summary.at(0).toObject().value("method").toString(), QString("ours"));
+    QVERIFY(!report.value("checks").toArray().isEmpty());
+  }
+
+  void badMethodIsAUsageError() {
+    const Result r = run({"compare", kFast, "--methods", "ours,dstal", "--out", dir_.path() + "/bad"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("unknown method 'dstal'") && r.err.contains("distal"), qPrintable(r.err));
+  }
+
+  void figuresOfARunAndACompareAreExported() {
+    const QString run_dir = dir_.path() + "/run", figs = dir_.path() + "/figs";
+    Result r = run({"run", kFast, "--samples", "60", "--set", "evaluation.stiffness.projections=4",
+                    "--set", "evaluation.stiffness.measure_at=0,4", "--out", run_dir});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    r = run({"figures", run_dir, compareDir(), "--out", figs});
+    QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+    for (const char* f : {"fig4a_grid_reaching", "fig4b_circle", "fig5a_samples", "fig5b_elbow_stimulation",
+                          "fig6a_error_vs_samples", "fig6b_accuracy_stimulation", "fig7a_stiffness_ellipses",
+                          "fig7b_stimulation_force"}) {
+      QVERIFY2(looksLikeAFigure(figs + "/" + f + ".png"), f);
+      QVERIFY2(QFileInfo(figs + "/" + f + ".pdf").size() > 1000, f);
+    }
+    QFile index(figs + "/README.md");
+    QVERIFY(index.open(QIODevice::ReadOnly));
+    const QString text = index.readAll();
+    QVERIFY2(text.contains("fig6b_accuracy_stimulation.png") && text.contains("Fig. 4a"), qPrintable(text));
+    QVERIFY(QFile::exists(figs + "/index.html"));
+  }
+
+  void figuresOfANonReportIsAUsageError() {
+    const Result r = run({"figures", dir_.path(), "--out", dir_.path() + "/none"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("neither a run directory"), qPrintable(r.err));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCompare)
+#include "test_compare.moc"

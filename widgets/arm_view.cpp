@@ -1,0 +1,265 @@
+#include "widgets/arm_view.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <algorithm>
+#include <cmath>
+
+namespace eq {
+namespace {
+
+// activation 0 -> pale grey-blue, 1 -> saturated red
+QColor activationColor(double a) {
+  a = std::clamp(a, 0.0, 1.0);
+  const QColor lo(150, 170, 200), hi(220, 30, 30);
+  return QColor::fromRgbF(lo.redF() + a * (hi.redF() - lo.redF()),
+                          lo.greenF() + a * (hi.greenF() - lo.greenF()),
+                          lo.blueF() + a * (hi.blueF() - lo.blueF()));
+}
+
+}  // namespace
+
+ArmView::ArmView(QWidget* parent) : QWidget(parent) {
+  setMouseTracking(false);
+  setCursor(Qt::CrossCursor);
+  setToolTip(tr("Click to reach a target; drag to reach a sequence of targets."));
+  setAttribute(Qt::WA_OpaquePaintEvent);
+}
+
+void ArmView::setSnapshot(const PlantSnapshot& snapshot) {
+  body_ = snapshot;
+  update();
+}
+
+void ArmView::setReferencePostures(const PlantSnapshot& rest, const PlantSnapshot& u0_posture) {
+  rest_ = rest;
+  u0_ = u0_posture;
+  has_rest_ = true;
+  fitView();
+  update();
+}
+
+void ArmView::setShowRest(bool show) {
+  show_rest_ = show;
+  update();
+}
+
+void ArmView::setShowU0(bool show) {
+  show_u0_ = show;
+  update();
+}
+
+void ArmView::setTrainingTargets(const std::vector<Eigen::Vector2d>& targets) {
+  training_ = targets;
+  fitView();
+  update();
+}
+
+void ArmView::setGridTargets(const std::vector<Eigen::Vector2d>& targets) {
+  grid_ = targets;
+  update();
+}
+
+void ArmView::setEquilibria(const std::vector<Eigen::Vector2d>& points) {
+  equilibria_ = points;
+  update();
+}
+
+void ArmView::appendEquilibrium(const Eigen::Vector2d& point) {
+  equilibria_.push_back(point);
+  update();
+}
+
+void ArmView::setTarget(const Eigen::Vector2d& x_ref_m, bool reachable) {
+  has_target_ = true;
+  target_ = x_ref_m;
+  target_reachable_ = reachable;
+  update();
+}
+
+void ArmView::clearTarget() {
+  has_target_ = false;
+  update();
+}
+
+void ArmView::setViewBox(const QRectF& box_m) {
+  box_ = box_m;
+  update();
+}
+
+void ArmView::fitView() {
+  // everything the arm can show: both reference postures, muscle anchors and the targets
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  auto add = [&](const Eigen::Vector2d& p) {
+    x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  };
+  for (const PlantSnapshot* s : {&rest_, &u0_}) {
+    for (const Eigen::Vector2d& p : s->skeleton_points_m) add(p);
+    for (const MusclePathSnapshot& m : s->muscles)
+      for (const Eigen::Vector2d& p : m.points_m) add(p);
+  }
+  for (const Eigen::Vector2d& p : training_) add(p);
+  if (x1 < x0) return;
+  // the hand can reach a little beyond; keep room for the labels
+  const double reach = std::max(x1 - x0, y1 - y0);
+  const double m = 0.18 * reach;
+  box_ = QRectF(x0 - m, y0 - m, x1 - x0 + 2 * m, y1 - y0 + 2 * m);
+}
+
+double ArmView::scale() const {
+  return std::min(width() / std::max(box_.width(), 1e-9), height() / std::max(box_.height(), 1e-9));
+}
+
+QPointF ArmView::toScreen(const Eigen::Vector2d& p) const {
+  const double s = scale();
+  const double ox = 0.5 * (width() - s * box_.width()), oy = 0.5 * (height() - s * box_.height());
+  return {ox + (p.x() - box_.x()) * s, oy + (box_.y() + box_.height() - p.y()) * s};
+}
+
+Eigen::Vector2d ArmView::toWorld(const QPointF& q) const {
+  const double s = scale();
+  const double ox = 0.5 * (width() - s * box_.width()), oy = 0.5 * (height() - s * box_.height());
+  return {box_.x() + (q.x() - ox) / s, box_.y() + box_.height() - (q.y() - oy) / s};
+}
+
+void ArmView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), QColor(250, 250, 252));
+  const double s = scale();
+  auto px = [&](double metres) { return std::max(1.0, metres * s); };
+
+  // workspace overlays: training targets, sampled equilibria, evaluation grid
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(90, 150, 230, 110));
+  for (const Eigen::Vector2d& t : training_) p.drawEllipse(toScreen(t), 2.0, 2.0);
+  p.setBrush(QColor(240, 140, 40, 150));
+  for (const Eigen::Vector2d& e : equilibria_) p.drawEllipse(toScreen(e), 2.2, 2.2);
+  p.setBrush(Qt::NoBrush);
+  p.setPen(QPen(QColor(130, 60, 170), 1.2));
+  for (const Eigen::Vector2d& g : grid_) p.drawRect(QRectF(toScreen(g) - QPointF(3, 3), QSizeF(6, 6)));
+
+  // ghosts of the reference postures
+  auto ghost = [&](const PlantSnapshot& g, const QColor& c) {
+    if (g.skeleton_points_m.size() < 2) return;
+    p.setPen(QPen(c, 3, Qt::DashLine, Qt::RoundCap));
+    for (size_t i = 1; i < g.skeleton_points_m.size(); ++i)
+      p.drawLine(toScreen(g.skeleton_points_m[i - 1]), toScreen(g.skeleton_points_m[i]));
+  };
+  if (has_rest_ && show_rest_) ghost(rest_, QColor(120, 120, 120, 140));
+  if (has_rest_ && show_u0_) ghost(u0_, QColor(60, 150, 90, 150));
+
+  // the body: muscles under the bones, coloured and thickened by activation
+  for (const MusclePathSnapshot& m : body_.muscles) {
+    if (m.points_m.size() < 2) continue;
+    QPainterPath path(toScreen(m.points_m[0]));
+    for (size_t i = 1; i < m.points_m.size(); ++i) path.lineTo(toScreen(m.points_m[i]));
+    p.setPen(QPen(activationColor(m.activation), 2.0 + 6.0 * std::clamp(m.activation, 0.0, 1.0),
+                  Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    p.setBrush(Qt::NoBrush);
+    p.drawPath(path);
+  }
+  const std::vector<Eigen::Vector2d>& sk = body_.skeleton_points_m;
+  p.setPen(QPen(QColor(70, 70, 80), px(0.022), Qt::SolidLine, Qt::RoundCap));
+  for (size_t i = 1; i < sk.size(); ++i) p.drawLine(toScreen(sk[i - 1]), toScreen(sk[i]));
+  p.setPen(QPen(QColor(40, 40, 40), 1.5));
+  p.setBrush(Qt::white);
+  for (size_t i = 0; i + 1 < sk.size(); ++i) p.drawEllipse(toScreen(sk[i]), px(0.014), px(0.014));
+  if (!sk.empty()) {
+    p.setBrush(QColor(30, 30, 30));
+    p.drawEllipse(toScreen(body_.hand_m), px(0.011), px(0.011));
+  }
+  // muscle names at the middle of each path
+  p.setPen(QColor(60, 60, 60));
+  QFont small = font();
+  small.setPointSizeF(std::max(6.0, small.pointSizeF() - 1.5));
+  p.setFont(small);
+  for (const MusclePathSnapshot& m : body_.muscles)
+    if (m.points_m.size() >= 2) {
+      const Eigen::Vector2d mid = 0.5 * (m.points_m[0] + m.points_m[1]);
+      p.drawText(toScreen(mid) + QPointF(4, -4), QString::fromStdString(m.name));
+    }
+
+  // the target: a crosshair, red and labelled when the model cannot reach it
+  if (has_target_) {
+    const QPointF c = toScreen(target_);
+    const QColor col = target_reachable_ ? QColor(20, 150, 60) : QColor(210, 30, 30);
+    p.setPen(QPen(col, 2));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(c, 8, 8);
+    p.drawLine(c - QPointF(13, 0), c + QPointF(13, 0));
+    p.drawLine(c - QPointF(0, 13), c + QPointF(0, 13));
+    // labels beside the crosshair, on the side with room
+    const double side = c.x() + 110 > width() ? -110 : 14;
+    if (!target_reachable_) p.drawText(c + QPointF(side, -10), tr("unreachable"));
+    if (!sk.empty()) {
+      const double err_mm = 1e3 * (body_.hand_m - target_).norm();
+      p.drawText(c + QPointF(side, 18), tr("hand %1 mm away").arg(err_mm, 0, 'f', 1));
+    }
+  }
+
+  // header: time and hand position; a legend for the overlays
+  p.setFont(font());
+  p.setPen(QColor(40, 40, 40));
+  if (!sk.empty())
+    p.drawText(QPointF(10, 20), QString("t = %1 s    hand (%2, %3) m")
+                                    .arg(body_.time_s, 0, 'f', 2)
+                                    .arg(body_.hand_m.x(), 0, 'f', 3)
+                                    .arg(body_.hand_m.y(), 0, 'f', 3));
+  else
+    p.drawText(QPointF(10, 20), tr("no plant yet: open or create a project"));
+  const struct { QColor color; QString text; } legend[] = {
+      {QColor(90, 150, 230), tr("training targets")},
+      {QColor(240, 140, 40), tr("sampled equilibria")},
+      {QColor(130, 60, 170), tr("evaluation grid")},
+      {QColor(60, 150, 90), tr("u0 posture")},
+  };
+  double y = height() - 12 - 16 * 3;
+  p.setFont(small);
+  for (const auto& l : legend) {
+    p.setPen(Qt::NoPen);
+    p.setBrush(l.color);
+    p.drawEllipse(QPointF(16, y - 4), 4, 4);
+    p.setPen(QColor(60, 60, 60));
+    p.drawText(QPointF(26, y), l.text);
+    y += 16;
+  }
+  // activation colour bar
+  const QRectF bar(width() - 150, height() - 26, 120, 10);
+  QLinearGradient grad(bar.topLeft(), bar.topRight());
+  grad.setColorAt(0, activationColor(0));
+  grad.setColorAt(1, activationColor(1));
+  p.setPen(Qt::NoPen);
+  p.setBrush(grad);
+  p.drawRect(bar);
+  p.setPen(QColor(60, 60, 60));
+  p.drawText(QPointF(bar.left(), bar.top() - 4), tr("activation 0 … 1"));
+}
+
+void ArmView::mousePressEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton) return QWidget::mousePressEvent(e);
+  pressed_ = true;
+  dragging_ = false;
+  press_pixel_ = e->pos();
+  last_drag_m_ = toWorld(e->pos());
+  const Eigen::Vector2d w = last_drag_m_;
+  emit targetClicked(QPointF(w.x(), w.y()));
+}
+
+void ArmView::mouseMoveEvent(QMouseEvent* e) {
+  if (!pressed_) return;
+  if (!dragging_ && (e->pos() - press_pixel_).manhattanLength() < 6) return;
+  dragging_ = true;
+  const Eigen::Vector2d w = toWorld(e->pos());
+  if ((w - last_drag_m_).norm() < drag_spacing_m_) return;
+  last_drag_m_ = w;
+  emit targetDragged(QPointF(w.x(), w.y()));
+}
+
+void ArmView::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() == Qt::LeftButton) pressed_ = dragging_ = false;
+}
+
+}  // namespace eq

@@ -1,0 +1,73 @@
+// ArmView: draws a PlantSnapshot (segments, joints, muscle paths coloured by activation, hand)
+// with the current target, training targets, sampled equilibria, evaluation grid and optional
+// rest / u0 postures. A click emits the target in metres; a drag emits a sequence of targets.
+#pragma once
+
+#include <Eigen/Core>
+#include <QPointF>
+#include <QRectF>
+#include <QWidget>
+#include <vector>
+
+#include "core/plant/plant.h"
+
+namespace eq {
+
+class ArmView : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ArmView(QWidget* parent = nullptr);
+
+  void setSnapshot(const PlantSnapshot& snapshot);
+  const PlantSnapshot& snapshot() const { return body_; }
+  /// Reference postures, drawn as ghosts when enabled; also fit the view.
+  void setReferencePostures(const PlantSnapshot& rest, const PlantSnapshot& u0_posture);
+  void setShowRest(bool show);
+  void setShowU0(bool show);
+  void setTrainingTargets(const std::vector<Eigen::Vector2d>& targets);
+  void setGridTargets(const std::vector<Eigen::Vector2d>& targets);
+  void setEquilibria(const std::vector<Eigen::Vector2d>& points);
+  void appendEquilibrium(const Eigen::Vector2d& point);
+  /// The target being reached; `reachable` false draws it as unreachable.
+  void setTarget(const Eigen::Vector2d& x_ref_m, bool reachable = true);
+  void clearTarget();
+  /// World rectangle shown [m] (y up); the aspect ratio is kept.
+  void setViewBox(const QRectF& box_m);
+  QRectF viewBox() const { return box_; }
+  /// Minimum distance between consecutive dragged targets [m].
+  void setDragSpacing(double metres) { drag_spacing_m_ = metres; }
+
+  QPointF toScreen(const Eigen::Vector2d& p_m) const;
+  Eigen::Vector2d toWorld(const QPointF& pixel) const;
+  QSize sizeHint() const override { return {640, 560}; }
+  QSize minimumSizeHint() const override { return {240, 200}; }
+
+ signals:
+  void targetClicked(QPointF x_ref_m);
+  /// While dragging: one target every drag spacing along the path.
+  void targetDragged(QPointF x_ref_m);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+
+ private:
+  void fitView();
+  double scale() const;
+
+  PlantSnapshot body_, rest_, u0_;
+  bool has_rest_{false}, show_rest_{false}, show_u0_{true};
+  std::vector<Eigen::Vector2d> training_, grid_, equilibria_;
+  bool has_target_{false}, target_reachable_{true};
+  Eigen::Vector2d target_{Eigen::Vector2d::Zero()};
+  QRectF box_{-0.3, -0.55, 1.05, 0.95};
+  bool pressed_{false}, dragging_{false};
+  QPointF press_pixel_;
+  Eigen::Vector2d last_drag_m_{Eigen::Vector2d::Zero()};
+  double drag_spacing_m_{0.01};
+};
+
+}  // namespace eq

@@ -1,0 +1,126 @@
+#include "widgets/cocontraction_panel.h"
+
+#include <QCheckBox>
+#include <QGridLayout>
+#include <QLabel>
+#include <QSlider>
+#include <QVBoxLayout>
+#include <cmath>
+
+namespace eq {
+
+CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(6, 6, 6, 6);
+  auto* intro = new QLabel(tr("Raise co-contraction at the current target without moving the hand "
+                              "(nullspace of the muscle Jacobian, eq. 14)."), this);
+  intro->setWordWrap(true);
+  layout->addWidget(intro);
+  grid_ = new QGridLayout;
+  layout->addLayout(grid_);
+  auto* level_row = new QGridLayout;
+  level_ = new QSlider(Qt::Horizontal, this);
+  level_->setRange(0, kMaxLevel);
+  level_->setToolTip(tr("Global level: the number of nullspace projections of delta_a applied from "
+                        "the reached stimulation (0 .. %1)").arg(kMaxLevel));
+  level_label_ = new QLabel(this);
+  level_row->addWidget(new QLabel(tr("level"), this), 0, 0);
+  level_row->addWidget(level_, 0, 1);
+  level_row->addWidget(level_label_, 0, 2);
+  layout->addLayout(level_row);
+  feedback_ = new QCheckBox(tr("feedback term (holds the hand)"), this);
+  feedback_->setChecked(true);
+  feedback_->setToolTip(tr("Eq. 14 with the pseudoinverse feedback term; off: nullspace steps only, "
+                           "the hand drifts"));
+  layout->addWidget(feedback_);
+  progress_ = new QLabel(this);
+  drift_ = new QLabel(this);
+  stiffness_ = new QLabel(this);
+  drift_->setStyleSheet("font-weight: bold;");
+  for (QLabel* l : {progress_, drift_, stiffness_}) {
+    l->setWordWrap(true);
+    layout->addWidget(l);
+  }
+  layout->addStretch(1);
+  connect(level_, &QSlider::valueChanged, this, &CocontractionPanel::changed);
+  connect(feedback_, &QCheckBox::toggled, this, &CocontractionPanel::changed);
+  setMuscleNames({"EF", "EE", "BiF", "BiE", "SF", "SE"});
+  updateLabels();
+}
+
+void CocontractionPanel::setMuscleNames(const std::vector<std::string>& names) {
+  for (QSlider* s : deltas_) delete s;
+  for (QLabel* l : delta_labels_) delete l;
+  for (QLabel* l : muscle_labels_) delete l;
+  deltas_.clear();
+  delta_labels_.clear();
+  muscle_labels_.clear();
+  for (size_t i = 0; i < names.size(); ++i) {
+    auto* name = new QLabel(QString::fromStdString(names[i]), this);
+    auto* slider = new QSlider(Qt::Horizontal, this);
+    slider->setRange(-kDeltaSteps, kDeltaSteps);
+    slider->setToolTip(tr("delta_a of %1: its share of the co-contraction direction (-0.2 .. 0.2)")
+                           .arg(QString::fromStdString(names[i])));
+    auto* value = new QLabel(this);
+    value->setMinimumWidth(40);
+    grid_->addWidget(name, int(i), 0);
+    grid_->addWidget(slider, int(i), 1);
+    grid_->addWidget(value, int(i), 2);
+    connect(slider, &QSlider::valueChanged, this, &CocontractionPanel::changed);
+    deltas_.push_back(slider);
+    delta_labels_.push_back(value);
+    muscle_labels_.push_back(name);
+  }
+  updateLabels();
+}
+
+void CocontractionPanel::setDefaults(const Eigen::VectorXd& delta_a, double gain, double step) {
+  quiet_ = true;
+  for (int i = 0; i < std::min<int>(delta_a.size(), deltas_.size()); ++i)
+    deltas_[i]->setValue(static_cast<int>(std::lround(delta_a[i] / kDeltaStep)));
+  level_->setValue(0);
+  feedback_gain_ = gain;
+  nullspace_step_ = step;
+  quiet_ = false;
+  updateLabels();
+}
+
+NullspaceRequest CocontractionPanel::request() const {
+  NullspaceRequest r;
+  r.delta_a.resize(static_cast<int>(deltas_.size()));
+  for (size_t i = 0; i < deltas_.size(); ++i) r.delta_a[int(i)] = deltas_[i]->value() * kDeltaStep;
+  r.projections = level_->value();
+  r.feedback = feedback_->isChecked();
+  r.feedback_gain = feedback_gain_;
+  r.nullspace_step = nullspace_step_;
+  return r;
+}
+
+void CocontractionPanel::changed() {
+  updateLabels();
+  if (!quiet_) emit nullspaceRequested(request());
+}
+
+void CocontractionPanel::updateLabels() {
+  for (size_t i = 0; i < deltas_.size(); ++i)
+    delta_labels_[i]->setText(QString::number(deltas_[i]->value() * kDeltaStep, 'f', 2));
+  level_label_->setText(QString::number(level_->value()));
+}
+
+void CocontractionPanel::setState(const NullspaceState& s) {
+  if (s.requested == 0 && s.done && level_->value() != 0 && s.projections == 0) {
+    quiet_ = true;  // a new reach: co-contraction starts again from its stimulation
+    level_->setValue(0);
+    quiet_ = false;
+    updateLabels();
+  }
+  progress_->setText(tr("%1 of %2 projections%3").arg(s.projections).arg(s.requested)
+                         .arg(s.done ? QString() : tr(" …")));
+  drift_->setText(tr("hand drift: %1 mm").arg(s.drift_mm, 0, 'f', 2));
+  if (s.has_stiffness)
+    stiffness_->setText(tr("stiffness eigenvalues: %1 / %2 N/m")
+                            .arg(s.stiffness.eigenvalues_N_per_m[0], 0, 'f', 1)
+                            .arg(s.stiffness.eigenvalues_N_per_m[1], 0, 'f', 1));
+}
+
+}  // namespace eq

@@ -1,0 +1,33 @@
+#include "widgets/history_view.h"
+
+#include <QHeaderView>
+
+namespace eq {
+
+HistoryView::HistoryView(QWidget* parent) : QTreeWidget(parent) {
+  setColumnCount(3);
+  setHeaderLabels({tr("samples"), tr("event"), tr("result / change")});
+  setRootIsDecorated(false);
+  setAlternatingRowColors(true);
+  header()->setSectionResizeMode(2, QHeaderView::Stretch);
+  setToolTip(tr("Grid evaluations, parameter edits (with the sample count at which they applied) "
+                "and resets"));
+}
+
+void HistoryView::setHistory(const std::vector<HistoryEntry>& history) {
+  clear();
+  for (const HistoryEntry& e : history) appendEntry(e);
+}
+
+void HistoryView::appendEntry(const HistoryEntry& e) {
+  QString text = QString::fromStdString(e.note);
+  if (e.event == "evaluation")
+    text = tr("grid error %1 ± %2 mm, mean u %3").arg(e.grid_mean_error_mm, 0, 'f', 2)
+               .arg(e.grid_sd_error_mm, 0, 'f', 2).arg(e.grid_mean_stimulation, 0, 'f', 3) +
+           (e.note.empty() ? QString() : "  (" + QString::fromStdString(e.note) + ")");
+  auto* item = new QTreeWidgetItem(this, {QString::number(e.samples), QString::fromStdString(e.event), text});
+  item->setToolTip(2, text);
+  scrollToItem(item);
+}
+
+}  // namespace eq

@@ -1,0 +1,89 @@
+#include "widgets/stiffness_ellipse_plot.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace eq {
+
+StiffnessEllipsePlot::StiffnessEllipsePlot(QWidget* parent)
+    : EqPlot(tr("Stiffness ellipse"), parent) {
+  xAxis->setLabel(tr("Fx (N/m)"));
+  yAxis->setLabel(tr("Fy (N/m)"));
+  setToolTip(tr("Hand stiffness ellipse: the force F = K d [N/m] for unit hand displacements d for unit displacements d, measured by probing the "
+                "settled arm with small hand forces. Right-click to export."));
+  legendBelow(2);
+  // the numbers in a line above the plot
+  caption_ = new QCPTextElement(this, tr("no stiffness measured yet: reach a target"),
+                                QFont(font().family(), std::max(7, font().pointSize() - 2)));
+  plotLayout()->insertRow(0);
+  plotLayout()->addElement(0, 0, caption_);
+}
+
+void StiffnessEllipsePlot::setCurrent(const StiffnessResult& stiffness, const QString& label) {
+  current_ = stiffness;
+  current_label_ = label;
+  rebuild();
+}
+
+void StiffnessEllipsePlot::setReferences(const std::vector<std::pair<QString, StiffnessResult>>& r) {
+  references_ = r;
+  rebuild();
+}
+
+void StiffnessEllipsePlot::rebuild() {
+  for (QCPCurve* c : curves_) removePlottable(c);
+  curves_.clear();
+  auto ellipse = [&](const StiffnessResult& s, const QString& name, const QPen& pen) {
+    auto* c = new QCPCurve(xAxis, yAxis);
+    QVector<double> t, x, y;
+    for (int i = 0; i <= 72; ++i) {
+      const double a = 2 * M_PI * i / 72;
+      const Eigen::Vector2d f = s.stiffness_N_per_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+      t << i, x << f.x(), y << f.y();
+    }
+    c->setData(t, x, y);
+    c->setPen(pen);
+    c->setName(name);
+    curves_.push_back(c);
+  };
+  const QColor blues[] = {QColor(150, 190, 240), QColor(70, 130, 210), QColor(20, 60, 150), QColor(10, 30, 90)};
+  for (size_t i = 0; i < references_.size(); ++i)
+    if (references_[i].second.ok)
+      ellipse(references_[i].second, references_[i].first, QPen(blues[std::min<size_t>(i, 3)], 1.8));
+  if (current_.ok) {
+    ellipse(current_, current_label_, QPen(QColor(210, 40, 30), 2.4));
+    caption_->setText(tr("eigenvalues %1 / %2 N/m, axis %3°")
+                          .arg(current_.eigenvalues_N_per_m[0], 0, 'f', 1)
+                          .arg(current_.eigenvalues_N_per_m[1], 0, 'f', 1)
+                          .arg(current_.major_axis_angle_rad * 180 / M_PI, 0, 'f', 1));
+  }
+  scheduleReplot();
+}
+
+void StiffnessEllipsePlot::autoRange() {
+  double r = 10;
+  auto grow = [&](const StiffnessResult& s) {
+    if (s.ok) r = std::max(r, std::abs(s.eigenvalues_N_per_m[1]));
+  };
+  grow(current_);
+  for (const auto& ref : references_) grow(ref.second);
+  yAxis->setRange(-1.15 * r, 1.15 * r);
+  xAxis->setRange(-1.15 * r, 1.15 * r);
+  xAxis->setScaleRatio(yAxis, 1.0);
+}
+
+QString StiffnessEllipsePlot::csv() const {
+  QString out = "label,K_xx_N_per_m,K_xy_N_per_m,K_yy_N_per_m,eig_min_N_per_m,eig_max_N_per_m,major_axis_deg\n";
+  auto row = [&](const QString& label, const StiffnessResult& s) {
+    if (!s.ok) return;
+    const Eigen::Matrix2d& K = s.stiffness_N_per_m;
+    out += QString("%1,%2,%3,%4,%5,%6,%7\n").arg(label).arg(K(0, 0)).arg(K(0, 1)).arg(K(1, 1))
+               .arg(s.eigenvalues_N_per_m[0]).arg(s.eigenvalues_N_per_m[1])
+               .arg(s.major_axis_angle_rad * 180 / M_PI);
+  };
+  row(current_label_, current_);
+  for (const auto& r : references_) row(r.first, r.second);
+  return out;
+}
+
+}  // namespace eq
