@@ -7,8 +7,9 @@
 //   forward   Y  = act(W X + b)              (bias and ReLU fused)
 //   backward  dX = [X > 0] .* (W^T D)        (ReLU mask fused)
 //   gradient  W <- optimiser(W, D X^T)       (optimiser update fused, no gradient buffer)
-// With AVX-512 (checked at run time) these are intrinsics kernels; otherwise the same layout goes
-// through Eigen. Both are deterministic; they round differently from each other.
+// With AVX-512 (checked at run time) these are intrinsics kernels (layers narrower than 16 take
+// dot products for the gradient); otherwise the same layout goes through Eigen. Both are
+// deterministic; they round differently from each other. Denormals are flushed while training.
 // GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics headers (their
 // _mm512_undefined_*() placeholders, GCC bug 105593); the state at the header lines decides.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -328,6 +329,17 @@ EQ_AVX512 void gradientAvx512(float* W, float* m, float* v, int M, int K, const 
   for (int i0 = 0; i0 < M; i0 += kChunk) tiles<GradientTile>(K, i0, W, m, v, M, DT, B, X, P, o);
 }
 #endif  // EQ_FM_HAVE_AVX512
+
+/// Flush-to-zero and denormals-are-zero for this thread while training, restored on exit.
+/// Adam's second moments decay by beta2 per step into the denormal range, which made the paper's
+/// schedule 1.5-1.8x slower (Zen 5); flushing changes values below 1.2e-38 only.
+struct FlushDenormals {
+#if EQ_FM_HAVE_AVX512
+  const unsigned saved = _mm_getcsr();
+  FlushDenormals() { _mm_setcsr(saved | 0x8040u); }
+  ~FlushDenormals() { _mm_setcsr(saved); }
+#endif
+};
 
 /// AVX-512 kernels unless the CPU lacks them or EQ_LEARN_KERNELS=portable is set.
 bool useAvx512() {
@@ -765,6 +777,7 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   const float wscale = static_cast<float>(static_cast<double>(n) / weight_sum);  // 1 / mean_w
 
   const int B = static_cast<int>(std::min<Index>(cfg.batch_size, n));
+  [[maybe_unused]] const FlushDenormals flush{};
   s.ensureCapacity(B);
   s.ensureState(cfg.optimizer);
   const bool simd = useAvx512();

@@ -99,7 +99,8 @@ class ForwardModel final : public DifferentiableMap {
   /// last minibatch of an epoch may be short. Optional per-sample weights (size n, >= 0, not all
   /// 0): loss = sum w_i ||.||^2 / sum w_i; each minibatch's gradient is scaled by the dataset's
   /// mean weight, so zero-weight samples contribute nothing. n = 0 is a no-op. Throws
-  /// std::invalid_argument on mismatched sizes or bad settings. Single-threaded.
+  /// std::invalid_argument on mismatched sizes or bad settings. Single-threaded; on x86 it
+  /// flushes float denormals to zero while it runs and restores the caller's mode.
   TrainStats train(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                    const TrainConfig& config, std::mt19937_64& rng,
                    const Eigen::VectorXd* sample_weights = nullptr);

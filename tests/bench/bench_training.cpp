@@ -194,7 +194,7 @@ int main(int argc, char** argv) try {
     // (b) the babbling schedule: retrain after each new sample, warm-started
     Eigen::MatrixXd u, x;
     makeData(a.n_max, a.seed, u, x);
-    std::vector<double> totals, gflops, us_step;
+    std::vector<double> totals, gflops, us_step, cpu_ratio;
     int reached = 0;
     double rmse_mm = 0.0, extrapolated = 0.0;
     for (int r = 0; r < a.incremental_repeats; ++r) {
@@ -220,6 +220,7 @@ int main(int argc, char** argv) try {
       totals.push_back(total);
       gflops.push_back(se * flop_se / total / 1e9);
       us_step.push_back(1e6 * total / steps);
+      cpu_ratio.push_back(cpu / total);
       std::printf("[incremental] run %d: n=1..%d in %.2f s, %.0f sample-epochs/s, %.1f GFLOP/s,"
                   " %.1f us/step, cpu/wall %.2f, RMSE %.2f mm; -> N=1200 by n^2 law: %.1f s\n",
                   r + 1, reached, total, se / total, gflops.back(), us_step.back(), cpu / total,
@@ -231,6 +232,7 @@ int main(int argc, char** argv) try {
          << ", \"totals_s\": " << list(totals) << ", \"median_s\": " << median(totals)
          << ", \"gflops\": " << median(gflops) << ", \"us_per_step\": " << median(us_step)
          << ", \"extrapolated_1200_s\": " << extrapolated << ", \"final_rmse_mm\": " << rmse_mm
+         << ", \"cpu_over_wall\": " << median(cpu_ratio)
          << "}";
   }
   json << ",\n  \"loadavg_end\": \"" << loadavg() << "\"\n}\n";

@@ -99,6 +99,10 @@ void withKernels(bool portable, F body) {
   if (portable) qunsetenv("EQ_LEARN_KERNELS");
 }
 
+Eigen::VectorXd vec(std::initializer_list<double> v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.begin(), static_cast<Eigen::Index>(v.size()));
+}
+
 bool sameWeights(const eq::MlpWeights& a, const eq::MlpWeights& b) {
   if (a.W.size() != b.W.size()) return false;
   for (std::size_t l = 0; l < a.W.size(); ++l)
@@ -278,7 +282,7 @@ class TestForwardModel : public QObject {
     // no hidden layer: phi is affine, so training must recover A and the Jacobian is A
     Eigen::MatrixXd A(2, 3);
     A << 0.5, -1.0, 2.0, 1.5, 0.25, -0.75;
-    const eq::LinearMap truth(A, Eigen::Vector2d(0.1, -0.2));
+    const eq::LinearMap truth(A, vec({0.1, -0.2}));
     const Eigen::MatrixXd u = uniformRows(200, 3, 0.0, 1.0, 95);
     Eigen::MatrixXd x(200, 2);
     for (int i = 0; i < 200; ++i) x.row(i) = truth.evaluate(u.row(i).transpose(), nullptr).transpose();
@@ -290,7 +294,7 @@ class TestForwardModel : public QObject {
     std::mt19937_64 rng(3);
     f.train(u, x, cfg, rng);
     Eigen::MatrixXd J;
-    f.evaluate(Eigen::Vector3d(0.3, 0.6, 0.9), &J);
+    f.evaluate(vec({0.3, 0.6, 0.9}), &J);
     QVERIFY2((J - A).cwiseAbs().maxCoeff() < 1e-3, qPrintable(QString("|J - A| = %1")
                                                                    .arg((J - A).cwiseAbs().maxCoeff())));
   }
@@ -361,20 +365,19 @@ class TestForwardModel : public QObject {
   }
 
   void normalisationFromBoundsMapsTheBoxToPlusMinusOne() {
-    const eq::Normalisation n = eq::normalisationFromBounds(
-        Eigen::Vector2d(0, -1), Eigen::Vector2d(1, 3), Eigen::Vector3d(-0.5, 0, 2),
-        Eigen::Vector3d(0.5, 0.2, 4));
-    QCOMPARE(n.input_offset, Eigen::VectorXd(Eigen::Vector2d(0.5, 1.0)));
-    QCOMPARE(n.input_scale, Eigen::VectorXd(Eigen::Vector2d(0.5, 2.0)));
-    QCOMPARE(n.output_offset, Eigen::VectorXd(Eigen::Vector3d(0.0, 0.1, 3.0)));
-    QCOMPARE(n.output_scale, Eigen::VectorXd(Eigen::Vector3d(0.5, 0.1, 1.0)));
-    QVERIFY_EXCEPTION_THROWN(eq::normalisationFromBounds(Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 1),
-                                                         Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)),
-                             std::invalid_argument);
+    const eq::Normalisation n =
+        eq::normalisationFromBounds(vec({0, -1}), vec({1, 3}), vec({-0.5, 0, 2}), vec({0.5, 0.2, 4}));
+    QVERIFY(n.input_offset == vec({0.5, 1.0}));
+    QVERIFY(n.input_scale == vec({0.5, 2.0}));
+    QVERIFY(n.output_offset == vec({0.0, 0.1, 3.0}));
+    QVERIFY(n.output_scale == vec({0.5, 0.1, 1.0}));
+    QVERIFY_EXCEPTION_THROWN(
+        eq::normalisationFromBounds(vec({0, 1}), vec({1, 1}), vec({0, 0}), vec({1, 1})),
+        std::invalid_argument);
     // identity by default: empty vectors
     const eq::ForwardModel f(2, 3, mlp({}), eq::Normalisation{}, 1);
-    QCOMPARE(f.normalisation().input_scale, Eigen::VectorXd(Eigen::Vector2d::Ones()));
-    QCOMPARE(f.normalisation().output_offset, Eigen::VectorXd(Eigen::Vector3d::Zero()));
+    QVERIFY(f.normalisation().input_scale == vec({1, 1}));
+    QVERIFY(f.normalisation().output_offset == vec({0, 0, 0}));
   }
 
   void sigmoidOutputStaysInTheUnitInterval() {
@@ -443,7 +446,20 @@ class TestForwardModel : public QObject {
     w.b[2] << 1.0f, -2.0f;
     w.W[2].setZero();
     f.setWeights(w);
-    QVERIFY((f.evaluate(Eigen::VectorXd::Constant(6, 0.3)) - Eigen::Vector2d(1, -2)).norm() == 0.0);
+    QVERIFY(f.evaluate(Eigen::VectorXd::Constant(6, 0.3)) == vec({1, -2}));
+  }
+
+  void trainingLeavesDenormalArithmeticOn() {
+    // train() flushes denormals while it runs (speed) and must restore the caller's mode
+    const Eigen::MatrixXd u = uniformRows(40, 6, 0.0, 1.0, 97), x = smoothMap(u);
+    eq::ForwardModel f(6, 2, mlp({8}), {}, 1);
+    eq::TrainConfig cfg;
+    cfg.optimizer = eq::OptimizerKind::Adam;
+    std::mt19937_64 rng(1);
+    f.train(u, x, cfg, rng);
+    volatile float tiny = 1e-37f;
+    tiny = tiny * 0.01f;
+    QCOMPARE(std::fpclassify(tiny), FP_SUBNORMAL);
   }
 
   void badSizesAreRejected() {
