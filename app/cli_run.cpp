@@ -150,7 +150,10 @@ int runCommand(const std::vector<std::string>& args) {
   double eval_s = 0.0;
   QString curve = "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
   QJsonArray curve_json;
+  GridEvaluation last_grid;
+  int last_grid_samples = -1;
   auto evaluateNow = [&](int n) {
+    if (n == last_grid_samples) return last_grid;  // same model, same seed: same result
     const auto t0 = std::chrono::steady_clock::now();
     const GridEvaluation g = evaluateGrid(plant, babbler.model(), project.babbling.policy, grid,
                                           project.babbling.settle, ev.grid_from_rest,
@@ -163,6 +166,8 @@ int runCommand(const std::vector<std::string>& args) {
     o.insert("samples", n);
     curve_json.append(o);
     project.history.push_back({n, "evaluation", s.mean_error_mm, s.sd_error_mm, s.mean_stimulation, ""});
+    last_grid = g;
+    last_grid_samples = n;
     return g;
   };
   int failed_samples = 0;

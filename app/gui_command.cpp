@@ -33,7 +33,8 @@ int guiCommand(const std::vector<std::string>&) {
 bool guiAvailable() { return true; }
 
 int guiCommand(const std::vector<std::string>& args) {
-  const std::vector<std::string> value_options{"--screenshot", "--steps", "--size"};
+  const std::vector<std::string> value_options{"--screenshot", "--steps", "--size", "--hold",
+                                               "--panels"};
   std::string file = positional(args, value_options);
   const std::string screenshot = optionValue(args, "--screenshot");
   const std::string steps_text = optionValue(args, "--steps");
@@ -66,7 +67,10 @@ int guiCommand(const std::vector<std::string>& args) {
   if (!screenshot.empty()) {
     const int steps = steps_text.empty() ? 120 : std::stoi(steps_text);
     window.setPromptOnClose(false);
-    tour = std::make_unique<eq::ScreenshotTour>(&window, QString::fromStdString(screenshot), steps);
+    const std::string hold = optionValue(args, "--hold");
+    tour = std::make_unique<eq::ScreenshotTour>(&window, QString::fromStdString(screenshot), steps,
+                                                hold.empty() ? 0.0 : std::stod(hold));
+    tour->setPanelsDir(QString::fromStdString(optionValue(args, "--panels")));
   }
   window.show();
   window.openProject(path);

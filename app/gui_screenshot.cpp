@@ -1,6 +1,8 @@
 #include "app/gui_screenshot.h"
 
 #include <QApplication>
+#include <QDir>
+#include <QDockWidget>
 #include <QPixmap>
 #include <QSlider>
 #include <cstdio>
@@ -11,8 +13,9 @@
 
 namespace eq {
 
-ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, QObject* parent)
-    : QObject(parent), window_(window), path_(std::move(png_path)), steps_(steps) {
+ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, double hold_s,
+                               QObject* parent)
+    : QObject(parent), window_(window), path_(std::move(png_path)), steps_(steps), hold_s_(hold_s) {
   SessionWorker* w = window->session()->worker();
   connect(window, &MainWindow::sessionReady, this, [this] {
     if (stage_ != Stage::Loading) return;
@@ -59,6 +62,8 @@ ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, 
 
 void ScreenshotTour::shoot() {
   const bool complete = stage_ == Stage::Done;
+  stage_ = Stage::Done;
+  watchdog_.stop();
   const QPixmap shot = window_->grab();
   if (shot.save(path_)) {
     std::printf("screenshot: %s (%dx%d)\n", path_.toLocal8Bit().constData(), shot.width(), shot.height());
@@ -67,9 +72,32 @@ void ScreenshotTour::shoot() {
     std::fprintf(stderr, "screenshot: cannot write %s\n", path_.toLocal8Bit().constData());
     result_ = 1;
   }
-  window_->setPromptOnClose(false);
-  window_->close();
-  QApplication::exit(result_);
+  std::fflush(stdout);
+  if (panels_dir_.isEmpty()) return finish();
+  QDir().mkpath(panels_dir_);
+  docks_ = window_->findChildren<QDockWidget*>();  // once: raise() reorders the children
+  shootPanel(0);
+}
+
+void ScreenshotTour::shootPanel(int index) {
+  // one dock after the other: raise its tab, let it lay out and draw, grab it
+  if (index >= docks_.size()) return finish();
+  docks_[index]->raise();
+  QTimer::singleShot(150, this, [this, index] {
+    QDockWidget* dock = docks_[index];
+    const QString file = panels_dir_ + "/" + dock->objectName().remove("dock_") + ".png";
+    if (dock->grab().save(file)) std::printf("panel: %s\n", file.toLocal8Bit().constData());
+    shootPanel(index + 1);
+  });
+}
+
+void ScreenshotTour::finish() {
+  std::fflush(stdout);
+  QTimer::singleShot(static_cast<int>(1000 * hold_s_), this, [this] {
+    window_->setPromptOnClose(false);
+    window_->close();
+    QApplication::exit(result_);
+  });
 }
 
 }  // namespace eq

@@ -9,6 +9,7 @@
 #include "widgets/antagonist_scatter.h"
 #include "widgets/arm_view.h"
 #include "widgets/cocontraction_panel.h"
+#include "widgets/comparison_plot.h"
 #include "widgets/error_curve_plot.h"
 #include "widgets/history_view.h"
 #include "widgets/parameter_panel.h"
@@ -103,7 +104,8 @@ void MainWindow::connectViews() {
   connect(run_, &RunControls::cancelRequested, this, [this] { host_->cancel(); });
   connect(run_, &RunControls::resetRequested, this, [this] { host_->resetLearner(); });
   // every plot exports from its context menu
-  for (EqPlot* p : std::initializer_list<EqPlot*>{workspace_, error_, histogram_, bars_, scatter_, stiffness_})
+  for (EqPlot* p : std::initializer_list<EqPlot*>{workspace_, error_, histogram_, bars_, scatter_,
+                                                  stiffness_, comparison_})
     connect(p, &EqPlot::exportRequested, this, [this, p](const QString& format) { exportPlot(p, format); });
 }
 
@@ -115,7 +117,9 @@ void MainWindow::reachTo(const Eigen::Vector2d& x, bool clear) {
 }
 
 void MainWindow::showSession(const SessionSnapshot& s) {
-  if (pending_template_) {
+  if (s.after_reset) {
+    // same project, same file (an untitled project stays untitled)
+  } else if (pending_template_) {
     path_.clear();  // a template opens as a new, untitled project
     pending_template_ = false;
   } else {
@@ -156,8 +160,8 @@ void MainWindow::showSession(const SessionSnapshot& s) {
   samples_ = static_cast<int>(s.samples.size());
   budget_ = s.settings.babbling.samples;
   run_->setSamples(samples_, budget_);
-  undo_->clear();
-  setDirty(false);
+  if (!s.after_reset) undo_->clear();  // a reset keeps the edits undoable
+  setDirty(s.after_reset);
   statusBar()->showMessage(tr("%1: %2 samples, x0 = (%3, %4) m").arg(project_name_).arg(samples_)
                                .arg(s.x0_m.x(), 0, 'f', 3).arg(s.x0_m.y(), 0, 'f', 3), 8000);
   emit sessionReady();
@@ -204,8 +208,8 @@ void MainWindow::showNullspace(const NullspaceState& s) {
     arm_->setSnapshot(s.plant);
     bars_->setStimulation({}, s.u, tr("u after %1 projections").arg(s.projections));
   }
-  if (s.has_stiffness)
-    stiffness_->setCurrent(s.stiffness, s.projections == 0 ? tr("at the reached posture")
+  if (s.hasStiffness())
+    stiffness_->setCurrent(*s.stiffness, s.projections == 0 ? tr("at the reached posture")
                                                            : tr("after %1 projections").arg(s.projections));
 }
 
@@ -225,6 +229,16 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: 8 mm)")
                                    .arg(e.circle.mean_path_error_mm, 0, 'f', 2), 10000);
       break;
+    case EvaluationSnapshot::Kind::Compare: {
+      comparison_->setResults(e.methods);
+      comparison_dock_->raise();
+      QStringList parts;
+      for (const MethodResult& m : e.methods)
+        parts << QString("%1 %2 mm").arg(QString::fromStdString(m.name))
+                     .arg(m.ok ? QString::number(m.grid.mean_error_mm, 'f', 1) : tr("failed"));
+      statusBar()->showMessage(tr("comparison after %1 samples: %2").arg(e.samples).arg(parts.join(", ")), 20000);
+      break;
+    }
     case EvaluationSnapshot::Kind::Stiffness: {
       std::vector<std::pair<QString, StiffnessResult>> refs;
       for (const auto& [k, r] : e.with_feedback.ellipses) refs.emplace_back(tr("%1 projections").arg(k), r);

@@ -18,6 +18,7 @@
 #include "widgets/antagonist_scatter.h"
 #include "widgets/arm_view.h"
 #include "widgets/cocontraction_panel.h"
+#include "widgets/comparison_plot.h"
 #include "widgets/error_curve_plot.h"
 #include "widgets/history_view.h"
 #include "widgets/parameter_panel.h"
@@ -91,6 +92,7 @@ void MainWindow::createWidgets() {
   bars_ = new StimulationBars(this);
   scatter_ = new AntagonistScatter(this);
   stiffness_ = new StiffnessEllipsePlot(this);
+  comparison_ = new ComparisonPlot(this);
 }
 
 QDockWidget* MainWindow::addDock(QWidget* widget, const QString& title, const QString& name,
@@ -107,14 +109,19 @@ void MainWindow::createDocks() {
   // plots; under the arm view: the current stimulation and the stiffness ellipse
   setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
-  QDockWidget* run = addDock(run_, tr("Babbling"), "dock_run", Qt::LeftDockWidgetArea);
-  QDockWidget* reach = addDock(reach_, tr("Reach"), "dock_reach", Qt::LeftDockWidgetArea);
-  QDockWidget* cc = addDock(cocontraction_, tr("Co-contraction"), "dock_cocontraction", Qt::LeftDockWidgetArea);
-  auto* scroll = new QScrollArea(this);
-  scroll->setWidget(params_);
-  scroll->setWidgetResizable(true);
-  scroll->setFrameShape(QFrame::NoFrame);
-  QDockWidget* params = addDock(scroll, tr("Parameters"), "dock_parameters", Qt::LeftDockWidgetArea);
+  // control panels scroll rather than force a window taller than a 1280 x 800 laptop screen
+  auto scrolled = [this](QWidget* panel) {
+    auto* scroll = new QScrollArea(this);
+    scroll->setWidget(panel);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    return scroll;
+  };
+  QDockWidget* run = addDock(scrolled(run_), tr("Babbling"), "dock_run", Qt::LeftDockWidgetArea);
+  QDockWidget* reach = addDock(scrolled(reach_), tr("Reach"), "dock_reach", Qt::LeftDockWidgetArea);
+  QDockWidget* cc = addDock(scrolled(cocontraction_), tr("Co-contraction"), "dock_cocontraction",
+                            Qt::LeftDockWidgetArea);
+  QDockWidget* params = addDock(scrolled(params_), tr("Parameters"), "dock_parameters", Qt::LeftDockWidgetArea);
   QDockWidget* history = addDock(history_, tr("History"), "dock_history", Qt::LeftDockWidgetArea);
   setTabPosition(Qt::LeftDockWidgetArea, QTabWidget::North);
   tabifyDockWidget(run, params);
@@ -129,6 +136,9 @@ void MainWindow::createDocks() {
   splitDockWidget(ws, err, Qt::Horizontal);
   splitDockWidget(ws, sc, Qt::Vertical);
   splitDockWidget(err, hist, Qt::Vertical);
+  comparison_dock_ = addDock(comparison_, tr("Comparison"), "dock_comparison", Qt::RightDockWidgetArea);
+  tabifyDockWidget(err, comparison_dock_);
+  err->raise();
   QDockWidget* bars = addDock(bars_, tr("Current u"), "dock_bars", Qt::BottomDockWidgetArea);
   QDockWidget* st = addDock(stiffness_, tr("Stiffness"), "dock_stiffness", Qt::BottomDockWidgetArea);
   splitDockWidget(bars, st, Qt::Horizontal);
@@ -182,10 +192,12 @@ void MainWindow::createActions() {
   evaluate->addAction(tr("&Grid reaching"), this, [this] { host_->evaluateGrid(); }, Qt::CTRL | Qt::Key_G);
   evaluate->addAction(tr("&Circle following"), this, [this] { host_->evaluateCircle(); }, Qt::CTRL | Qt::Key_L);
   evaluate->addAction(tr("&Stiffness modulation"), this, [this] { host_->evaluateStiffness(); }, Qt::CTRL | Qt::Key_K);
-  QAction* compare = evaluate->addAction(tr("Compare &methods"));
-  compare->setEnabled(false);
-  compare->setToolTip(tr("Needs the baselines (distal teacher, weighted inverse, uniform babbling); "
-                         "use 'equilibria compare' when it is available"));
+  evaluate->addSeparator();
+  QAction* compare = evaluate->addAction(tr("Compare &methods (Fig. 6)"), this,
+                                         [this] { host_->compareMethods(); }, Qt::CTRL | Qt::Key_M);
+  compare->setStatusTip(tr("Babble every method (ours, distal teacher, weighted inverse, uniform, "
+                           "lambda = 0, no noise) with this project's budget, then evaluate each on "
+                           "the grid; Esc cancels. 'equilibria compare' does it with several seeds."));
 
   view_menu_ = menuBar()->addMenu(tr("&View"));
   QAction* rest = view_menu_->addAction(tr("Show &rest posture"));

@@ -24,6 +24,7 @@ namespace eq {
 class AntagonistScatter;
 class ArmView;
 class CocontractionPanel;
+class ComparisonPlot;
 class EqPlot;
 class ErrorCurvePlot;
 class HistoryView;
@@ -122,6 +123,8 @@ class MainWindow : public QMainWindow {
   StimulationBars* bars_{nullptr};
   AntagonistScatter* scatter_{nullptr};
   StiffnessEllipsePlot* stiffness_{nullptr};
+  ComparisonPlot* comparison_{nullptr};
+  QDockWidget* comparison_dock_{nullptr};
   QLabel* activity_{nullptr};
   QMenu* recent_menu_{nullptr};
   QMenu* view_menu_{nullptr};

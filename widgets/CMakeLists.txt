@@ -8,6 +8,7 @@ add_library(eq_widgets STATIC
   stimulation_bars.h stimulation_bars.cpp
   antagonist_scatter.h antagonist_scatter.cpp
   stiffness_ellipse_plot.h stiffness_ellipse_plot.cpp
+  comparison_plot.h comparison_plot.cpp
   parameter_panel.h parameter_panel.cpp
   cocontraction_panel.h cocontraction_panel.cpp
   run_controls.h run_controls.cpp

@@ -42,6 +42,7 @@ void ArmView::setReferencePostures(const PlantSnapshot& rest, const PlantSnapsho
 
 void ArmView::setShowRest(bool show) {
   show_rest_ = show;
+  fitView();
   update();
 }
 
@@ -95,7 +96,10 @@ void ArmView::fitView() {
     x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
     y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
   };
-  for (const PlantSnapshot* s : {&rest_, &u0_}) {
+  // the rest posture (hanging) only when it is shown: it would leave half the view empty
+  std::vector<const PlantSnapshot*> postures{&u0_};
+  if (show_rest_) postures.push_back(&rest_);
+  for (const PlantSnapshot* s : postures) {
     for (const Eigen::Vector2d& p : s->skeleton_points_m) add(p);
     for (const MusclePathSnapshot& m : s->muscles)
       for (const Eigen::Vector2d& p : m.points_m) add(p);

@@ -117,10 +117,10 @@ void CocontractionPanel::setState(const NullspaceState& s) {
   progress_->setText(tr("%1 of %2 projections%3").arg(s.projections).arg(s.requested)
                          .arg(s.done ? QString() : tr(" …")));
   drift_->setText(tr("hand drift: %1 mm").arg(s.drift_mm, 0, 'f', 2));
-  if (s.has_stiffness)
+  if (s.hasStiffness())
     stiffness_->setText(tr("stiffness eigenvalues: %1 / %2 N/m")
-                            .arg(s.stiffness.eigenvalues_N_per_m[0], 0, 'f', 1)
-                            .arg(s.stiffness.eigenvalues_N_per_m[1], 0, 'f', 1));
+                            .arg(s.stiffness->eigenvalues_N_per_m[0], 0, 'f', 1)
+                            .arg(s.stiffness->eigenvalues_N_per_m[1], 0, 'f', 1));
 }
 
 }  // namespace eq

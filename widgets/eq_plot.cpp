@@ -36,8 +36,8 @@ void EqPlot::legendBelow(int columns) {
   legend->setFont(f);
   legend->setBorderPen(Qt::NoPen);
   legend->setBrush(Qt::NoBrush);
-  legend->setFillOrder(QCPLegend::foColumnsFirst);
-  legend->setWrap(columns);
+  legend->setWrap(columns);  // before the fill order, which rearranges the existing items
+  legend->setFillOrder(QCPLegend::foColumnsFirst, true);
   legend->setRowSpacing(0);
   legend->setColumnSpacing(6);
   legend->setIconSize(12, 10);

@@ -9,7 +9,10 @@ HistoryView::HistoryView(QWidget* parent) : QTreeWidget(parent) {
   setHeaderLabels({tr("samples"), tr("event"), tr("result / change")});
   setRootIsDecorated(false);
   setAlternatingRowColors(true);
+  header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  header()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
   header()->setSectionResizeMode(2, QHeaderView::Stretch);
+  header()->setStretchLastSection(true);
   setToolTip(tr("Grid evaluations, parameter edits (with the sample count at which they applied) "
                 "and resets"));
 }

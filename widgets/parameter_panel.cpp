@@ -56,7 +56,10 @@ void ParameterPanel::setSettings(const Project& settings) {
   for (auto& [key, edit] : fields_) {
     const QJsonValue v = settingValue(settings, key);
     edit->setEnabled(!v.isUndefined());
-    if (!edit->hasFocus() || !edit->isModified()) edit->setText(settingText(v));
+    if (!edit->hasFocus() || !edit->isModified()) {
+      edit->setText(settingText(v));
+      edit->setCursorPosition(0);  // long lists show their start
+    }
     edit->setModified(false);
     edit->setStyleSheet(QString());
   }

@@ -63,7 +63,17 @@ RunControls::RunControls(QWidget* parent) : QWidget(parent) {
   }
   // the stimulation of the last step, before and after the exploration noise
   table_ = new QTableWidget(2, 0, this);
-  table_->setVerticalHeaderLabels({tr("policy u"), tr("applied u")});
+  table_->setVerticalHeaderLabels({tr("policy"), tr("applied")});
+  QFont cells = table_->font();
+  cells.setPointSizeF(cells.pointSizeF() * 0.85);
+  table_->setFont(cells);
+  table_->horizontalHeader()->setFont(cells);
+  table_->verticalHeader()->setFont(cells);
+  table_->setTextElideMode(Qt::ElideNone);
+  table_->setWordWrap(false);
+  const int row = QFontMetrics(cells).height() + 6;
+  table_->verticalHeader()->setDefaultSectionSize(row);
+  table_->horizontalHeader()->setFixedHeight(row);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionMode(QAbstractItemView::NoSelection);
   table_->setFocusPolicy(Qt::NoFocus);
@@ -71,8 +81,7 @@ RunControls::RunControls(QWidget* parent) : QWidget(parent) {
   table_->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
   table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() +
-                         2 * table_->verticalHeader()->defaultSectionSize() + 4);
+  table_->setFixedHeight(3 * row + 2 * table_->frameWidth());
   table_->setToolTip(tr("The policy's stimulation for the target and the one applied after the "
                         "exploration noise (eq. 11), per muscle"));
   for (QLabel* l : {samples_label_, eta_}) layout->addWidget(l);

@@ -9,7 +9,7 @@ StiffnessEllipsePlot::StiffnessEllipsePlot(QWidget* parent)
     : EqPlot(tr("Stiffness ellipse"), parent) {
   xAxis->setLabel(tr("Fx (N/m)"));
   yAxis->setLabel(tr("Fy (N/m)"));
-  setToolTip(tr("Hand stiffness ellipse: the force F = K d [N/m] for unit hand displacements d for unit displacements d, measured by probing the "
+  setToolTip(tr("Hand stiffness ellipse: the force F = K d [N/m] for unit hand displacements d, measured by probing the "
                 "settled arm with small hand forces. Right-click to export."));
   legendBelow(2);
   // the numbers in a line above the plot
@@ -53,9 +53,9 @@ void StiffnessEllipsePlot::rebuild() {
   if (current_.ok) {
     ellipse(current_, current_label_, QPen(QColor(210, 40, 30), 2.4));
     caption_->setText(tr("eigenvalues %1 / %2 N/m, axis %3°")
-                          .arg(current_.eigenvalues_N_per_m[0], 0, 'f', 1)
-                          .arg(current_.eigenvalues_N_per_m[1], 0, 'f', 1)
-                          .arg(current_.major_axis_angle_rad * 180 / M_PI, 0, 'f', 1));
+                          .arg(current_.eigenvalues_N_per_m[0], 0, 'f', 0)
+                          .arg(current_.eigenvalues_N_per_m[1], 0, 'f', 0)
+                          .arg(current_.major_axis_angle_rad * 180 / M_PI, 0, 'f', 0));
   }
   scheduleReplot();
 }

@@ -17,7 +17,7 @@ WorkspacePlot::WorkspacePlot(QWidget* parent) : EqPlot(tr("Workspace samples"), 
   setToolTip(tr("Workspace (paper Fig. 5a): training targets, sampled equilibria with and without "
                 "exploration noise, x0, the evaluation grid and where its reaches ended, the hand "
                 "path of the circle evaluation. Right-click to export."));
-  legendBelow(4);
+  legendBelow(3);
 }
 
 QCPGraph* WorkspacePlot::scatter(const QColor& color, QCPScatterStyle::ScatterShape shape,

@@ -138,7 +138,7 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
   const std::vector<QCPAxisRect*> panels =
       makePanels(plot, 1, 2, QString("Fig. 6b comparison after %1 samples (mean +- sd over seeds)").arg(budget));
   QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
-  double e_lo = 1e9, e_hi = 0, s_hi = 0;
+  double e_hi = 0, s_hi = 0;
   int k = 0;
   for (const QJsonValue& v : summary) {
     const QJsonObject s = v.toObject();
@@ -175,7 +175,6 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
       label->setText(p == 0 ? QString::number(values[p], 'f', values[p] < 10 ? 2 : 1) : QString::number(values[p], 'f', 3));
       label->setFont(QFont("DejaVu Sans", 9));
     }
-    e_lo = std::min(e_lo, std::max(0.1, values[0] - sds[0]));
     e_hi = std::max(e_hi, values[0] + sds[0]);
     s_hi = std::max(s_hi, values[1] + sds[1]);
   }
@@ -186,7 +185,7 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
     r->axis(QCPAxis::atBottom)->grid()->setVisible(false);
   }
   setLogAxis(panels[0]->axis(QCPAxis::atLeft));
-  panels[0]->axis(QCPAxis::atLeft)->setRange(0.3 * std::min(e_lo, 1.0), e_hi * 2.5);
+  panels[0]->axis(QCPAxis::atLeft)->setRange(0.1, e_hi * 2.5);  // the bars' base
   panels[1]->axis(QCPAxis::atLeft)->setRange(0, s_hi * 1.2);
   setLabels(panels[0], "", "grid error [mm] (log scale)");
   setLabels(panels[1], "", "mean stimulation u");
@@ -200,14 +199,15 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
 void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
   std::vector<std::pair<QString, QString>> runs;  // label, dir
   QStringList seen;
+  int first_seed = 0;
   for (const QJsonValue& sv : cmp.report.value("summary").toArray()) {
     const QString name = sv.toObject().value("method").toString();
     for (const QJsonValue& rv : cmp.report.value("runs").toArray()) {
       const QJsonObject r = rv.toObject();
       if (r.value("method").toString() != name || !r.value("ok").toBool() || seen.contains(name)) continue;
       seen << name;
-      runs.emplace_back(sv.toObject().value("label").toString() + QString(" (seed %1)").arg(r.value("seed").toInt()),
-                        cmp.dir + "/" + r.value("dir").toString());
+      runs.emplace_back(sv.toObject().value("label").toString(), cmp.dir + "/" + r.value("dir").toString());
+      first_seed = r.value("seed").toInt();
     }
   }
   if (runs.empty()) return;
@@ -217,8 +217,8 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
   stylePlot(plot);
   const std::vector<QCPAxisRect*> panels = makePanels(
       plot, rows, cols,
-      elbow ? "Elbow flexor (u1) vs extensor (u2) stimulation in each method's dataset"
-            : "Grid reaching after the full budget: reference (blue) vs reached (orange), per method");
+      elbow ? QString("Elbow flexor (u1) vs extensor (u2) stimulation in each method's dataset (seed %1)").arg(first_seed)
+            : QString("Grid reaching after the full budget, reference (blue) vs reached (orange), seed %1").arg(first_seed));
   std::vector<QCPAxisRect*> equal;
   for (size_t i = 0; i < runs.size(); ++i) {
     QCPAxisRect* r = panels[i];
@@ -247,7 +247,7 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
       r->axis(QCPAxis::atTop)->setLabel(runs[i].first + QString(": %1 mm").arg(e, 0, 'f', 1));
       equal.push_back(r);
     }
-    r->axis(QCPAxis::atTop)->setLabelFont(QFont("DejaVu Sans", 10, QFont::Bold));
+    r->axis(QCPAxis::atTop)->setLabelFont(QFont("DejaVu Sans", 9, QFont::Bold));
   }
   // a shared range on the grid panels, so that the methods compare at one scale
   if (!elbow) {
@@ -264,11 +264,11 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
     out.save(plot, "fig5b_elbow_stimulation_per_method",
              "Elbow flexor vs extensor stimulation in each method's dataset (first seed); points on the axes "
              "are samples with a zero component (paper: 910 of 1200 for lambda = 0, 133 for lambda = 1)",
-             380 * cols, 360 * rows + 40, equal);
+             400 * cols, 370 * rows + 40, equal);
   else
     out.save(plot, "fig6c_grid_reaching_per_method",
              "Grid reaching of every method after the full budget (first seed), one scale for all panels",
-             380 * cols, 360 * rows + 40, equal);
+             400 * cols, 370 * rows + 40, equal);
 }
 
 }  // namespace

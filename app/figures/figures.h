@@ -90,6 +90,15 @@ RunData loadRun(const QString& dir);
 /// Figures whose data are missing are skipped with a note.
 void runFigures(const RunData& run, FigureWriter& out, bool robot_panels);
 
+/// Parts of runFigures, one file each.
+void stiffnessFigures(const RunData& run, FigureWriter& out);
+void trainingPrecisionFigure(const RunData& run, FigureWriter& out);
+void meanStimulationFigure(const RunData& run, FigureWriter& out);
+/// The run's control names (from its trained project), or u1..um.
+std::vector<std::string> controlNames(const RunData& run, int m);
+/// Number of columns prefix1, prefix2, ... in a table.
+int controlCount(const CsvTable& t, const QString& prefix);
+
 /// What a compare directory (`equilibria compare --out DIR`) holds.
 struct CompareData {
   QString dir;

@@ -1,5 +1,6 @@
 // Figures of one run directory: Fig. 4a/4b (grid, circle), 5a/5b (samples, elbow stimulation),
-// 7a/7b (stiffness), this run's error curve, and for a robot run Fig. 8a-d.
+// this run's error curve, Fig. 7 (stiffness_figures.cpp), and for a robot run Fig. 8a-d
+// (8b/8c in robot_figures.cpp).
 #include <QDir>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -16,7 +17,6 @@ namespace {
 
 constexpr int kDisc = QCPScatterStyle::ssDisc;
 constexpr int kCircle = QCPScatterStyle::ssCircle;
-constexpr int kCross = QCPScatterStyle::ssCross;
 constexpr int kPlus = QCPScatterStyle::ssPlus;
 
 struct ArmPoses {
@@ -37,27 +37,6 @@ ArmPoses armPoses(const Project& p) {
     a.message = e.what();
   }
   return a;
-}
-
-std::vector<std::string> controlNames(const RunData& run, int m) {
-  std::vector<std::string> names;
-  if (run.project) {
-    try {
-      names = projectControlNames(*run.project);
-    } catch (const std::exception&) {
-    }
-  }
-  if (static_cast<int>(names.size()) != m) {
-    names.clear();
-    for (int i = 0; i < m; ++i) names.push_back("u" + std::to_string(i + 1));
-  }
-  return names;
-}
-
-int controlCount(const CsvTable& t, const QString& prefix) {
-  int m = 0;
-  while (t.col(prefix + QString::number(m + 1)) >= 0) ++m;
-  return m;
 }
 
 void drawArm(QCPAxisRect* r, const std::vector<Eigen::Vector2d>& pts, const QColor& c,
@@ -130,11 +109,21 @@ void circleFigure(const RunData& run, FigureWriter& out) {
            900, 760, {r});
 }
 
-void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, const QString& fig) {
+void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, const QString& fig,
+                   bool draw_arm) {
   QCustomPlot plot;
   stylePlot(plot);
   QCPAxisRect* r = plot.axisRect();
-  QCPLegend* legend = legendOf(plot, r, Qt::AlignBottom | Qt::AlignRight);
+  // the legend sits right of the plot: the samples and the arm fill the axis rect
+  QCPLegend* legend = plot.legend;
+  r->insetLayout()->take(legend);
+  auto* side = new QCPLayoutGrid;  // legend on top, an empty element below takes the height
+  plot.plotLayout()->addElement(0, 1, side);
+  plot.plotLayout()->setColumnStretchFactor(1, 0.001);
+  side->addElement(0, 0, legend);
+  side->addElement(1, 0, new QCPLayoutElement(&plot));
+  side->setRowStretchFactor(0, 0.001);
+  legend->setVisible(true);
   const auto noisy = run.dataset.values("noisy"), usable = run.dataset.values("usable");
   const auto x = run.dataset.values("x_m"), y = run.dataset.values("y_m");
   std::vector<double> nx, ny, qx, qy;
@@ -166,7 +155,7 @@ void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, c
     const double y0 = *std::min_element(gy.begin(), gy.end()), y1 = *std::max_element(gy.begin(), gy.end());
     addCurve(r, {x0, x1, x1, x0, x0}, {y0, y0, y1, y1, y0}, QPen(Qt::black, 2), "evaluation range", legend);
   }
-  if (run.project) {
+  if (run.project && draw_arm) {
     const ArmPoses arm = armPoses(*run.project);
     drawArm(r, arm.rest, QColor(160, 160, 160), "arm at rest (u = 0)", legend);
     drawArm(r, arm.at_u0, QColor(30, 30, 30), "arm at u0 (x0)", legend);
@@ -174,11 +163,12 @@ void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, c
   }
   setLabels(r, "x [m]", "y [m]");
   fitRanges(r, 0.06);
-  addTitle(plot, QString("%1 sampled equilibria, training targets, evaluation range, arm").arg(fig));
+  addTitle(plot, QString("%1 sampled equilibria, training targets, evaluation range%2").arg(fig)
+                     .arg(draw_arm ? ", arm at rest and at u0" : ""));
   out.save(plot, name, QString("%1: the %2 sampled hand equilibria (orange: with exploration noise), the training "
-                               "targets, the evaluation range (black box) and the arm at rest and at u0")
-                           .arg(fig).arg(x.size()),
-           900, 860, {r});
+                               "targets, the evaluation range (black box)%3")
+                           .arg(fig).arg(x.size()).arg(draw_arm ? " and the arm at rest and at u0" : ""),
+           1150, 860, {r});
 }
 
 void elbowFigure(const RunData& run, FigureWriter& out) {
@@ -245,164 +235,29 @@ void curveFigure(const RunData& run, FigureWriter& out, const QString& name, con
            900, 620);
 }
 
-void stiffnessFigures(const RunData& run, FigureWriter& out) {
-  const QJsonObject fb = run.report.value("stiffness_with_feedback").toObject();
-  const QJsonObject nofb = run.report.value("stiffness_without_feedback").toObject();
-  const QJsonArray ellipses = fb.value("ellipses").toArray();
-  if (!fb.value("ok").toBool() || ellipses.isEmpty()) {
-    out.note("Figs. 7a/7b skipped: the run has no stiffness evaluation (evaluation.stiffness_enabled).");
-    return;
-  }
-  // 7a: the ellipse {K d : |d| = 1} of each measured K
-  {
-    QCustomPlot plot;
-    stylePlot(plot);
-    QCPAxisRect* r = plot.axisRect();
-    QCPLegend* legend = legendOf(plot, r, Qt::AlignTop | Qt::AlignRight);
-    int i = 0;
-    for (const QJsonValue& v : ellipses) {
-      const QJsonObject o = v.toObject();
-      const QJsonArray K = o.value("K_N_per_m").toArray();
-      const QJsonArray ev = o.value("eigenvalues_N_per_m").toArray();
-      std::vector<double> x, y;
-      for (int k = 0; k <= 180; ++k) {
-        const double a = 2 * M_PI * k / 180;
-        x.push_back(K.at(0).toDouble() * std::cos(a) + K.at(1).toDouble() * std::sin(a));
-        y.push_back(K.at(2).toDouble() * std::cos(a) + K.at(3).toDouble() * std::sin(a));
-      }
-      const int k = o.value("projections").toInt();
-      const QString label = k == 0 ? "u_pi = pi(x_ref)" : QString("u_%1").arg(k);
-      addCurve(r, x, y, QPen(paletteColor(i++), 2.5),
-               QString("%1 (%2 projections): %3 / %4 N/m").arg(label).arg(k)
-                   .arg(ev.at(1).toDouble(), 0, 'f', 0).arg(ev.at(0).toDouble(), 0, 'f', 0), legend);
-    }
-    setLabels(r, "force per unit displacement, x [N/m]", "force per unit displacement, y [N/m]");
-    fitRanges(r, 0.08);
-    const QJsonArray xr = run.project ? QJsonArray{run.project->evaluation.stiffness.x_ref_m.x(),
-                                                   run.project->evaluation.stiffness.x_ref_m.y()}
-                                      : QJsonArray{0.5, 0.0};
-    addTitle(plot, QString("Fig. 7a hand stiffness ellipses at x = (%1, %2) m").arg(xr.at(0).toDouble(), 0, 'f', 2)
-                       .arg(xr.at(1).toDouble(), 0, 'f', 2));
-    QStringList ks;
-    for (const QJsonValue& v : ellipses) ks << QString::number(v.toObject().value("projections").toInt());
-    out.save(plot, "fig7a_stiffness_ellipses",
-             QString("Fig. 7a: measured hand stiffness K d for unit displacements d (major / minor eigenvalue "
-                     "in the legend) after %1 nullspace projections (eq. 14)").arg(ks.join(" / ")),
-             860, 800, {r});
-  }
-  // 7b: stimulation and muscle force vs projections (with feedback)
-  const int m = controlCount(run.stiffness, "u");
-  if (m == 0) return;
-  const std::vector<std::string> names = controlNames(run, m);
-  QCustomPlot plot;
-  stylePlot(plot);
-  const QJsonArray d1 = fb.value("final_drift_mm").toArray(), d0 = nofb.value("final_drift_mm").toArray();
-  const std::vector<QCPAxisRect*> panels = makePanels(
-      plot, 2, 1,
-      QString("Fig. 7b stimulation and muscle force vs nullspace projections (eq. 14)\n"
-              "final hand drift (x, y): %1, %2 mm with feedback; %3, %4 mm without")
-          .arg(d1.at(0).toDouble(), 0, 'f', 1).arg(d1.at(1).toDouble(), 0, 'f', 1)
-          .arg(d0.at(0).toDouble(), 0, 'f', 1).arg(d0.at(1).toDouble(), 0, 'f', 1));
-  std::vector<double> k;
-  std::vector<std::vector<double>> u(m), f(m);
-  const auto feedback = run.stiffness.values("feedback"), proj = run.stiffness.values("projection");
-  for (size_t row = 0; row < proj.size(); ++row) {
-    if (feedback[row] != 1) continue;
-    k.push_back(proj[row]);
-    for (int i = 0; i < m; ++i) {
-      u[i].push_back(run.stiffness.rows[row][run.stiffness.col(QString("u%1").arg(i + 1))]);
-      f[i].push_back(run.stiffness.rows[row][run.stiffness.col(QString("force_N_%1").arg(i + 1))]);
-    }
-  }
-  QCPLegend* legend = legendOf(plot, panels[0], Qt::AlignTop | Qt::AlignLeft);
-  legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
-  legend->setWrap(3);
-  for (int i = 0; i < m; ++i) {
-    addCurve(panels[0], k, u[i], QPen(paletteColor(i), 2), QString::fromStdString(names[i]), legend);
-    addCurve(panels[1], k, f[i], QPen(paletteColor(i), 2), "", nullptr);
-  }
-  setLabels(panels[0], "nullspace projections", "stimulation u");
-  setLabels(panels[1], "nullspace projections", "muscle force [N]");
-  for (QCPAxisRect* r : panels) fitRanges(r, 0.05), r->axis(QCPAxis::atLeft)->setRangeLower(0.0);
-  panels[0]->axis(QCPAxis::atLeft)->setRangeUpper(panels[0]->axis(QCPAxis::atLeft)->range().upper * 1.25);
-  out.save(plot, "fig7b_stimulation_force",
-           QString("Fig. 7b: muscle stimulations (top) and forces (bottom) over %5 nullspace projections with "
-                   "feedback; final hand drift %1, %2 mm (paper: 1, 2 mm; without feedback 8, 20 mm, here %3, %4 mm)")
-               .arg(d1.at(0).toDouble(), 0, 'f', 1).arg(d1.at(1).toDouble(), 0, 'f', 1)
-               .arg(d0.at(0).toDouble(), 0, 'f', 1).arg(d0.at(1).toDouble(), 0, 'f', 1)
-               .arg(k.empty() ? 0 : static_cast<int>(k.back())),
-           900, 860);
-}
-
-/// Fig. 8b: mean reaching error of the noise-free training samples per batch of 100.
-void trainingPrecisionFigure(const RunData& run, FigureWriter& out) {
-  const auto x = run.dataset.values("x_m"), y = run.dataset.values("y_m");
-  const auto xr = run.dataset.values("x_ref_m"), yr = run.dataset.values("y_ref_m");
-  const auto noisy = run.dataset.values("noisy"), usable = run.dataset.values("usable");
-  std::vector<double> batch, err, sd;
-  for (size_t b0 = 1; b0 < x.size(); b0 += 100) {
-    std::vector<double> e;
-    for (size_t i = b0; i < std::min(x.size(), b0 + 100); ++i)
-      if (noisy[i] == 0 && usable[i] != 0) e.push_back(1e3 * std::hypot(x[i] - xr[i], y[i] - yr[i]));
-    if (e.empty()) continue;
-    double mu = 0, s = 0;
-    for (double v : e) mu += v / e.size();
-    for (double v : e) s += (v - mu) * (v - mu);
-    batch.push_back(std::min(x.size() - 1, b0 + 99));
-    err.push_back(mu);
-    sd.push_back(e.size() > 1 ? std::sqrt(s / (e.size() - 1)) : 0.0);
-  }
-  if (batch.empty()) return;
-  QCustomPlot plot;
-  stylePlot(plot);
-  QCPAxisRect* r = plot.axisRect();
-  QCPGraph* g = addScatter(r, batch, err, paletteColor(0), kDisc, 7, "", nullptr);
-  g->setLineStyle(QCPGraph::lsLine);
-  g->setPen(QPen(paletteColor(0), 2));
-  auto* bars = new QCPErrorBars(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
-  bars->setDataPlottable(g);
-  bars->setData(QVector<double>(sd.begin(), sd.end()));
-  setLabels(r, "samples", "reaching error of the training reaches [mm]");
-  fitRanges(r, 0.08);
-  r->axis(QCPAxis::atLeft)->setRangeLower(0.0);
-  addTitle(plot, "Fig. 8b mean reaching precision during training, per batch of 100 samples (no noise)");
-  out.save(plot, "fig8b_training_precision",
-           "Fig. 8b: mean +- sd distance of the reached equilibrium from its training target, per batch of "
-           "100 samples, samples with exploration noise excluded", 900, 620);
-}
-
-/// Fig. 8c: mean stimulation per muscle over the evaluation solutions.
-void meanStimulationFigure(const RunData& run, FigureWriter& out) {
-  const int m = controlCount(run.grid, "u");
-  if (m == 0) return;
-  const std::vector<std::string> names = controlNames(run, m);
-  QCustomPlot plot;
-  stylePlot(plot);
-  QCPAxisRect* r = plot.axisRect();
-  QVector<double> keys, means;
-  QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
-  for (int i = 0; i < m; ++i) {
-    const auto v = run.grid.values(QString("u%1").arg(i + 1));
-    double mu = 0;
-    for (double x : v) mu += x / v.size();
-    keys << i + 1;
-    means << mu;
-    ticker->addTick(i + 1, QString::fromStdString(names[i]));
-  }
-  auto* bars = new QCPBars(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
-  bars->setData(keys, means);
-  bars->setBrush(paletteColor(0));
-  bars->setPen(Qt::NoPen);
-  r->axis(QCPAxis::atBottom)->setTicker(ticker);
-  r->axis(QCPAxis::atBottom)->setRange(0.3, m + 0.7);
-  r->axis(QCPAxis::atLeft)->setRange(0, *std::max_element(means.begin(), means.end()) * 1.2);
-  setLabels(r, "muscle", "mean stimulation u (evaluation)");
-  addTitle(plot, "Fig. 8c mean muscle stimulation of the learned policy on the evaluation grid");
-  out.save(plot, "fig8c_mean_stimulation",
-           "Fig. 8c: mean stimulation of each muscle over the evaluation grid solutions", 820, 600);
-}
 
 }  // namespace
+
+std::vector<std::string> controlNames(const RunData& run, int m) {
+  std::vector<std::string> names;
+  if (run.project) {
+    try {
+      names = projectControlNames(*run.project);
+    } catch (const std::exception&) {
+    }
+  }
+  if (static_cast<int>(names.size()) != m) {
+    names.clear();
+    for (int i = 0; i < m; ++i) names.push_back("u" + std::to_string(i + 1));
+  }
+  return names;
+}
+
+int controlCount(const CsvTable& t, const QString& prefix) {
+  int m = 0;
+  while (t.col(prefix + QString::number(m + 1)) >= 0) ++m;
+  return m;
+}
 
 void drawReaching(QCustomPlot& plot, QCPAxisRect* r, const CsvTable& grid, QCPLegend* legend) {
   const auto xr = grid.values("x_ref_m"), yr = grid.values("y_ref_m");
@@ -446,7 +301,7 @@ void runFigures(const RunData& run, FigureWriter& out, bool robot_panels) {
   if (!run.project_error.isEmpty())
     out.note("Run " + run.dir + ": " + run.project_error + " (training targets and the arm are not drawn).");
   if (robot_panels) {
-    if (!run.dataset.empty()) samplesFigure(run, out, "fig8a_samples", "Fig. 8a");
+    if (!run.dataset.empty()) samplesFigure(run, out, "fig8a_samples", "Fig. 8a", false);
     if (!run.dataset.empty()) trainingPrecisionFigure(run, out);
     if (!run.grid.empty()) meanStimulationFigure(run, out);
     if (!run.grid.empty()) gridFigure(run, out, "fig8d_grid_reaching", "Fig. 8d", true);
@@ -454,7 +309,7 @@ void runFigures(const RunData& run, FigureWriter& out, bool robot_panels) {
   }
   if (!run.grid.empty()) gridFigure(run, out, "fig4a_grid_reaching", "Fig. 4a", false);
   circleFigure(run, out);
-  if (!run.dataset.empty()) samplesFigure(run, out, "fig5a_samples", "Fig. 5a");
+  if (!run.dataset.empty()) samplesFigure(run, out, "fig5a_samples", "Fig. 5a", true);
   if (!run.dataset.empty()) elbowFigure(run, out);
   curveFigure(run, out, "fig6a_run_error_vs_samples", "Fig. 6a (ours only)");
   stiffnessFigures(run, out);

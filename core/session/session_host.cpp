@@ -66,6 +66,9 @@ void SessionHost::evaluateGrid() {
 void SessionHost::evaluateCircle() {
   post([w = worker_] { w->evaluateCircle(); });
 }
+void SessionHost::compareMethods() {
+  post([w = worker_] { w->compareMethods(); });
+}
 void SessionHost::evaluateStiffness() {
   post([w = worker_] { w->evaluateStiffness(); });
 }

@@ -47,6 +47,7 @@ class SessionHost : public QObject {
   void evaluateGrid();
   void evaluateCircle();
   void evaluateStiffness();
+  void compareMethods();
 
  private:
   template <typename F>

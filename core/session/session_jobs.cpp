@@ -94,10 +94,7 @@ void SessionWorker::reach(const ReachRequest& rq) {
   ns.u = u;
   ns.drift_mm = 1e3 * (x - rq.x_ref_m).norm();
   ns.plant = plant.snapshot();
-  if (!aborting()) {
-    ns.stiffness = measureLiveStiffness(u);
-    ns.has_stiffness = ns.stiffness.ok;
-  }
+  if (!aborting()) ns.stiffness = std::make_shared<const StiffnessResult>(measureLiveStiffness(u));
   ns.done = true;
   endJob();
   emit nullspaceChanged(ns);
@@ -198,8 +195,8 @@ void SessionWorker::processNullspace() {
   }
   NullspaceState done = state(true);
   if (rq.measure_stiffness) {
-    done.stiffness = measureLiveStiffness(s.nullspace_u);
-    done.has_stiffness = done.stiffness.ok && !superseded();
+    const StiffnessResult k = measureLiveStiffness(s.nullspace_u);
+    if (!superseded()) done.stiffness = std::make_shared<const StiffnessResult>(k);
   }
   endJob();
   emit nullspaceChanged(done);

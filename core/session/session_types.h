@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <QMetaType>
 #include <QString>
+#include <memory>
 #include <vector>
 
 #include "core/eval/evaluation.h"
@@ -22,6 +23,7 @@ namespace eq {
 struct SessionSnapshot {
   Project settings;            ///< dataset and network stripped; history kept
   QString file_path;           ///< empty for an unsaved project
+  bool after_reset{false};     ///< a learner reset (the dataset differs from the file)
   PlantInfo info;
   bool initialised{false};     ///< the learner has x0 and a model
   Eigen::Vector2d x0_m{Eigen::Vector2d::Zero()};
@@ -101,25 +103,41 @@ struct NullspaceState {
   Eigen::VectorXd u;
   double drift_mm{0.0};         ///< |x - x_ref|
   PlantSnapshot plant;
-  bool has_stiffness{false};
-  StiffnessResult stiffness;
+  /// Measured at the end of a request (null while it runs). On the heap: Qt allocates queued
+  /// signal arguments with plain operator new (16-byte aligned), too little for the Matrix2d in
+  /// StiffnessResult under AVX.
+  std::shared_ptr<const StiffnessResult> stiffness;
+  bool hasStiffness() const { return stiffness && stiffness->ok; }
   bool done{false};             ///< the request is complete
+};
+
+/// One method of the comparison (paper Fig. 6): babbled from u0 with the project's budget on a
+/// fresh plant, then evaluated on the grid.
+struct MethodResult {
+  std::string name, label;     ///< "ours" / "goal-directed babbling + eq. 4", ...
+  bool ok{false};
+  std::string message;         ///< why it failed
+  int samples{0};
+  ReachSummary grid;           ///< unsettled reaches counted where the timeout left the hand
+  double wall_s{0.0};
 };
 
 /// Result of an evaluation run from the GUI (or every K samples while babbling).
 struct EvaluationSnapshot {
-  enum class Kind { Grid, Circle, Stiffness };
+  enum class Kind { Grid, Circle, Stiffness, Compare };
   Kind kind{Kind::Grid};
   int samples{0};
   bool during_babbling{false};
   GridEvaluation grid;
   CircleEvaluation circle;
   StiffnessRun with_feedback, without_feedback;
+  std::vector<MethodResult> methods;
   bool ok{true};
   QString message;
 };
 
-/// Registers the types above (and Eigen vectors) for queued connections. Idempotent.
+/// Registers the types above for queued connections. Idempotent. Each type is at most 16-byte
+/// aligned (checked at compile time), as Qt's queued connections require.
 void registerSessionTypes();
 
 /// The settings part of a project (dataset and network removed).

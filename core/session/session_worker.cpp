@@ -92,7 +92,8 @@ std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project proj
   }
 }
 
-void SessionWorker::install(std::unique_ptr<Session> session, const QString& path) {
+void SessionWorker::install(std::unique_ptr<Session> session, const QString& path,
+                            bool after_reset) {
   // a new session ends the previous one's run
   run_total_ = run_done_ = 0;
   paused_ = false;
@@ -100,7 +101,9 @@ void SessionWorker::install(std::unique_ptr<Session> session, const QString& pat
   session_ = std::move(session);
   path_ = path;
   babbling_wall_s_.store(0.0);
-  emit sessionChanged(snapshot());
+  SessionSnapshot s = snapshot();
+  s.after_reset = after_reset;
+  emit sessionChanged(s);
   idle();
 }
 
@@ -185,7 +188,7 @@ void SessionWorker::resetLearner() {
     idle();
     return;
   }
-  install(std::move(s), path_);
+  install(std::move(s), path_, true);
 }
 
 void SessionWorker::appendHistory(const HistoryEntry& entry) {

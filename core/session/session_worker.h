@@ -61,6 +61,9 @@ class SessionWorker : public QObject {
   void evaluateGrid();
   void evaluateCircle();
   void evaluateStiffness();
+  /// The paper's method comparison (core/learn/baselines.h): every method babbles the project's
+  /// budget from u0 on a fresh plant and is evaluated on the grid. Cancellable.
+  void compareMethods();
 
  signals:
   void sessionChanged(eq::SessionSnapshot snapshot);
@@ -82,7 +85,7 @@ class SessionWorker : public QObject {
   struct Session;
   void babbleNext();
   void processNullspace();
-  void install(std::unique_ptr<Session> session, const QString& path);
+  void install(std::unique_ptr<Session> session, const QString& path, bool after_reset = false);
   std::unique_ptr<Session> buildSession(Project project, QString* error);
   void setStatus(RunStatus::Activity activity, const QString& text, int done = 0, int total = 0,
                  double eta_s = -1.0);

@@ -139,13 +139,14 @@ class TestMainWindow : public QObject {
     w.setPromptOnClose(false);
     w.show();
     QVERIFY(openFast(w));
-    QSignalSpy settings(w.session()->worker(), &SessionWorker::settingsChanged);
+    int settings = 0;  // counted on this thread (QSignalSpy would record on the worker's)
+    connect(w.session()->worker(), &SessionWorker::settingsChanged, this, [&] { ++settings; });
     QLineEdit* lambda = w.parameterPanel()->field("policy.lambda");
     lambda->setText("0.3");
     emit lambda->editingFinished();
     QCOMPARE(w.undoStack()->count(), 1);
     QTRY_COMPARE(lambda->text(), QString("0.3"));
-    QTRY_VERIFY(settings.count() >= 1);
+    QTRY_VERIFY(settings >= 1);
     w.undoStack()->undo();
     QTRY_COMPARE(lambda->text(), QString("1"));
     w.undoStack()->redo();
@@ -160,6 +161,12 @@ class TestMainWindow : public QObject {
     QVERIFY(ready.wait(60000));
     QVERIFY(w.projectPath().isEmpty());
     QVERIFY(w.windowTitle().contains("untitled"));
+    QVERIFY(!w.isDirty());
+    // a reset keeps it untitled (Save must not overwrite the bundled template) and unsaved
+    w.session()->resetLearner();
+    QVERIFY(ready.wait(60000));
+    QVERIFY(w.projectPath().isEmpty());
+    QVERIFY(w.isDirty());
   }
 };
 

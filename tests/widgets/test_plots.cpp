@@ -5,6 +5,7 @@
 #include <QTemporaryDir>
 
 #include "widgets/antagonist_scatter.h"
+#include "widgets/comparison_plot.h"
 #include "widgets/error_curve_plot.h"
 #include "widgets/plot_export.h"
 #include "widgets/stiffness_ellipse_plot.h"
@@ -75,8 +76,20 @@ class TestPlots : public QObject {
     k.eigenvalues_N_per_m << 88, 312;
     st.setCurrent(k, "now");
     QVERIFY(st.hasCurrent());
+    ComparisonPlot cmp;
+    MethodResult ours;
+    ours.name = "ours";
+    ours.ok = true;
+    ours.samples = 200;
+    ours.grid.mean_error_mm = 2.1;
+    MethodResult uniform = ours;
+    uniform.name = "uniform";
+    uniform.grid.mean_error_mm = 80;
+    cmp.setResults({ours, uniform});
+    QCOMPARE(cmp.methodCount(), 2);
+    QVERIFY(cmp.csv().contains("uniform"));
     int n = 0;
-    for (EqPlot* p : std::initializer_list<EqPlot*>{&ws, &err, &hist, &bars, &sc, &st}) {
+    for (EqPlot* p : std::initializer_list<EqPlot*>{&ws, &err, &hist, &bars, &sc, &st, &cmp}) {
       for (const char* suffix : {"png", "pdf", "csv"}) {
         const QString path = dir.filePath(QString("plot%1.%2").arg(n).arg(suffix));
         QString error;

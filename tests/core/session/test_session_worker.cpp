@@ -5,6 +5,7 @@
 
 #include <QTemporaryDir>
 
+#include "core/learn/baselines.h"
 #include "core/session/session_host.h"
 
 using namespace eq;
@@ -234,7 +235,7 @@ class TestSessionWorker : public QObject {
     reachAndWait(target, 4);
     QVERIFY(QTest::qWaitFor([&] { return !states.isEmpty(); }, 10000));
     const NullspaceState start = states.last();
-    QVERIFY(start.has_stiffness);
+    QVERIFY(start.hasStiffness());
     NullspaceRequest r;
     r.delta_a = Eigen::VectorXd::Zero(6);
     r.delta_a << 0.1, 0, 0.1, 0, 0.1, 0;
@@ -248,8 +249,8 @@ class TestSessionWorker : public QObject {
     QCOMPARE(end.projections, 40);
     QVERIFY(end.u.sum() > start.u.sum() + 0.05);
     QVERIFY2(end.drift_mm < 3.0, qPrintable(QString::number(end.drift_mm)));
-    QVERIFY(end.has_stiffness);
-    QVERIFY(end.stiffness.eigenvalues_N_per_m[1] > start.stiffness.eigenvalues_N_per_m[1]);
+    QVERIFY(end.hasStiffness());
+    QVERIFY(end.stiffness->eigenvalues_N_per_m[1] > start.stiffness->eigenvalues_N_per_m[1]);
   }
 
   void onlyTheLatestNullspaceRequestIsCarriedOut() {
@@ -293,6 +294,33 @@ class TestSessionWorker : public QObject {
     const EvaluationSnapshot st = evaluations[2];
     QVERIFY(st.with_feedback.ok && st.without_feedback.ok);
     QVERIFY(!st.with_feedback.ellipses.empty());
+  }
+
+  void comparisonBabblesEveryMethodAndEvaluatesIt() {
+    host_->applySetting("babbling.samples", 25.0);
+    Spy<EvaluationSnapshot> evaluations(host_->worker(), &SessionWorker::evaluationDone);
+    host_->compareMethods();
+    QVERIFY(QTest::qWaitFor([&] { return evaluations.count() == 1; }, 300000));
+    const EvaluationSnapshot& e = evaluations.last();
+    QCOMPARE(e.kind, EvaluationSnapshot::Kind::Compare);
+    QCOMPARE(e.methods.size(), allMethods().size());
+    for (const MethodResult& m : e.methods) {
+      QVERIFY2(m.ok, m.message.c_str());
+      QCOMPARE(m.samples, 25);
+      QCOMPARE(m.grid.count, 16);
+      QVERIFY(m.grid.mean_error_mm > 0);
+    }
+    QCOMPARE(e.methods.front().name, std::string("ours"));
+    QCOMPARE(lastStatus(*status_).activity, RunStatus::Activity::Idle);
+  }
+
+  void cancelStopsAComparison() {
+    host_->compareMethods();
+    QVERIFY(QTest::qWaitFor([&] { return lastStatus(*status_).activity == RunStatus::Activity::Evaluating; }, 30000));
+    host_->cancel();
+    QVERIFY(QTest::qWaitFor([&] { return !failed_->isEmpty(); }, 60000));
+    QVERIFY(failed_->last().contains("cancelled"));
+    QVERIFY(QTest::qWaitFor([&] { return lastStatus(*status_).activity == RunStatus::Activity::Idle; }, 30000));
   }
 
   void pauseHoldsTheRunAndResumeFinishesIt() {
