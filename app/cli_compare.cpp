@@ -239,6 +239,9 @@ int compareCommand(const std::vector<std::string>& args) {
   std::stable_sort(queue.begin(), queue.end(),
                    [](const Job& a, const Job& b) { return costRank(a.method) < costRank(b.method); });
   jobs = std::min<int>(jobs, static_cast<int>(queue.size()));
+  // parallel runs each train on one thread; a lone run may take a second core for training
+  if (jobs > 1)
+    for (Job& j : queue) j.project.babbling.model.training.threads = 1;
   std::fprintf(stderr, "compare: %zu runs (%zu methods x %zu seeds), %d samples each, %d in parallel\n",
                queue.size(), methods.size(), seeds.size(), base.babbling.samples, jobs);
 

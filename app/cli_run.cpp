@@ -270,6 +270,12 @@ int runCommand(const std::vector<std::string>& args) {
   for (size_t i = 0; i < circle.hand_m.size(); ++i)
     cc += QString("%1,%2,%3\n").arg(circle.time_s[i]).arg(circle.hand_m[i].x(), 0, 'g', 10).arg(circle.hand_m[i].y(), 0, 'g', 10);
   writeText(dir + "circle.csv", cc);
+  QString cs = "target,x_ref_m,y_ref_m,x_m,y_m\n";  // the same stimulations held to equilibrium
+  for (size_t i = 0; i < circle.static_hand_m.size(); ++i)
+    cs += QString("%1,%2,%3,%4,%5\n").arg(i).arg(circle.targets[i].x(), 0, 'g', 10)
+              .arg(circle.targets[i].y(), 0, 'g', 10).arg(circle.static_hand_m[i].x(), 0, 'g', 10)
+              .arg(circle.static_hand_m[i].y(), 0, 'g', 10);
+  writeText(dir + "circle_static.csv", cs);
   QString sc = "feedback,projection," + header("u", m) + "," + header("force_N_", m) + ",x_m,y_m,drift_x_mm,drift_y_mm\n";
   for (const StiffnessRun* run : {&with_fb, &without_fb})
     for (const StiffnessIteration& it : run->iterations)
@@ -285,6 +291,11 @@ int runCommand(const std::vector<std::string>& args) {
 
   const BabblingTimings& tm = babbler.timings();
   const double flop = 3.0 * 2.0 * babbler.model().forwardMacsPerSample() * double(tm.sample_epochs);
+  std::vector<int> layer_sizes{babbler.model().inputDim()};
+  for (int h : project.babbling.model.mlp.hidden_sizes) layer_sizes.push_back(h);
+  layer_sizes.push_back(babbler.model().outputDim());
+  const int train_threads = ForwardModel::trainingKernels() == std::string("avx512")
+                                ? trainingThreads(project.babbling.model.training, layer_sizes) : 1;
   auto stiffnessJson = [&](const StiffnessRun& r) {
     QJsonArray ellipses;
     for (const auto& [k, e] : r.ellipses) ellipses.append(ellipseJson(k, e));
@@ -323,7 +334,9 @@ int runCommand(const std::vector<std::string>& args) {
                              {"duration_s", ev.circle_duration_s},
                              {"mean_path_error_mm", circle.mean_path_error_mm},
                              {"max_path_error_mm", circle.max_path_error_mm},
-                             {"mean_target_error_mm", circle.mean_target_error_mm}}},
+                             {"mean_target_error_mm", circle.mean_target_error_mm},
+                             {"static_path_error_mm", circle.static_path_error_mm},
+                             {"static_target_error_mm", circle.static_target_error_mm}}},
       {"stiffness_with_feedback", stiffnessJson(with_fb)},
       {"stiffness_without_feedback", stiffnessJson(without_fb)},
       {"timing", QJsonObject{{"total_s", total_s}, {"babbling_s", babbling_s},
@@ -333,7 +346,9 @@ int runCommand(const std::vector<std::string>& args) {
                              {"sample_epochs", static_cast<double>(tm.sample_epochs)},
                              {"minibatch_steps", static_cast<double>(tm.minibatch_steps)},
                              {"training_sample_epochs_per_s", tm.sample_epochs / std::max(tm.train_s, 1e-9)},
-                             {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9}}},
+                             {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9},
+                             {"training_kernels", ForwardModel::trainingKernels()},
+                             {"training_threads", train_threads}}},
       {"paper", QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},
                             {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
@@ -363,6 +378,7 @@ int runCommand(const std::vector<std::string>& args) {
   if (circle.ok) {
     std::printf("%-44s %18.2f %18.1f\n", "circle: mean distance from the circle (mm)", circle.mean_path_error_mm, 8.0);
     std::printf("%-44s %18.2f %18s\n", "circle: mean distance to active target (mm)", circle.mean_target_error_mm, "-");
+    std::printf("%-44s %18.2f %18s\n", "circle: same targets held to equilibrium (mm)", circle.static_target_error_mm, "-");
   }
   for (const StiffnessRun* r : {&with_fb, &without_fb}) {
     if (!r->ok) continue;
@@ -374,8 +390,9 @@ int runCommand(const std::vector<std::string>& args) {
                   e.eigenvalues_N_per_m[1], e.eigenvalues_N_per_m[0], e.major_axis_angle_rad * 180 / M_PI);
   }
   std::printf("%-44s %18.1f %18s\n", "wall time total (s)", total_s, "-");
-  std::printf("  simulation %.1f s, training %.1f s (%.1f GFLOP/s), SQP %.1f s (median %.2f ms), evaluation %.1f s\n",
-              tm.simulate_s, tm.train_s, flop / std::max(tm.train_s, 1e-9) / 1e9, tm.policy_s,
+  std::printf("  simulation %.1f s, training %.1f s (%.1f GFLOP/s, %d thread%s), SQP %.1f s (median %.2f ms), evaluation %.1f s\n",
+              tm.simulate_s, tm.train_s, flop / std::max(tm.train_s, 1e-9) / 1e9, train_threads,
+              train_threads == 1 ? "" : "s", tm.policy_s,
               1e3 * median(tm.policy_solve_s), eval_s);
   std::printf("report: %sreport.json\n", dir.toStdString().c_str());
   return 0;

@@ -81,7 +81,7 @@ void fitRanges(QCPAxisRect* rect, double margin = 0.06);
 struct RunData {
   QString dir;
   QJsonObject report;
-  CsvTable dataset, grid, curve, circle, stiffness;
+  CsvTable dataset, grid, curve, circle, circle_static, stiffness;
   std::optional<Project> project;  ///< trained-project.json, if present and loadable
   QString project_error;
 };

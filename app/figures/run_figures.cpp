@@ -97,16 +97,25 @@ void circleFigure(const RunData& run, FigureWriter& out) {
   addScatter(r, tx, ty, paletteColor(0), kDisc, 6, QString("%1 targets").arg(count), legend);
   addCurve(r, run.circle.values("x_m"), run.circle.values("y_m"), QPen(paletteColor(1), 2),
            "hand path", legend);
+  // the policy's static accuracy on the same targets: what the path would be without the lag
+  const bool has_static = !run.circle_static.empty();
+  const double static_err = c.value("static_target_error_mm").toDouble();
+  if (has_static)
+    addScatter(r, run.circle_static.values("x_m"), run.circle_static.values("y_m"), paletteColor(2),
+               kDisc, 4, QString("held to equilibrium (%1 mm from target)").arg(static_err, 0, 'f', 1),
+               legend);
   setLabels(r, "hand x [m]", "hand y [m]");
   fitRanges(r, 0.1);
   const double err = c.value("mean_path_error_mm").toDouble();
   addTitle(plot, QString("Fig. 4b circle followed in %1 s: mean distance from the circle %2 mm")
                      .arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1));
-  out.save(plot, "fig4b_circle",
-           QString("Fig. 4b: the static policy switched over %1 circle targets (blue) in %2 s; hand path "
-                   "(orange) %3 mm from the circle on average (paper: 8 mm)")
-               .arg(count).arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1),
-           900, 760, {r});
+  QString caption = QString("Fig. 4b: the static policy switched over %1 circle targets (blue) in %2 s; hand path "
+                            "(orange) %3 mm from the circle on average (paper: 8 mm)")
+                        .arg(count).arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1);
+  if (has_static)
+    caption += QString("; the same stimulations held to equilibrium (green) end %1 mm from their targets, "
+                       "so the rest is the arm's lag").arg(static_err, 0, 'f', 1);
+  out.save(plot, "fig4b_circle", caption, 900, 760, {r});
 }
 
 void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, const QString& fig,
@@ -283,6 +292,7 @@ RunData loadRun(const QString& dir) {
   r.grid = readCsv(dir + "/grid.csv");
   r.curve = readCsv(dir + "/error_vs_samples.csv");
   r.circle = readCsv(dir + "/circle.csv");
+  r.circle_static = readCsv(dir + "/circle_static.csv");
   r.stiffness = readCsv(dir + "/stiffness.csv");
   const QString trained = dir + "/trained-project.json";
   if (QFileInfo::exists(trained)) {

@@ -85,9 +85,16 @@ CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
                                 const PolicyConfig& policy, const Eigen::Vector2d& center,
                                 double radius, int count, double duration_s,
                                 const SettleOptions& settle_options, double dt) {
+  const PolicyFn eq4 = [&](const Eigen::Vector2d& x_ref) { return solvePolicy(model, x_ref, policy); };
+  return evaluateCircle(plant, eq4, center, radius, count, duration_s, settle_options, dt);
+}
+
+CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eigen::Vector2d& center,
+                                double radius, int count, double duration_s,
+                                const SettleOptions& settle_options, double dt) {
   CircleEvaluation c;
   c.targets = circleTargets(center, radius, count);
-  for (const Eigen::Vector2d& t : c.targets) c.stimulations.push_back(solvePolicy(model, t, policy).u);
+  for (const Eigen::Vector2d& t : c.targets) c.stimulations.push_back(policy(t).u);
   // start at rest on the first target's equilibrium, then switch targets at equal intervals
   plant.reset(0);
   const Equilibrium start = settle(plant, c.stimulations.front(), settle_options);
@@ -119,6 +126,21 @@ CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
   }
   c.mean_path_error_mm = 1e3 * path_sum / samples;
   c.mean_target_error_mm = 1e3 * target_sum / samples;
+  // quasi-static reference: separates the policy's accuracy from the lag of the dynamics
+  double static_path_sum = 0.0, static_target_sum = 0.0;
+  for (int k = 0; k < count; ++k) {
+    const Equilibrium e = settle(plant, c.stimulations[k], settle_options);
+    if (!e.step.ok()) {
+      c.message = "circle: static target " + std::to_string(k) + " did not settle: " + e.step.message;
+      return c;
+    }
+    const Eigen::Vector2d hand = e.x.head<2>();
+    c.static_hand_m.push_back(hand);
+    static_path_sum += std::abs((hand - center).norm() - radius);
+    static_target_sum += (hand - c.targets[k]).norm();
+  }
+  c.static_path_error_mm = 1e3 * static_path_sum / count;
+  c.static_target_error_mm = 1e3 * static_target_sum / count;
   c.ok = true;
   return c;
 }

@@ -64,11 +64,20 @@ struct CircleEvaluation {
   double mean_path_error_mm{0.0};       ///< mean distance of the hand path from the circle
   double max_path_error_mm{0.0};
   double mean_target_error_mm{0.0};     ///< mean distance to the target active at that time
+  /// The same stimulations held until each settles (from the previous equilibrium): what is
+  /// left of the path error without the arm's dynamics, i.e. the policy's static accuracy.
+  std::vector<Eigen::Vector2d> static_hand_m;
+  double static_path_error_mm{0.0};     ///< mean distance of those equilibria from the circle
+  double static_target_error_mm{0.0};   ///< mean distance of those equilibria from their targets
   bool ok{false};
   std::string message;
 };
 CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
                                 const PolicyConfig& policy, const Eigen::Vector2d& center_m,
+                                double radius_m, int count, double duration_s,
+                                const SettleOptions& settle, double sample_interval_s = 0.005);
+/// evaluateCircle with any policy; the overload above is this one with solvePolicy.
+CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eigen::Vector2d& center_m,
                                 double radius_m, int count, double duration_s,
                                 const SettleOptions& settle, double sample_interval_s = 0.005);
 

@@ -120,8 +120,11 @@ TrainStats Babbler::retrain() {
   dataset_.usableMatrices(&inputs, &targets);
   const auto t0 = std::chrono::steady_clock::now();
   TrainStats stats;
-  if (!strategy_ || strategy_->trainsForwardModel())
-    stats = model_->train(inputs, targets, config_.model.training, train_rng_.engine());
+  if (!strategy_ || strategy_->trainsForwardModel()) {
+    TrainConfig training = config_.model.training;
+    training.learning_rate = learningRateAt(training, static_cast<int>(inputs.rows()));
+    stats = model_->train(inputs, targets, training, train_rng_.engine());
+  }
   if (strategy_) strategy_loss_ = strategy_->learn(*this);
   timings_.train_s += secondsSince(t0);
   timings_.sample_epochs += stats.sample_epochs;

@@ -25,6 +25,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <numeric>
+#include <atomic>
+#include <thread>
 #include <stdexcept>
 #include <string>
 
@@ -246,21 +248,24 @@ struct GradientTile {  // g = sum_{j<B} DT[j, i0:i0+32] X[k, j], k = k0 .. k0 + 
   }
 };
 
-/// Runs Tile::run<C>(t, args...) over t = 0 .. n-1 in tiles of 12, then 6, 4, 2, 1.
+/// Runs Tile::run<C>(t, args...) over t = begin .. end-1 in tiles of 12, then 6, 4, 2, 1.
+/// Every output is computed by the same chain of FMAs whatever the tiling, so splitting a range
+/// between threads at multiples of 12 changes no bit.
 template <class Tile, class... A>
-EQ_AVX512 inline void tiles(int n, A... a) {
-  int t = 0;
-  for (; t + 12 <= n; t += 12) Tile::template run<12>(t, a...);
-  if (n - t >= 6) Tile::template run<6>(t, a...), t += 6;
-  if (n - t >= 4) Tile::template run<4>(t, a...), t += 4;
-  if (n - t >= 2) Tile::template run<2>(t, a...), t += 2;
-  if (n - t >= 1) Tile::template run<1>(t, a...);
+EQ_AVX512 inline void tiles(int begin, int end, A... a) {
+  int t = begin;
+  for (; t + 12 <= end; t += 12) Tile::template run<12>(t, a...);
+  if (end - t >= 6) Tile::template run<6>(t, a...), t += 6;
+  if (end - t >= 4) Tile::template run<4>(t, a...), t += 4;
+  if (end - t >= 2) Tile::template run<2>(t, a...), t += 2;
+  if (end - t >= 1) Tile::template run<1>(t, a...);
 }
 
 /// DT[j M + i] = D[i P + j] (i < M, j < B) and db[i] = sum_j D[i P + j], by 16 x 16 blocks
 /// transposed in registers (unpack 32-bit, unpack 64-bit, two 128-bit lane shuffles).
-EQ_AVX512 void transposeAvx512(const float* D, int M, int P, int B, float* DT, float* db) {
-  for (int i0 = 0; i0 < M; i0 += 16) {
+EQ_AVX512 void transposeAvx512(const float* D, int M, int P, int B, float* DT, float* db,
+                               int i_begin, int i_end) {  // rows [i_begin, i_end), multiples of 16
+  for (int i0 = i_begin; i0 < i_end; i0 += 16) {
     const __mmask16 k = laneMask(M - i0);
     __m512 sum = _mm512_setzero_ps();
     for (int j0 = 0; j0 < B; j0 += 16) {
@@ -300,14 +305,14 @@ EQ_AVX512 void transposeAvx512(const float* D, int M, int P, int B, float* DT, f
 
 /// Narrow layers (M < 16, e.g. the output): G(i, k) = sum_j D[i P + j] X[k P + j] as dot
 /// products over the (zero-padded) samples, and db[i] = sum_j D[i P + j].
-EQ_AVX512 void narrowGradientAvx512(const float* D, int M, const float* X, int K, int P, int B,
-                                    float* G, float* db) {
-  for (int i = 0; i < M; ++i) {
+EQ_AVX512 void narrowGradientAvx512(const float* D, int M, const float* X, int P, int B,
+                                    float* G, float* db, int k_begin, int k_end) {
+  for (int i = 0; db && i < M; ++i) {  // db null: another thread sums the bias gradient
     __m512 s = _mm512_setzero_ps();
     for (int j = 0; j < B; j += 16) s = _mm512_add_ps(s, _mm512_loadu_ps(D + i * P + j));
     db[i] = _mm512_reduce_add_ps(s);
   }
-  for (int k = 0; k < K; ++k)
+  for (int k = k_begin; k < k_end; ++k)
     for (int i = 0; i < M; ++i) {
       __m512 s = _mm512_setzero_ps();
       for (int j = 0; j < B; j += 16)
@@ -316,17 +321,22 @@ EQ_AVX512 void narrowGradientAvx512(const float* D, int M, const float* X, int K
     }
 }
 
+// The ranges are the share of one thread: output rows (forward), input columns (backward and
+// gradient: thread t reads and updates only the columns W(:, k) of its range).
 EQ_AVX512 void forwardAvx512(const float* W, const float* b, int M, int K, const float* X, int P,
-                             int B, float* Y, bool relu) {
-  for (int c0 = 0; c0 < B; c0 += kChunk) tiles<ForwardTile>(M, W, M, K, X + c0, P, b, Y + c0, relu);
+                             int B, float* Y, bool relu, int i_begin, int i_end) {
+  for (int c0 = 0; c0 < B; c0 += kChunk)
+    tiles<ForwardTile>(i_begin, i_end, W, M, K, X + c0, P, b, Y + c0, relu);
 }
-EQ_AVX512 void backwardAvx512(const float* W, int M, int K, const float* D, int P, int B,
-                              const float* X, float* dX) {
-  for (int c0 = 0; c0 < B; c0 += kChunk) tiles<BackwardTile>(K, W, M, D + c0, P, X + c0, dX + c0);
+EQ_AVX512 void backwardAvx512(const float* W, int M, const float* D, int P, int B, const float* X,
+                              float* dX, int k_begin, int k_end) {
+  for (int c0 = 0; c0 < B; c0 += kChunk)
+    tiles<BackwardTile>(k_begin, k_end, W, M, D + c0, P, X + c0, dX + c0);
 }
-EQ_AVX512 void gradientAvx512(float* W, float* m, float* v, int M, int K, const float* DT, int B,
-                              const float* X, int P, const OptStep& o) {
-  for (int i0 = 0; i0 < M; i0 += kChunk) tiles<GradientTile>(K, i0, W, m, v, M, DT, B, X, P, o);
+EQ_AVX512 void gradientAvx512(float* W, float* m, float* v, int M, const float* DT, int B,
+                              const float* X, int P, const OptStep& o, int k_begin, int k_end) {
+  for (int i0 = 0; i0 < M; i0 += kChunk)
+    tiles<GradientTile>(k_begin, k_end, i0, W, m, v, M, DT, B, X, P, o);
 }
 #endif  // EQ_FM_HAVE_AVX512
 
@@ -352,6 +362,41 @@ bool useAvx512() {
   return false;
 #endif
 }
+
+/// Two or more threads in lockstep through the phases of a training step. Phases last 2-30 us,
+/// so members spin (then yield, should the machine be oversubscribed) rather than sleep.
+class SpinBarrier {
+ public:
+  explicit SpinBarrier(int members) : members_(members) {}
+  void arriveAndWait() {
+    const int generation = generation_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == members_ - 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
+      return;
+    }
+    for (int spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
+      if (spins < 4000) {
+#if EQ_FM_HAVE_AVX512
+        _mm_pause();
+#endif
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+
+ private:
+  const int members_;
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<int> generation_{0};
+};
+
+/// Which share of a step a thread does (see Impl::step).
+struct TeamShare {
+  int part{0}, parts{1};
+  SpinBarrier* barrier{nullptr};
+};
 
 }  // namespace
 
@@ -483,30 +528,48 @@ struct ForwardModel::Impl {
     return a;
   }
 
-  double step(const int* idx, int B, const OptStep& o, float loss_scale, bool simd);
+  double step(const int* idx, int B, const OptStep& o, float loss_scale, bool simd,
+              TeamShare share = {});
 };
 
 /// One minibatch step on samples idx[0..B). Returns sum_j w_j ||e_j||^2 before the update.
+/// With a team, every member calls this with its own `part` in lockstep (AVX-512 only): each
+/// takes a share of the rows (forward) and weight columns (backward, gradient) of every layer;
+/// part 0 also does the small serial pieces (gather, loss, biases). The result is bit-identical
+/// to one thread's, and returned by part 0.
 double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float loss_scale,
-                                bool simd) {
+                                bool simd, TeamShare share) {
   const int L = layers(), m = inDim(), d = outDim();
   const int padded = (B + kChunk - 1) / kChunk * kChunk;
-  // gather the minibatch (feature-major), zeroing the padding samples
+  const bool lead = share.part == 0;
+  auto sync = [&] { if (share.barrier) share.barrier->arriveAndWait(); };
+  // this member's share of [0, n) cut at a multiple of `align` (tile and block boundaries)
+  auto range = [&](int n, int align) {
+    if (share.parts == 1) return std::pair<int, int>(0, n);
+    const int cut = std::min(n, (n / 2 + align - 1) / align * align);
+    return lead ? std::pair<int, int>(0, cut) : std::pair<int, int>(cut, n);
+  };
   float* x0 = buf(act_at[0]);
   float* t = buf(target_at);
-  for (int j = 0; j < padded; ++j) {
-    const float* u = j < B ? data_u.col(idx[j]).data() : nullptr;
-    const float* x = j < B ? data_x.col(idx[j]).data() : nullptr;
-    for (int k = 0; k < m; ++k) x0[k * P + j] = u ? u[k] : 0.0f;
-    for (int k = 0; k < d; ++k) t[k * P + j] = x ? x[k] : 0.0f;
+  if (lead) {  // gather the minibatch (feature-major), zeroing the padding samples
+    for (int j = 0; j < padded; ++j) {
+      const float* u = j < B ? data_u.col(idx[j]).data() : nullptr;
+      const float* x = j < B ? data_x.col(idx[j]).data() : nullptr;
+      for (int k = 0; k < m; ++k) x0[k * P + j] = u ? u[k] : 0.0f;
+      for (int k = 0; k < d; ++k) t[k * P + j] = x ? x[k] : 0.0f;
+    }
   }
+  sync();
   // forward: fused bias + ReLU on hidden layers, linear or sigmoid output
   for (int l = 0; l < L; ++l) {
     const int M = sizes[l + 1], K = sizes[l];
     const bool hidden = l + 1 < L;
 #if EQ_FM_HAVE_AVX512
-    if (simd) forwardAvx512(w.W[l].data(), w.b[l].data(), M, K, buf(act_at[l]), P, B,
-                            buf(act_at[l + 1]), hidden);
+    if (simd) {
+      const auto [i0, i1] = M >= 16 ? range(M, 12) : std::pair<int, int>(0, lead ? M : 0);
+      forwardAvx512(w.W[l].data(), w.b[l].data(), M, K, buf(act_at[l]), P, B, buf(act_at[l + 1]),
+                    hidden, i0, i1);
+    }
 #endif
     if (!simd) {
       MapF y = view(act_at[l + 1], B, M);
@@ -516,28 +579,32 @@ double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float l
       else
         y.rowwise() += w.b[l].transpose();
     }
+    sync();
   }
   float* y = buf(act_at[L]);
-  if (config.output_activation == OutputActivation::Sigmoid)
-    for (int k = 0; k < d; ++k)
-      for (int j = 0; j < B; ++j) y[k * P + j] = 1.0f / (1.0f + std::exp(-y[k * P + j]));
-  // loss sum_j c w_j ||e_j||^2 with c = 1 / (d B mean_w), and its output delta
   float* dl = buf(delta_at[L]);
   double sse = 0.0;
-  const float c = 2.0f * loss_scale / static_cast<float>(d * B);
-  for (int j = 0; j < padded; ++j) {
-    const float wj = j >= B ? 0.0f : (data_w.size() ? data_w[idx[j]] : 1.0f);
-    float s = 0.0f;
-    for (int k = 0; k < d; ++k) {
-      const float e = j < B ? y[k * P + j] - t[k * P + j] : 0.0f;
-      s += e * e;
-      float g = c * wj * e;
-      if (config.output_activation == OutputActivation::Sigmoid)
-        g *= y[k * P + j] * (1.0f - y[k * P + j]);
-      dl[k * P + j] = g;
+  if (lead) {
+    if (config.output_activation == OutputActivation::Sigmoid)
+      for (int k = 0; k < d; ++k)
+        for (int j = 0; j < B; ++j) y[k * P + j] = 1.0f / (1.0f + std::exp(-y[k * P + j]));
+    // loss sum_j c w_j ||e_j||^2 with c = 1 / (d B mean_w), and its output delta
+    const float c = 2.0f * loss_scale / static_cast<float>(d * B);
+    for (int j = 0; j < padded; ++j) {
+      const float wj = j >= B ? 0.0f : (data_w.size() ? data_w[idx[j]] : 1.0f);
+      float s = 0.0f;
+      for (int k = 0; k < d; ++k) {
+        const float e = j < B ? y[k * P + j] - t[k * P + j] : 0.0f;
+        s += e * e;
+        float g = c * wj * e;
+        if (config.output_activation == OutputActivation::Sigmoid)
+          g *= y[k * P + j] * (1.0f - y[k * P + j]);
+        dl[k * P + j] = g;
+      }
+      sse += static_cast<double>(wj) * s;
     }
-    sse += static_cast<double>(wj) * s;
   }
+  sync();
   // backward: propagate with the old weights of layer l, then update layer l
   const OptStep ob = [&] { OptStep b = o; b.wd = 0.0f; b.decay = 1.0f; return b; }();
   for (int l = L - 1; l >= 0; --l) {
@@ -547,14 +614,23 @@ double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float l
     float* db = buf(db_at);
 #if EQ_FM_HAVE_AVX512
     if (simd) {
-      if (l > 0) backwardAvx512(w.W[l].data(), M, K, buf(delta_at[l + 1]), P, B,
-                                buf(act_at[l]), buf(delta_at[l]));
+      const auto [k0, k1] = range(K, 12);
       if (M >= 16) {
-        transposeAvx512(buf(delta_at[l + 1]), M, P, B, buf(dt_at), db);
-        gradientAvx512(w.W[l].data(), mw, vw, M, K, buf(dt_at), B, buf(act_at[l]), P, o);
+        const auto [r0, r1] = range(M, 16);
+        transposeAvx512(buf(delta_at[l + 1]), M, P, B, buf(dt_at), db, r0, r1);
+        sync();  // the gradient of every column needs all of DT
+        if (l > 0) backwardAvx512(w.W[l].data(), M, buf(delta_at[l + 1]), P, B, buf(act_at[l]),
+                                  buf(delta_at[l]), k0, k1);
+        gradientAvx512(w.W[l].data(), mw, vw, M, buf(dt_at), B, buf(act_at[l]), P, o, k0, k1);
       } else {
-        narrowGradientAvx512(buf(delta_at[l + 1]), M, buf(act_at[l]), K, P, B, buf(grad_at), db);
-        applyUpdate(w.W[l].data(), mw, vw, buf(grad_at), Index(M) * K, o);
+        if (l > 0) backwardAvx512(w.W[l].data(), M, buf(delta_at[l + 1]), P, B, buf(act_at[l]),
+                                  buf(delta_at[l]), k0, k1);
+        float* g = buf(grad_at);
+        narrowGradientAvx512(buf(delta_at[l + 1]), M, buf(act_at[l]), P, B, g, lead ? db : nullptr,
+                             k0, k1);
+        const std::size_t at = static_cast<std::size_t>(k0) * M;
+        applyUpdate(w.W[l].data() + at, mw ? mw + at : nullptr, vw ? vw + at : nullptr, g + at,
+                    Index(k1 - k0) * M, o);
       }
     }
 #endif
@@ -580,10 +656,30 @@ double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float l
         applyUpdate(W.data(), mw, vw, G.data(), G.size(), o);
       }
     }
-    applyUpdate(w.b[l].data(), mb[l].size() ? mb[l].data() : nullptr,
-                vb[l].size() ? vb[l].data() : nullptr, db, M, ob);
+    if (lead)
+      applyUpdate(w.b[l].data(), mb[l].size() ? mb[l].data() : nullptr,
+                  vb[l].size() ? vb[l].data() : nullptr, db, M, ob);
+    sync();  // the next layer down needs all of dX; the next step all of the weights
   }
   return sse;
+}
+
+int trainingThreads(const TrainConfig& c, const std::vector<int>& sizes) {
+  if (c.threads == 1) return 1;
+  const int widest = *std::max_element(sizes.begin(), sizes.end());
+  if (c.threads == 0) {  // auto: a second core when there is one and the layers are wide
+    const char* env = std::getenv("EQ_TRAIN_THREADS");
+    if (env && std::strcmp(env, "1") == 0) return 1;
+    if (std::thread::hardware_concurrency() < 2 || widest < 64) return 1;
+  }
+  return 2;
+}
+
+double learningRateAt(const TrainConfig& c, int n) {
+  if (c.final_learning_rate <= 0.0 || n <= c.decay_from_samples) return c.learning_rate;
+  if (n >= c.decay_until_samples) return c.final_learning_rate;
+  const double s = double(n - c.decay_from_samples) / double(c.decay_until_samples - c.decay_from_samples);
+  return c.learning_rate * std::pow(c.final_learning_rate / c.learning_rate, s);
 }
 
 ForwardModel::ForwardModel(int input_dim, int output_dim, MlpConfig config, Normalisation norm,
@@ -741,10 +837,11 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
       !std::isfinite(cfg.learning_rate) || !(cfg.weight_decay >= 0.0) ||
       !(cfg.momentum >= 0.0 && cfg.momentum < 1.0) ||
       !(cfg.adam_beta1 >= 0.0 && cfg.adam_beta1 < 1.0) ||
-      !(cfg.adam_beta2 >= 0.0 && cfg.adam_beta2 < 1.0) || !(cfg.adam_epsilon > 0.0))
+      !(cfg.adam_beta2 >= 0.0 && cfg.adam_beta2 < 1.0) || !(cfg.adam_epsilon > 0.0) ||
+      cfg.threads < 0 || cfg.threads > 2)
     throw std::invalid_argument(
         "ForwardModel::train: need epochs >= 0, batch_size >= 1, learning_rate > 0, "
-        "weight_decay >= 0, momentum and Adam betas in [0, 1), adam_epsilon > 0");
+        "weight_decay >= 0, momentum and Adam betas in [0, 1), adam_epsilon > 0, threads 0..2");
   if (!inputs.allFinite() || !targets.allFinite())
     throw std::invalid_argument("ForwardModel::train: non-finite training data");
   double weight_sum = static_cast<double>(n);
@@ -792,6 +889,32 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   o.eps = static_cast<float>(cfg.adam_epsilon);
   s.perm.resize(n);
   const double loss_norm = 1.0 / (weight_sum * s.outDim());
+  // a second thread takes half of every wide layer (AVX-512 kernels only; see Impl::step)
+  const int team = simd ? trainingThreads(cfg, s.sizes) : 1;
+  stats.threads = team;
+  SpinBarrier barrier(team);
+  struct Order {
+    const int* idx{nullptr};
+    int B{0};
+    OptStep o;
+    bool quit{false};
+  } order;
+  std::thread helper;
+  if (team == 2)
+    helper = std::thread([&] {
+      [[maybe_unused]] const FlushDenormals helper_flush{};  // MXCSR is per thread
+      for (;;) {
+        barrier.arriveAndWait();  // the lead has posted the next step (or quit)
+        if (order.quit) return;
+        s.step(order.idx, order.B, order.o, wscale, simd, TeamShare{1, 2, &barrier});
+      }
+    });
+  auto runStep = [&](const int* idx, int b) {
+    if (team == 1) return s.step(idx, b, o, wscale, simd);
+    order.idx = idx, order.B = b, order.o = o;
+    barrier.arriveAndWait();
+    return s.step(idx, b, o, wscale, simd, TeamShare{0, 2, &barrier});
+  };
   for (int e = 0; e < cfg.epochs; ++e) {
     // each epoch's order depends only on the rng state: 2 calls of 10 epochs == 1 call of 20
     std::iota(s.perm.begin(), s.perm.end(), 0);
@@ -804,11 +927,16 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
         o.inv_sqrt_bc2 = static_cast<float>(1.0 / std::sqrt(1.0 - std::pow(cfg.adam_beta2, t)));
       }
       const int b = static_cast<int>(std::min<Index>(B, n - start));
-      sse += s.step(s.perm.data() + start, b, o, wscale, simd);
+      sse += runStep(s.perm.data() + start, b);
       ++stats.minibatch_steps;
     }
     if (e == 0) stats.initial_loss = sse * loss_norm;
     stats.final_loss = sse * loss_norm;
+  }
+  if (helper.joinable()) {
+    order.quit = true;
+    barrier.arriveAndWait();
+    helper.join();
   }
   s.refreshMirror();
   stats.sample_epochs = static_cast<long long>(n) * cfg.epochs;

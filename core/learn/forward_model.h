@@ -33,7 +33,24 @@ struct TrainConfig {
   double adam_beta2{0.999};
   double adam_epsilon{1e-8};
   double weight_decay{0.0};
+  /// Learning-rate schedule over the dataset size n (the babbler's retraining): learning_rate up
+  /// to n = decay_from_samples, then geometric to final_learning_rate at decay_until_samples and
+  /// constant after. final_learning_rate <= 0 keeps learning_rate throughout. A larger step
+  /// learns the sparse early data faster; a smaller one lowers Adam's noise floor once data is dense.
+  double final_learning_rate{0.0};
+  int decay_from_samples{0};
+  int decay_until_samples{0};
+  /// Threads of one train call: 1, 2 (AVX-512 kernels: each takes half of every wide layer; the
+  /// result is bit-identical to 1), or 0 = 2 when the machine has a second core and a layer is at
+  /// least 64 wide (environment EQ_TRAIN_THREADS=1 forces 1). Parallel runs should ask for 1.
+  int threads{0};
 };
+
+/// The team size train() uses for `config` on a network with layer widths `sizes`.
+int trainingThreads(const TrainConfig& config, const std::vector<int>& sizes);
+
+/// The schedule of TrainConfig at dataset size n.
+double learningRateAt(const TrainConfig& config, int dataset_size);
 
 /// Affine normalisation: z = (v - offset) ./ scale, for the network input u and output x.
 /// Fixed for the life of a model so that warm starts stay meaningful. An empty vector means
@@ -64,6 +81,7 @@ struct TrainStats {
   long long sample_epochs{0};
   long long minibatch_steps{0};
   double wall_s{0.0};
+  int threads{1};           ///< threads that trained (TrainConfig::threads)
 };
 
 /// Multilayer perceptron forward model. Training runs in float32 (the weights are float32);

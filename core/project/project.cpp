@@ -62,6 +62,12 @@ ModelSettings modelFromJson(JsonReader r) {
   c.adam_beta2 = t.number("adam_beta2", c.adam_beta2, 0.0, 0.999999);
   c.adam_epsilon = t.number("adam_epsilon", c.adam_epsilon, 1e-12, 1.0);
   c.weight_decay = t.number("weight_decay", c.weight_decay, 0.0, 1.0);
+  c.final_learning_rate = t.number("final_learning_rate", c.final_learning_rate, 0.0, 10.0);
+  c.decay_from_samples = t.integer("decay_from_samples", c.decay_from_samples, 0, 10000000);
+  c.decay_until_samples = t.integer("decay_until_samples", c.decay_until_samples, 0, 10000000);
+  if (c.final_learning_rate > 0.0 && c.decay_until_samples <= c.decay_from_samples)
+    t.fail("decay_until_samples", "must be greater than decay_from_samples (" +
+                                      std::to_string(c.decay_from_samples) + ") when final_learning_rate is set");
   t.finish();
   r.finish();
   return s;
@@ -77,7 +83,10 @@ QJsonObject modelToJson(const ModelSettings& s) {
                                    {"optimizer", opt}, {"learning_rate", c.learning_rate},
                                    {"momentum", c.momentum}, {"adam_beta1", c.adam_beta1},
                                    {"adam_beta2", c.adam_beta2}, {"adam_epsilon", c.adam_epsilon},
-                                   {"weight_decay", c.weight_decay}}}};
+                                   {"weight_decay", c.weight_decay},
+                                   {"final_learning_rate", c.final_learning_rate},
+                                   {"decay_from_samples", c.decay_from_samples},
+                                   {"decay_until_samples", c.decay_until_samples}}}};
 }
 
 void babblingFromJson(JsonReader r, BabblingConfig& b) {

@@ -67,6 +67,43 @@ class TestBabbler : public QObject {
     QVERIFY(d3.samples[5].u != d1.samples[5].u);
   }
 
+  void theLearningRateScheduleFollowsTheDatasetSize() {
+    // a schedule that freezes training from 8 samples on: later steps must leave the weights
+    // (almost) where they are, while the constant rate keeps moving them
+    Project p = fastProject();
+    p.babbling.samples = 12;
+    auto weightChangeOfLastStep = [&](double final_lr) {
+      Project q = p;
+      q.babbling.model.training.decay_from_samples = 6;
+      q.babbling.model.training.decay_until_samples = 8;
+      q.babbling.model.training.final_learning_rate = final_lr;
+      HumanArmPlant arm(q.human_arm);
+      Babbler b(arm, q.babbling);
+      if (!b.initialise()) return -1.0;
+      b.run(10);
+      const MlpWeights before = b.model().weights();
+      b.step();
+      return double((b.model().weights().W[1] - before.W[1]).cwiseAbs().maxCoeff());
+    };
+    const double constant = weightChangeOfLastStep(0.0);
+    const double frozen = weightChangeOfLastStep(1e-9 * p.babbling.model.training.learning_rate);
+    qInfo("last-step weight change: constant rate %.3g, decayed to 1e-9 of it %.3g", constant, frozen);
+    QVERIFY(constant > 1e-5);
+    QVERIFY(frozen < 1e-6 * constant);
+    TrainConfig c;
+    c.learning_rate = 4e-3;
+    c.final_learning_rate = 1e-3;
+    c.decay_from_samples = 100;
+    c.decay_until_samples = 300;
+    QCOMPARE(learningRateAt(c, 50), 4e-3);
+    QCOMPARE(learningRateAt(c, 100), 4e-3);
+    QVERIFY(std::abs(learningRateAt(c, 200) - 2e-3) < 1e-15);  // geometric midpoint
+    QCOMPARE(learningRateAt(c, 300), 1e-3);
+    QCOMPARE(learningRateAt(c, 5000), 1e-3);
+    c.final_learning_rate = 0.0;  // off
+    QCOMPARE(learningRateAt(c, 5000), 4e-3);
+  }
+
   void unsettledSampleIsMarkedAndExcludedFromTraining() {
     Project p = fastProject();
     p.babbling.settle.timeout_s = 0.25;  // far too short to settle from rest

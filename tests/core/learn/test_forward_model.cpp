@@ -364,6 +364,42 @@ class TestForwardModel : public QObject {
                                                       someNormalisation(6, 2), 7).weights()));
   }
 
+  void twoThreadsGiveTheSameBitsAsOne_data() {
+    QTest::addColumn<eq::OptimizerKind>("kind");
+    QTest::addColumn<int>("batch");
+    QTest::newRow("sgd, batch 32") << eq::OptimizerKind::Sgd << 32;
+    QTest::newRow("momentum, batch 50 (two chunks)") << eq::OptimizerKind::Momentum << 50;
+    QTest::newRow("adam, batch 17") << eq::OptimizerKind::Adam << 17;
+  }
+  void twoThreadsGiveTheSameBitsAsOne() {
+    // the team splits rows and weight columns of each layer, never a sum: results must be equal
+    // to the bit, for widths that do not split evenly (70 and 40 against tiles of 12 and 16)
+    QFETCH(eq::OptimizerKind, kind);
+    QFETCH(int, batch);
+    const Eigen::MatrixXd u = uniformRows(130, 6, 0.0, 1.0, 61), x = smoothMap(u);
+    const eq::MlpConfig net = mlp({70, 40});
+    if (eq::ForwardModel::trainingKernels() != std::string("avx512"))
+      QSKIP("the two-thread step needs the AVX-512 kernels");
+    eq::TrainConfig cfg;
+    cfg.optimizer = kind;
+    cfg.learning_rate = kind == eq::OptimizerKind::Adam ? 1e-3 : 0.01;
+    cfg.weight_decay = 1e-4;
+    cfg.epochs = 4;
+    cfg.batch_size = batch;
+    std::vector<int> used;
+    auto run = [&](int threads) -> eq::MlpWeights {
+      eq::ForwardModel f(6, 2, net, someNormalisation(6, 2), 12);
+      std::mt19937_64 rng(3);
+      cfg.threads = threads;
+      used.push_back(f.train(u, x, cfg, rng).threads);
+      return f.weights();
+    };
+    const eq::MlpWeights one = run(1), two = run(2);
+    QCOMPARE(used, (std::vector<int>{1, 2}));
+    QVERIFY(sameWeights(one, two));
+    QVERIFY(!sameWeights(one, eq::ForwardModel(6, 2, net, someNormalisation(6, 2), 12).weights()));
+  }
+
   void normalisationFromBoundsMapsTheBoxToPlusMinusOne() {
     const eq::Normalisation n =
         eq::normalisationFromBounds(vec({0, -1}), vec({1, 3}), vec({-0.5, 0, 2}), vec({0.5, 0.2, 4}));

@@ -97,6 +97,11 @@ class TestProject : public QObject {
     writeAll(path, QByteArray(text).replace("\"u0\": [0.23, 0.1, 0.1, 0.1, 0.2, 0.1]", "\"u0\": [0.23, 0.1]"));
     QVERIFY2(loadError(path).contains("policy.u0: has 2 entries, expected 6"), qPrintable(loadError(path)));
     QVERIFY(loadError(dir.path() + "/missing.json").contains("file not found"));
+    // a learning-rate decay that ends before it starts
+    writeAll(path, QByteArray(text).replace("\"decay_until_samples\": 1200", "\"decay_until_samples\": 200"));
+    const QString decay = loadError(path);
+    QVERIFY2(decay.contains("model.training.decay_until_samples") &&
+                 decay.contains("greater than decay_from_samples (300)"), qPrintable(decay));
   }
 
   void failedSaveKeepsThePreviousFile() {
