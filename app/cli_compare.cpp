@@ -54,6 +54,7 @@ QString header(const char* prefix, int n) {
 int costRank(Method m) {
   switch (m) {
     case Method::DistalTeacher: return 0;
+    case Method::DistalReachedOnly: return 0;
     case Method::WeightedInverse: return 2;
     default: return 1;
   }

@@ -24,6 +24,7 @@ PaperValues paperValues(Method m) {
   switch (m) {
     case Method::Ours: return {"1.6 +- 1.1", "1x (reference)", "0 of 36", "133 of 1200"};
     case Method::DistalTeacher: return {"> ours (Fig. 6)", "~4x ours", "-", "-"};
+    case Method::DistalReachedOnly: return {"-", "-", "-", "-"};
     case Method::WeightedInverse: return {"~6x ours", "~2x ours", "-", "-"};
     case Method::UniformBabbling: return {"87.8 +- 48.3", "-", "-", "-"};
     case Method::Lambda0: return {"12", "lowest", "30 of 36", "910 of 1200"};

@@ -197,10 +197,16 @@ void ArmView::paintEvent(QPaintEvent*) {
     p.drawLine(c - QPointF(0, 13), c + QPointF(0, 13));
     // labels beside the crosshair, on the side with room
     const double side = c.x() + 110 > width() ? -110 : 14;
-    if (!target_reachable_) p.drawText(c + QPointF(side, -10), tr("unreachable"));
+    // on a light plate: the labels sit over the grid and the sample dots
+    auto label = [&](const QPointF& at, const QString& text) {
+      const QRectF box = QRectF(p.fontMetrics().boundingRect(text)).translated(at).adjusted(-3, -1, 3, 1);
+      p.fillRect(box, QColor(255, 255, 255, 210));
+      p.drawText(at, text);
+    };
+    if (!target_reachable_) label(c + QPointF(side, -10), tr("unreachable"));
     if (!sk.empty()) {
       const double err_mm = 1e3 * (body_.hand_m - target_).norm();
-      p.drawText(c + QPointF(side, 18), tr("hand %1 mm away").arg(err_mm, 0, 'f', 1));
+      label(c + QPointF(side, 18), tr("hand %1 mm away").arg(err_mm, 0, 'f', 1));
     }
   }
 

@@ -17,7 +17,10 @@ const std::vector<MethodDescription>& allMethods() {
       {Method::Ours, "ours", "ours (lambda = 1)",
        "goal-directed babbling, forward model + eq. 4 policy (SLSQP)"},
       {Method::DistalTeacher, "distal", "distal teacher",
-       "inverse network trained through the frozen forward model, phi(pi(x)) = x (Sec. IV-E.1)"},
+       "inverse network trained through the frozen forward model, phi(pi(x)) = x on reached "
+       "positions and goals (Sec. IV-E.1)"},
+      {Method::DistalReachedOnly, "distal_reached", "distal teacher, reached x only",
+       "the distal teacher trained on the reached positions alone"},
       {Method::WeightedInverse, "weighted", "weighted regression",
        "inverse network regressed on (x, u) weighted by exp(-|u|^2) (eq. 13)"},
       {Method::UniformBabbling, "uniform", "uniform babbling",
@@ -72,6 +75,15 @@ StimulationProposal InverseModelStrategy::propose(const Babbler& b, const Eigen:
 double DistalTeacherStrategy::learn(const Babbler& b) {
   Eigen::MatrixXd U, X;
   b.dataset().usableMatrices(&U, &X);
+  if (!reached_only_) {  // the goals too (the u0 sample has none)
+    std::vector<const Eigen::VectorXd*> goals;
+    for (const Sample& s : b.dataset().samples)
+      if (s.usable && s.x_ref.size() == X.cols() && s.x_ref.allFinite()) goals.push_back(&s.x_ref);
+    Eigen::MatrixXd both(X.rows() + static_cast<Eigen::Index>(goals.size()), X.cols());
+    both.topRows(X.rows()) = X;
+    for (size_t i = 0; i < goals.size(); ++i) both.row(X.rows() + static_cast<Eigen::Index>(i)) = goals[i]->transpose();
+    X.swap(both);
+  }
   return ensureInverse(b).trainDistal(b.model(), X, b.config().model.training, rng_.engine()).final_loss;
 }
 
@@ -98,7 +110,9 @@ MethodLearner::MethodLearner(Plant& plant, const BabblingConfig& base, Method me
       babbler_(std::make_unique<Babbler>(plant, methodConfig(base, method))) {
   switch (method) {
     case Method::DistalTeacher:
-      inverse_strategy_ = std::make_shared<DistalTeacherStrategy>(base.seed);
+    case Method::DistalReachedOnly:
+      inverse_strategy_ = std::make_shared<DistalTeacherStrategy>(
+          base.seed, method == Method::DistalReachedOnly);
       babbler_->setStrategy(inverse_strategy_);
       break;
     case Method::WeightedInverse:
@@ -126,7 +140,7 @@ PolicyResult MethodLearner::policy(const Eigen::VectorXd& x_ref) const {
   const auto t0 = std::chrono::steady_clock::now();
   PolicyResult r;
   r.u = pi->evaluate(x_ref);
-  r.predicted_x = method_ == Method::DistalTeacher
+  r.predicted_x = method_ == Method::DistalTeacher || method_ == Method::DistalReachedOnly
                       ? babbler_->model().evaluate(r.u)
                       : Eigen::VectorXd::Constant(x_ref.size(), std::nan(""));
   r.constraint_violation_m = r.predicted_x.allFinite()

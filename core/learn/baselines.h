@@ -17,7 +17,7 @@
 
 namespace eq {
 
-enum class Method { Ours, DistalTeacher, WeightedInverse, UniformBabbling, Lambda0, NoNoise };
+enum class Method { Ours, DistalTeacher, DistalReachedOnly, WeightedInverse, UniformBabbling, Lambda0, NoNoise };
 
 /// Name (command line), label (tables, legends) and what the method does.
 struct MethodDescription {
@@ -55,12 +55,19 @@ class InverseModelStrategy : public BabblingStrategy {
 };
 
 /// Distal teacher (Sec. IV-E.1, Jordan & Rumelhart 1992): the forward model phi is trained as in
-/// ours; then pi is trained so that phi(pi(x_i)) = x_i on the dataset's reached positions, phi
-/// frozen (InverseModel::trainDistal, same epochs and batch size).
+/// ours; then pi is trained so that phi(pi(x)) = x with phi frozen (InverseModel::trainDistal,
+/// same epochs and batch size), on the dataset's reached positions x_i and, unless
+/// `reached_only`, also on its goals x_ref,i. The distal loss needs no u label, so the goals can
+/// be used; without them pi only learns where its own bad early stimulations went and stays
+/// hundreds of mm off the workspace on the human arm (method "distal_reached").
 class DistalTeacherStrategy final : public InverseModelStrategy {
  public:
-  using InverseModelStrategy::InverseModelStrategy;
+  DistalTeacherStrategy(std::uint64_t seed, bool reached_only)
+      : InverseModelStrategy(seed), reached_only_(reached_only) {}
   double learn(const Babbler& babbler) override;
+
+ private:
+  bool reached_only_;
 };
 
 /// Direct inverse regression weighted by exp(-||u_i||^2) (Sec. IV-E.2, eq. 13) on the dataset's

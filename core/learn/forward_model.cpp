@@ -665,14 +665,12 @@ double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float l
 }
 
 int trainingThreads(const TrainConfig& c, const std::vector<int>& sizes) {
-  if (c.threads == 1) return 1;
+  // auto is one thread: on the 2-vCPU machines measured here two threads took 165 us per
+  // paper-sized step against 126 us for one (tests/bench/bench_training, EQ_TRAIN_THREADS=2)
+  const char* env = std::getenv("EQ_TRAIN_THREADS");
+  const int wanted = c.threads != 0 ? c.threads : (env && std::strcmp(env, "2") == 0 ? 2 : 1);
   const int widest = *std::max_element(sizes.begin(), sizes.end());
-  if (c.threads == 0) {  // auto: a second core when there is one and the layers are wide
-    const char* env = std::getenv("EQ_TRAIN_THREADS");
-    if (env && std::strcmp(env, "1") == 0) return 1;
-    if (std::thread::hardware_concurrency() < 2 || widest < 64) return 1;
-  }
-  return 2;
+  return wanted == 2 && std::thread::hardware_concurrency() >= 2 && widest >= 16 ? 2 : 1;
 }
 
 double learningRateAt(const TrainConfig& c, int n) {

@@ -40,9 +40,10 @@ struct TrainConfig {
   double final_learning_rate{0.0};
   int decay_from_samples{0};
   int decay_until_samples{0};
-  /// Threads of one train call: 1, 2 (AVX-512 kernels: each takes half of every wide layer; the
-  /// result is bit-identical to 1), or 0 = 2 when the machine has a second core and a layer is at
-  /// least 64 wide (environment EQ_TRAIN_THREADS=1 forces 1). Parallel runs should ask for 1.
+  /// Threads of one train call: 1, or 2 (AVX-512 kernels: each thread takes half of every wide
+  /// layer, and the result is bit-identical to one thread's); 0 = auto, which is 1 unless the
+  /// environment sets EQ_TRAIN_THREADS=2. Two threads were slower on the machines measured so
+  /// far (cross-core traffic of the weights each step outweighs the halved arithmetic).
   int threads{0};
 };
 

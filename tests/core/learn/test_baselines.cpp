@@ -223,11 +223,12 @@ class TestBaselines : public QObject {
     QCOMPARE(quiet.noise.sigma1, 0.0);
     QCOMPARE(quiet.noise.sigma2, 0.0);
     QCOMPARE(parseMethod("distal"), Method::DistalTeacher);
+    QCOMPARE(parseMethod("distal_reached"), Method::DistalReachedOnly);
     bool threw = false;
     try {
       parseMethod("dstal");
     } catch (const std::invalid_argument& e) {
-      threw = QString(e.what()).contains("known: ours, distal, weighted, uniform, lambda0");
+      threw = QString(e.what()).contains("known: ours, distal, distal_reached, weighted, uniform, lambda0");
     }
     QVERIFY(threw);
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include "core/learn/forward_model.h"
 
@@ -380,6 +381,7 @@ class TestForwardModel : public QObject {
     const eq::MlpConfig net = mlp({70, 40});
     if (eq::ForwardModel::trainingKernels() != std::string("avx512"))
       QSKIP("the two-thread step needs the AVX-512 kernels");
+    if (std::thread::hardware_concurrency() < 2) QSKIP("one core: train() stays on one thread");
     eq::TrainConfig cfg;
     cfg.optimizer = kind;
     cfg.learning_rate = kind == eq::OptimizerKind::Adam ? 1e-3 : 0.01;
