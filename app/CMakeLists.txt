@@ -1,7 +1,7 @@
 add_executable(equilibria main.cpp cli.h application.cpp cli_common.cpp cli_settle.cpp cli_run.cpp
   cli_robot.cpp)
 # the method comparison and the paper's figures (QCustomPlot, exported offscreen)
-target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_report.cpp cli_figures.cpp
+target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_report.cpp run_files.h run_files.cpp cli_figures.cpp
   figures/figures.h
   figures/figure_io.cpp figures/run_figures.cpp figures/stiffness_figures.cpp
   figures/robot_figures.cpp figures/compare_figures.cpp)

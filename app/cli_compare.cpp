@@ -19,6 +19,7 @@
 
 #include "app/cli.h"
 #include "app/compare_report.h"
+#include "app/run_files.h"
 #include "core/eval/evaluation.h"
 #include "core/learn/baselines.h"
 #include "core/project/plant_factory.h"
@@ -38,17 +39,6 @@ double threadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-QString vecCsv(const Eigen::VectorXd& v) {
-  QStringList parts;
-  for (int i = 0; i < v.size(); ++i) parts << QString::number(v[i], 'g', 10);
-  return parts.join(',');
-}
-
-QString header(const char* prefix, int n) {
-  QStringList parts;
-  for (int i = 0; i < n; ++i) parts << QString(prefix) + QString::number(i + 1);
-  return parts.join(',');
-}
 
 /// Relative cost of a method (longest first keeps both cores busy to the end).
 int costRank(Method m) {
@@ -113,27 +103,14 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
 
   // dataset statistics (paper: 910 of 1200 samples with a zero component for lambda = 0, 133 for 1)
   const int m = plant->info().controlCount();
-  QString ds = "index," + header("u", m) + "," + header("u_policy", m) +
-               ",x_m,y_m,x_ref_m,y_ref_m,usable,noisy,settle_time_s\n";
-  for (size_t i = 0; i < babbler.dataset().samples.size(); ++i) {
-    const Sample& s = babbler.dataset().samples[i];
+  for (const Sample& s : babbler.dataset().samples)
     if (s.usable) {
       ++res.usable_samples;
       if (s.u.minCoeff() < res.final_grid.zero_threshold) ++res.dataset_zero_component;
     }
-    ds += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(i).arg(vecCsv(s.u)).arg(vecCsv(s.u_policy))
-              .arg(vecCsv(s.x)).arg(vecCsv(s.x_ref)).arg(s.usable ? 1 : 0).arg(s.noisy ? 1 : 0)
-              .arg(s.settle_time_s);
-  }
   QDir().mkpath(abs_dir);
-  writeTextFile(abs_dir + "/dataset.csv", ds);
-  QString gc = "order,x_ref_m,y_ref_m,x_m,y_m,error_mm,settled," + header("u", m) + "\n";
-  for (size_t i = 0; i < last.reaches.size(); ++i) {
-    const ReachResult& r = last.reaches[i];
-    gc += QString("%1,%2,%3,%4,%5,%6\n").arg(i).arg(vecCsv(r.x_ref)).arg(vecCsv(r.x))
-              .arg(1e3 * r.error_m).arg(r.settled ? 1 : 0).arg(vecCsv(r.u));
-  }
-  writeTextFile(abs_dir + "/grid.csv", gc);
+  writeTextFile(abs_dir + "/dataset.csv", datasetCsv(babbler.dataset(), m));
+  writeTextFile(abs_dir + "/grid.csv", gridCsv(last.reaches, m));
   QString curve = "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
   for (const CurvePoint& c : res.curve)
     curve += QString("%1,%2,%3,%4,%5,%6\n").arg(c.samples).arg(c.grid.mean_error_mm)

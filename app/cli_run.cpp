@@ -16,6 +16,7 @@
 #include "core/learn/babbler.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
+#include "app/run_files.h"
 
 namespace eq::cli {
 
@@ -30,25 +31,6 @@ Project loadWithOverrides(const std::vector<std::string>& args, const std::strin
 }
 
 namespace {
-
-void writeText(const QString& path, const QString& text) {
-  QFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Text))
-    throw std::runtime_error(path.toStdString() + ": cannot be written");
-  f.write(text.toUtf8());
-}
-
-QString vecCsv(const Eigen::VectorXd& v) {
-  QStringList parts;
-  for (int i = 0; i < v.size(); ++i) parts << QString::number(v[i], 'g', 10);
-  return parts.join(',');
-}
-
-QString header(const std::string& prefix, int n) {
-  QStringList parts;
-  for (int i = 0; i < n; ++i) parts << QString::fromStdString(prefix) + QString::number(i + 1);
-  return parts.join(',');
-}
 
 QJsonObject summaryJson(const ReachSummary& s) {
   return {{"count", s.count}, {"failed", s.failed}, {"mean_error_mm", s.mean_error_mm},
@@ -104,15 +86,7 @@ int runCommand(const std::vector<std::string>& args) {
   // a lost robot or an emergency stop ends the run cleanly: the data so far is saved, exit 1
   auto saveSoFar = [&](const std::string& why) {
     const int m = info.controlCount();
-    QString ds = "index," + header("u", m) + "," + header("u_policy", m) +
-                 ",x_m,y_m,x_ref_m,y_ref_m,usable,noisy,settle_time_s\n";
-    for (size_t i = 0; i < babbler.dataset().samples.size(); ++i) {
-      const Sample& s = babbler.dataset().samples[i];
-      ds += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(i).arg(vecCsv(s.u)).arg(vecCsv(s.u_policy))
-                .arg(vecCsv(s.x)).arg(vecCsv(s.x_ref)).arg(s.usable ? 1 : 0).arg(s.noisy ? 1 : 0)
-                .arg(s.settle_time_s);
-    }
-    writeText(dir + "dataset.csv", ds);
+    writeTextFile(dir + "dataset.csv", datasetCsv(babbler.dataset(), m));
     project.dataset = babbler.dataset();
     if (babbler.initialised()) {
       project.x0_m = babbler.x0();
@@ -120,7 +94,7 @@ int runCommand(const std::vector<std::string>& args) {
     }
     saveProject(project, (dir + "trained-project.json").toStdString());
     const int n = static_cast<int>(babbler.dataset().samples.size());
-    writeText(dir + "report.json",
+    writeTextFile(dir + "report.json",
               QJsonDocument(QJsonObject{{"project", QString::fromStdString(project.name)},
                                         {"status", "failed"},
                                         {"message", QString::fromStdString(why)},
@@ -225,22 +199,9 @@ int runCommand(const std::vector<std::string>& args) {
 
   // files
   const int m = info.controlCount();
-  QString ds = "index," + header("u", m) + "," + header("u_policy", m) + ",x_m,y_m,x_ref_m,y_ref_m,usable,noisy,settle_time_s\n";
-  for (size_t i = 0; i < babbler.dataset().samples.size(); ++i) {
-    const Sample& s = babbler.dataset().samples[i];
-    ds += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(i).arg(vecCsv(s.u)).arg(vecCsv(s.u_policy))
-              .arg(vecCsv(s.x)).arg(vecCsv(s.x_ref)).arg(s.usable ? 1 : 0).arg(s.noisy ? 1 : 0)
-              .arg(s.settle_time_s);
-  }
-  writeText(dir + "dataset.csv", ds);
-  writeText(dir + "error_vs_samples.csv", curve);
-  QString gc = "order,x_ref_m,y_ref_m,x_m,y_m,error_mm,settled," + header("u", m) + "\n";
-  for (size_t i = 0; i < final_grid.reaches.size(); ++i) {
-    const ReachResult& r = final_grid.reaches[i];
-    gc += QString("%1,%2,%3,%4,%5,%6\n").arg(i).arg(vecCsv(r.x_ref)).arg(vecCsv(r.x))
-              .arg(1e3 * r.error_m).arg(r.settled ? 1 : 0).arg(vecCsv(r.u));
-  }
-  writeText(dir + "grid.csv", gc);
+  writeTextFile(dir + "dataset.csv", datasetCsv(babbler.dataset(), m));
+  writeTextFile(dir + "error_vs_samples.csv", curve);
+  writeTextFile(dir + "grid.csv", gridCsv(final_grid.reaches, m));
   QString pb = "first_sample,last_sample,count,mean_error_mm,sd_error_mm,median_error_mm\n";
   QJsonArray batches_json;
   for (const BatchPrecision& b : batches) {
@@ -251,7 +212,7 @@ int runCommand(const std::vector<std::string>& args) {
                                     {"sd_error_mm", b.sd_error_mm},
                                     {"median_error_mm", b.median_error_mm}});
   }
-  writeText(dir + "precision_per_batch.csv", pb);
+  writeTextFile(dir + "precision_per_batch.csv", pb);
   QString st = "muscle,grid_mean_u,training_mean_u\n";
   QJsonArray names_json;
   for (int i = 0; i < m; ++i) {
@@ -260,29 +221,29 @@ int runCommand(const std::vector<std::string>& args) {
               .arg(train_stimulation.size() == m ? train_stimulation[i] : 0.0);
     names_json.append(QString::fromStdString(info.control_names[i]));
   }
-  writeText(dir + "stimulation_per_muscle.csv", st);
+  writeTextFile(dir + "stimulation_per_muscle.csv", st);
   QString tt = "index,x_ref_m,y_ref_m\n";
   for (size_t i = 0; i < babbler.trainingTargets().size(); ++i)
     tt += QString("%1,%2,%3\n").arg(i).arg(babbler.trainingTargets()[i].x(), 0, 'g', 10)
               .arg(babbler.trainingTargets()[i].y(), 0, 'g', 10);
-  writeText(dir + "training_targets.csv", tt);
+  writeTextFile(dir + "training_targets.csv", tt);
   QString cc = "t_s,x_m,y_m\n";
   for (size_t i = 0; i < circle.hand_m.size(); ++i)
     cc += QString("%1,%2,%3\n").arg(circle.time_s[i]).arg(circle.hand_m[i].x(), 0, 'g', 10).arg(circle.hand_m[i].y(), 0, 'g', 10);
-  writeText(dir + "circle.csv", cc);
+  writeTextFile(dir + "circle.csv", cc);
   QString cs = "target,x_ref_m,y_ref_m,x_m,y_m\n";  // the same stimulations held to equilibrium
   for (size_t i = 0; i < circle.static_hand_m.size(); ++i)
     cs += QString("%1,%2,%3,%4,%5\n").arg(i).arg(circle.targets[i].x(), 0, 'g', 10)
               .arg(circle.targets[i].y(), 0, 'g', 10).arg(circle.static_hand_m[i].x(), 0, 'g', 10)
               .arg(circle.static_hand_m[i].y(), 0, 'g', 10);
-  writeText(dir + "circle_static.csv", cs);
-  QString sc = "feedback,projection," + header("u", m) + "," + header("force_N_", m) + ",x_m,y_m,drift_x_mm,drift_y_mm\n";
+  writeTextFile(dir + "circle_static.csv", cs);
+  QString sc = "feedback,projection," + csvHeader("u", m) + "," + csvHeader("force_N_", m) + ",x_m,y_m,drift_x_mm,drift_y_mm\n";
   for (const StiffnessRun* run : {&with_fb, &without_fb})
     for (const StiffnessIteration& it : run->iterations)
       sc += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(run->with_feedback ? 1 : 0).arg(it.k).arg(vecCsv(it.u))
                 .arg(vecCsv(it.force_N)).arg(it.x_m.x(), 0, 'g', 10).arg(it.x_m.y(), 0, 'g', 10)
                 .arg(1e3 * it.drift_m.x()).arg(1e3 * it.drift_m.y());
-  writeText(dir + "stiffness.csv", sc);
+  writeTextFile(dir + "stiffness.csv", sc);
 
   // the trained project
   project.dataset = babbler.dataset();
@@ -353,7 +314,7 @@ int runCommand(const std::vector<std::string>& args) {
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},
                             {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
                             {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
-  writeText(dir + "report.json", QJsonDocument(report).toJson());
+  writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
 
   const ReachSummary& g = final_grid.summary;
   std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,

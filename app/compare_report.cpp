@@ -70,13 +70,6 @@ QString seedList(const std::vector<std::uint64_t>& seeds) {
 
 }  // namespace
 
-void writeTextFile(const QString& path, const QString& text) {
-  QFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Text))
-    throw std::runtime_error(path.toStdString() + ": cannot be written");
-  f.write(text.toUtf8());
-}
-
 QJsonObject reachSummaryJson(const ReachSummary& s) {
   return {{"count", s.count}, {"failed", s.failed}, {"mean_error_mm", s.mean_error_mm},
           {"sd_error_mm", s.sd_error_mm}, {"median_error_mm", s.median_error_mm},

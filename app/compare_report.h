@@ -2,6 +2,8 @@
 // checked on them, and the table (summary.md), summary.csv, compare.json, error_vs_samples.csv.
 #pragma once
 
+#include "app/run_files.h"
+
 #include <QJsonObject>
 #include <QString>
 #include <cstdint>
@@ -56,6 +58,6 @@ std::vector<CompareRun> compareRunsFromJson(const QJsonObject& report);
 /// The summary's JSON fields (counts, errors in mm, stimulation, zero-component solutions).
 QJsonObject reachSummaryJson(const ReachSummary& s);
 /// Writes `text` to `path` (UTF-8); throws std::runtime_error if it cannot.
-void writeTextFile(const QString& path, const QString& text);
+
 
 }  // namespace eq::cli

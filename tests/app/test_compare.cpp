@@ -9,17 +9,11 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "tests/support/run_equilibria.h"
+
 namespace {
-struct Result {
-  int code;
-  QString out, err;
-};
-Result run(const QStringList& args) {
-  QProcess p;
-  p.start(EQ_BINARY_DIR "/app/equilibria", args);
-  p.waitForFinished(300000);
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
-}
+using eq_test::Result;
+Result run(const QStringList& args) { return eq_test::runEquilibria(args); }
 const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
 
 QJsonObject readJson(const QString& path) {

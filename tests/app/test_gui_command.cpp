@@ -5,22 +5,18 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "tests/support/run_equilibria.h"
+
 namespace {
-struct Result {
-  int code;
-  QString out, err;
-};
+using eq_test::Result;
+/// Without any display; `offscreen` gives Qt the offscreen platform.
 Result run(const QStringList& args, bool offscreen) {
-  QProcess p;
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
   env.remove("DISPLAY");
   env.remove("WAYLAND_DISPLAY");
   env.remove("QT_QPA_PLATFORM");
   if (offscreen) env.insert("QT_QPA_PLATFORM", "offscreen");
-  p.setProcessEnvironment(env);
-  p.start(EQ_BINARY_DIR "/app/equilibria", args);
-  p.waitForFinished(300000);
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+  return eq_test::runEquilibria(args, 300000, env);
 }
 const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
 }  // namespace

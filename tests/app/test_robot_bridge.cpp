@@ -13,22 +13,16 @@
 
 #include "core/plant/robot_protocol.h"
 #include "core/project/project.h"
+#include "tests/support/run_equilibria.h"
 
 namespace {
 
 const QString kBinary = EQ_BINARY_DIR "/app/equilibria";
 const QString kFast = EQ_PROJECTS_DIR "/pneumatic-robot-fast.json";
 
-struct Result {
-  int code;
-  QString out, err;
-};
-
+using eq_test::Result;
 Result run(const QStringList& args, int timeout_ms = 120000) {
-  QProcess p;
-  p.start(kBinary, args);
-  p.waitForFinished(timeout_ms);
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+  return eq_test::runEquilibria(args, timeout_ms);
 }
 
 // `equilibria robot-server` on a free port; the port is read from its first line
