@@ -14,8 +14,11 @@ function(eq_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
-                       TIMEOUT ${T_TIMEOUT})
+  set(env "QT_QPA_PLATFORM=offscreen")
+  if(EQ_SANITIZE)  # Qt's own exit-time leaks, nothing of ours (tests/lsan.supp)
+    list(APPEND env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+  endif()
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT})
 endfunction()
 
 foreach(dir core/muscle core/plant core/learn core/eval core/project core/session widgets app)
