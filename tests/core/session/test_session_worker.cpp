@@ -2,6 +2,7 @@
 // step on the worker thread, mid-run edits, project files, reaching with feedback, co-contraction,
 // cancel, pause and a clean shutdown.
 #include <QtTest>
+#include <limits>
 
 #include <QTemporaryDir>
 
@@ -72,9 +73,12 @@ class TestSessionWorker : public QObject {
     r.x_ref_m = x;
     r.feedback_steps = feedback_steps;
     host_->reach(r);
-    QTest::qWaitFor([&] { return !phases.isEmpty() && phases.last().last; }, 30000);
+    const bool finished = QTest::qWaitFor([&] { return !phases.isEmpty() && phases.last().last; }, 30000);
     if (all) *all = phases.items;
-    return phases.isEmpty() ? ReachPhase{} : phases.last();
+    if (finished) return phases.last();
+    ReachPhase timed_out;  // fails every error check of the callers
+    timed_out.error_m = std::numeric_limits<double>::infinity();
+    return timed_out;
   }
 
  private slots:
