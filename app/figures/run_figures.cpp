@@ -80,7 +80,7 @@ void circleFigure(const RunData& run, FigureWriter& out) {
   QCustomPlot plot;
   stylePlot(plot);
   QCPAxisRect* r = plot.axisRect();
-  QCPLegend* legend = legendOf(plot, r, Qt::AlignTop | Qt::AlignRight);
+  QCPLegend* legend = legendOf(plot, r, Qt::AlignBottom | Qt::AlignLeft);  // a corner the circle leaves free
   const QJsonArray x0 = run.report.value("x0_m").toArray();
   const Eigen::Vector2d center(x0.at(0).toDouble(), x0.at(1).toDouble());
   const double radius = run.project ? run.project->evaluation.circle_radius_m : 0.05;
@@ -102,10 +102,10 @@ void circleFigure(const RunData& run, FigureWriter& out) {
   const double static_err = c.value("static_target_error_mm").toDouble();
   if (has_static)
     addScatter(r, run.circle_static.values("x_m"), run.circle_static.values("y_m"), paletteColor(2),
-               kDisc, 4, QString("held to equilibrium (%1 mm from target)").arg(static_err, 0, 'f', 1),
+               kDisc, 4, QString("held to equilibrium (%1 mm off)").arg(static_err, 0, 'f', 1),
                legend);
   setLabels(r, "hand x [m]", "hand y [m]");
-  fitRanges(r, 0.1);
+  fitRanges(r, 0.4);
   const double err = c.value("mean_path_error_mm").toDouble();
   addTitle(plot, QString("Fig. 4b circle followed in %1 s: mean distance from the circle %2 mm")
                      .arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1));
