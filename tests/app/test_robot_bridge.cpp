@@ -217,7 +217,9 @@ class TestRobotBridge : public QObject {
     QVERIFY2(stop.out.contains("stopped"), qPrintable(stop.out));
     const Result res = r.finish();
     QCOMPARE(res.code, 1);
-    QVERIFY2(res.err.contains("refused 'set': stopped"), qPrintable(res.err));
+    // the stop lands during a 'set' or, between samples, on the next 'reset'
+    QVERIFY2(res.err.contains(QRegularExpression("refused '(set|reset)': stopped: emergency stop")),
+             qPrintable(res.err));
     checkSavedSoFar(dir.path(), 3);
   }
 
