@@ -16,7 +16,8 @@ function(eq_add_test name)
   endif()
   set(env "QT_QPA_PLATFORM=offscreen")
   if(EQ_SANITIZE)  # Qt's own exit-time leaks, nothing of ours (tests/lsan.supp)
-    list(APPEND env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+    list(APPEND env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0"
+         "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")  # undefined behaviour fails the test
   endif()
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT})
 endfunction()
