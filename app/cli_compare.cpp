@@ -50,17 +50,6 @@ int costRank(Method m) {
   }
 }
 
-/// The summary over all reaches: one that did not settle within the timeout counts with the hand
-/// position at the timeout (excluding it would favour the policies that fail); `failed` still
-/// counts them.
-ReachSummary summariseAll(const GridEvaluation& g) {
-  std::vector<ReachResult> all = g.reaches;
-  for (ReachResult& r : all) r.settled = true;
-  ReachSummary s = summariseReaches(all);
-  s.failed = g.summary.failed;
-  return s;
-}
-
 /// Babbles one method with one seed on its own plant and writes its files into `abs_dir`.
 CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
                  const std::function<void(const std::string&)>& log) {
@@ -83,7 +72,7 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
     last = evaluateGrid(*plant, pi, grid, learner.config().settle, ev.grid_from_rest,
                         Rng::deriveSeed(project.seed, 7));
     res.evaluation_s += secondsSince(te);
-    const ReachSummary s = summariseAll(last);
+    const ReachSummary s = summariseAllReaches(last);
     res.curve.push_back({n, s});
     char line[256];
     std::snprintf(line, sizeof line,

@@ -58,6 +58,14 @@ ReachSummary summariseReaches(const std::vector<ReachResult>& reaches) {
   return s;
 }
 
+ReachSummary summariseAllReaches(const GridEvaluation& g) {
+  std::vector<ReachResult> all = g.reaches;
+  for (ReachResult& r : all) r.settled = true;
+  ReachSummary s = summariseReaches(all);
+  s.failed = g.summary.failed;
+  return s;
+}
+
 GridEvaluation evaluateGrid(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
                             const TargetList& targets, const SettleOptions& settle, bool from_rest,
                             std::uint64_t seed) {

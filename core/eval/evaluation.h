@@ -53,6 +53,10 @@ using PolicyFn = std::function<PolicyResult(const Eigen::Vector2d& x_ref)>;
 GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetList& targets,
                             const SettleOptions& settle, bool from_rest, std::uint64_t seed);
 ReachSummary summariseReaches(const std::vector<ReachResult>& reaches);
+/// The summary of a grid over all its reaches: one that did not settle within the timeout counts
+/// with the hand where the timeout left it (excluding it would favour the policies that fail);
+/// `failed` still counts them. The method comparison ranks methods by this.
+ReachSummary summariseAllReaches(const GridEvaluation& grid);
 
 /// Circle following (paper Fig. 4b): the static policy for each target, switched at equal
 /// intervals over `duration_s`, integrated dynamically from the equilibrium of the first one.

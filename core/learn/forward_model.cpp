@@ -17,6 +17,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include "core/learn/forward_model.h"
+#include "core/learn/rng.h"
 
 #include <algorithm>
 #include <chrono>
@@ -56,21 +57,6 @@ constexpr int kChunk = 32;  // samples per register tile (two 16-lane vectors)
 /// Uniform in the open interval (0, 1) from the top 53 bits.
 double uniformOpen01(std::mt19937_64& g) {
   return (static_cast<double>(g() >> 11) + 0.5) * 0x1.0p-53;
-}
-
-/// Uniform integer in [0, k), k >= 1, by rejection (no modulo bias).
-std::uint64_t uniformBelow(std::mt19937_64& g, std::uint64_t k) {
-  const std::uint64_t threshold = (0 - k) % k;  // 2^64 mod k
-  for (;;) {
-    const std::uint64_t x = g();
-    if (x >= threshold) return x % k;
-  }
-}
-
-/// Fisher-Yates shuffle drawn from `g`.
-void shuffle(std::vector<int>& p, std::mt19937_64& g) {
-  for (std::size_t i = p.size(); i > 1; --i)
-    std::swap(p[i - 1], p[static_cast<std::size_t>(uniformBelow(g, i))]);
 }
 
 /// Fills `m` with N(0, stddev^2) draws by Box-Muller (both values of each pair used).
@@ -916,7 +902,7 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   for (int e = 0; e < cfg.epochs; ++e) {
     // each epoch's order depends only on the rng state: 2 calls of 10 epochs == 1 call of 20
     std::iota(s.perm.begin(), s.perm.end(), 0);
-    shuffle(s.perm, rng);
+    shuffleWithEngine(s.perm, rng);
     double sse = 0.0;
     for (Index start = 0; start < n; start += B) {
       if (o.kind == OptimizerKind::Adam) {  // bias corrections of step t (PyTorch's form)

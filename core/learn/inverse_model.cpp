@@ -1,4 +1,5 @@
 #include "core/learn/inverse_model.h"
+#include "core/learn/rng.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,20 +12,6 @@ namespace eq {
 namespace {
 
 using MatF = Eigen::MatrixXf;
-
-/// Uniform integer in [0, k) by rejection (no modulo bias), k >= 1.
-std::uint64_t uniformBelow(std::mt19937_64& g, std::uint64_t k) {
-  const std::uint64_t threshold = (0 - k) % k;
-  for (;;) {
-    const std::uint64_t x = g();
-    if (x >= threshold) return x % k;
-  }
-}
-
-void shuffle(std::vector<int>& p, std::mt19937_64& g) {
-  for (std::size_t i = p.size(); i > 1; --i)
-    std::swap(p[i - 1], p[static_cast<std::size_t>(uniformBelow(g, i))]);
-}
 
 Eigen::MatrixXd gatherRows(const Eigen::MatrixXd& A, const int* idx, int count) {
   Eigen::MatrixXd out(count, A.cols());
@@ -166,7 +153,7 @@ TrainStats InverseModel::trainDistal(const DifferentiableMap& phi, const Eigen::
   std::vector<int> perm(n);
   for (int e = 0; e < cfg.epochs; ++e) {
     std::iota(perm.begin(), perm.end(), 0);
-    shuffle(perm, rng);
+    shuffleWithEngine(perm, rng);
     double sse = 0.0;
     for (int start = 0; start < n; start += B) {
       const int b = std::min(B, n - start);

@@ -64,6 +64,15 @@ void Rng::shuffle(std::vector<int>& values) {
   }
 }
 
+void shuffleWithEngine(std::vector<int>& p, std::mt19937_64& g) {
+  for (std::size_t i = p.size(); i > 1; --i) {
+    const std::uint64_t threshold = (0 - static_cast<std::uint64_t>(i)) % i;  // 2^64 mod i
+    std::uint64_t x = g();
+    while (x < threshold) x = g();
+    std::swap(p[i - 1], p[static_cast<std::size_t>(x % i)]);
+  }
+}
+
 std::uint64_t Rng::deriveSeed(std::uint64_t seed, std::uint64_t stream) {
   // one splitmix64 step of a generator seeded with mix(seed), advanced stream + 1 times
   return splitmix64Mix(splitmix64Mix(seed) + (stream + 1) * kGoldenGamma);

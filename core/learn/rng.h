@@ -48,4 +48,8 @@ class Rng {
   bool has_cached_normal_{false};
 };
 
+/// Fisher-Yates shuffle drawing straight from `engine` (rejection of the lowest 2^64 mod k values,
+/// no modulo bias): the minibatch order of ForwardModel::train and InverseModel::trainDistal.
+void shuffleWithEngine(std::vector<int>& values, std::mt19937_64& engine);
+
 }  // namespace eq

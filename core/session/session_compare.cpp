@@ -9,19 +9,6 @@
 #include "core/session/session_worker.h"
 
 namespace eq {
-namespace {
-
-// as `equilibria compare`: a reach that did not settle counts where the timeout left the hand
-ReachSummary summariseAll(const GridEvaluation& g) {
-  std::vector<ReachResult> all = g.reaches;
-  for (ReachResult& r : all) r.settled = true;
-  ReachSummary s = summariseReaches(all);
-  s.failed = g.summary.failed;
-  return s;
-}
-
-}  // namespace
-
 void SessionWorker::compareMethods() {
   if (!session_ || shutdown_.load()) return;
   const Project project = session_->project;
@@ -65,7 +52,7 @@ void SessionWorker::compareMethods() {
       const GridEvaluation g = eq::evaluateGrid(plant, pi, grid, learner.config().settle,
                                                 project.evaluation.grid_from_rest,
                                                 Rng::deriveSeed(project.seed, 7));
-      r.grid = summariseAll(g);
+      r.grid = summariseAllReaches(g);
       r.samples = static_cast<int>(b.dataset().samples.size());
       r.ok = !aborting();
     } catch (const std::exception& e) {
