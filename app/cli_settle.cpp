@@ -10,7 +10,7 @@
 #include <cstdio>
 
 #include "app/cli.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 #include "core/plant/settle.h"
 #include "core/plant/human_arm_plant.h"
 #include "core/project/plant_factory.h"
@@ -67,7 +67,7 @@ int benchCommand(const std::vector<std::string>& args) {
   const std::unique_ptr<Plant> plant_ptr = makePlant(project);
   Plant& plant = *plant_ptr;
   const int m = plant.info().controlCount();
-  Rng rng(Rng::deriveSeed(project.seed, 99));
+  Rng rng(Rng::deriveSeed(project.seed, RandomStream::kSettleBenchmark));
   std::vector<double> wall_ms, sim_s, rhs, jac;
   int settled = 0;
   for (int k = 0; k < n; ++k) {

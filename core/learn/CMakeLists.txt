@@ -10,7 +10,7 @@ target_include_directories(eq_learn PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(eq_learn PUBLIC Eigen3::Eigen PRIVATE NLopt::nlopt)
 # policy (eq. 4, 7), Jacobian tools (eqs. 8, 10, 14), exploration noise (eqs. 11-12), target paths
 target_sources(eq_learn PRIVATE
-  rng.h rng.cpp
+  rng.h
   policy.h policy.cpp
   jacobian_tools.h jacobian_tools.cpp
   exploration_noise.h exploration_noise.cpp

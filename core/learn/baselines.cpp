@@ -5,12 +5,6 @@
 #include <stdexcept>
 
 namespace eq {
-namespace {
-
-// random streams of the baselines, apart from the babbler's (1-3) and the evaluation's (7)
-enum Stream : std::uint64_t { kStreamInverse = 11, kStreamUniform = 12 };
-
-}  // namespace
 
 const std::vector<MethodDescription>& allMethods() {
   static const std::vector<MethodDescription> kMethods{
@@ -60,7 +54,7 @@ InverseModel& InverseModelStrategy::ensureInverse(const Babbler& b) {
     inverse_ = std::make_unique<InverseModel>(
         Eigen::VectorXd(b.x0()), c.model.output_scale_m, policyLowerBounds(c.policy, m),
         policyUpperBounds(c.policy, m), c.model.mlp.hidden_sizes,
-        Rng::deriveSeed(seed_, kStreamInverse));
+        Rng::deriveSeed(seed_, RandomStream::kInverseModel));
   }
   return *inverse_;
 }
@@ -121,7 +115,7 @@ MethodLearner::MethodLearner(Plant& plant, const BabblingConfig& base, Method me
       break;
     case Method::UniformBabbling:
       babbler_->setStrategy(std::make_shared<UniformBabblingStrategy>(
-          Rng::deriveSeed(base.seed, kStreamUniform)));
+          Rng::deriveSeed(base.seed, RandomStream::kUniformBabbling)));
       break;
     case Method::Ours:
     case Method::Lambda0:

@@ -13,7 +13,7 @@
 #include "core/learn/babbler.h"
 #include "core/learn/inverse_model.h"
 #include "core/learn/policy.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 namespace eq {
 

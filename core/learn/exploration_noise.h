@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 namespace eq {
 

@@ -17,7 +17,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include "core/learn/forward_model.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 #include <algorithm>
 #include <chrono>
@@ -52,22 +52,13 @@ using MapF = Eigen::Map<MatF, 0, Eigen::OuterStride<>>;
 
 constexpr int kChunk = 32;  // samples per register tile (two 16-lane vectors)
 
-// --- bit-reproducible random numbers from the 64-bit engine (no std:: distributions) ---
-
-/// Uniform in the open interval (0, 1) from the top 53 bits.
-double uniformOpen01(std::mt19937_64& g) {
-  return (static_cast<double>(g() >> 11) + 0.5) * 0x1.0p-53;
-}
-
 /// Fills `m` with N(0, stddev^2) draws by Box-Muller (both values of each pair used).
-void fillNormal(MatF& m, double stddev, std::mt19937_64& g) {
-  const double two_pi = 6.283185307179586476925286766559;
+void fillNormal(MatF& m, double stddev, Rng& rng) {
   float* v = m.data();
   for (Index i = 0; i < m.size(); i += 2) {
-    const double r = std::sqrt(-2.0 * std::log(uniformOpen01(g)));
-    const double t = two_pi * uniformOpen01(g);
-    v[i] = static_cast<float>(stddev * r * std::cos(t));
-    if (i + 1 < m.size()) v[i + 1] = static_cast<float>(stddev * r * std::sin(t));
+    const auto [first, second] = rng.boxMullerPair(stddev, BoxMullerUniform::kOpen01);
+    v[i] = static_cast<float>(first);
+    if (i + 1 < m.size()) v[i + 1] = static_cast<float>(second);
   }
 }
 
@@ -446,7 +437,7 @@ struct ForwardModel::Impl {
   }
 
   void initialise(std::uint64_t seed) {
-    std::mt19937_64 g(seed);
+    Rng g(seed);
     w.W.resize(layers());
     w.b.resize(layers());
     Wd.resize(layers());

@@ -1,5 +1,5 @@
 #include "core/learn/inverse_model.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 #include <algorithm>
 #include <chrono>

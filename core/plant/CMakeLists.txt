@@ -7,7 +7,7 @@ add_library(eq_plant STATIC
   pneumatic_arm_params.h pam_force.h pam_force.cpp pneumatic_arm_plant.h pneumatic_arm_plant.cpp)
 add_library(eq::plant ALIAS eq_plant)
 target_include_directories(eq_plant PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(eq_plant PUBLIC eq::muscle Eigen3::Eigen PRIVATE SUNDIALS::cvode_shared
+target_link_libraries(eq_plant PUBLIC eq::base eq::muscle Eigen3::Eigen PRIVATE SUNDIALS::cvode_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 
 # the robot bridge (docs/robot-protocol.md): RemotePlant, the reference RobotServer and their

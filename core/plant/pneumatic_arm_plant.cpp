@@ -148,7 +148,7 @@ void PneumaticArmPlant::reset(std::uint64_t seed) {
   u_.setZero();
   setpoint_bar_.setZero();
   seed_ = seed;
-  rng_.seed(seed);
+  rng_ = Rng(seed);
   draws_ = 0;
   // temperature drift: one η per episode (spec §11, clarification 8)
   drift_ = params_.temperature_drift_sd > 0.0
@@ -306,17 +306,10 @@ bool PneumaticArmPlant::pressuresInBand() const {
   return true;
 }
 
-double PneumaticArmPlant::nextUniform() const {
-  // 53 random bits -> (0, 1]; never 0, so log() in Box-Muller is finite
-  ++draws_;
-  return (static_cast<double>(rng_() >> 11) + 1.0) * 0x1.0p-53;
-}
-
 Eigen::Vector2d PneumaticArmPlant::nextStandardNormals() const {
-  // Box-Muller (own implementation: std::normal_distribution differs between libraries)
-  const double u1 = nextUniform(), u2 = nextUniform();
-  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * kPi * u2;
-  return {r * std::cos(a), r * std::sin(a)};
+  draws_ += 2;  // two engine outputs per pair; restoreState() skips them by count
+  const auto [first, second] = rng_.boxMullerPair(1.0, BoxMullerUniform::kOpenClosed01);
+  return {first, second};
 }
 
 Eigen::VectorXd PneumaticArmPlant::observe() const {
@@ -420,7 +413,7 @@ void PneumaticArmPlant::restoreState(const Eigen::VectorXd& s) {
   drift_ = s[43];
   seed_ = (static_cast<std::uint64_t>(hi) << 32) | static_cast<std::uint64_t>(lo);
   draws_ = static_cast<std::uint64_t>(n);
-  rng_.seed(seed_);
+  rng_ = Rng(seed_);
   rng_.discard(draws_);
 }
 

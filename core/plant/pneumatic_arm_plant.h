@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <random>
 
+#include "core/base/rng.h"
 #include "core/plant/plant.h"
 #include "core/plant/pneumatic_arm_params.h"
 
@@ -63,7 +64,7 @@ class PneumaticArmPlant final : public Plant {
   /// became non-finite. Throws std::invalid_argument on a wrong size, NaN or negative dt_s.
   StepResult advance(const Eigen::VectorXd& control, double dt_s) override;
   /// Measured hand position [m]: true hand + N(0, sensor_noise_sd_m²) per axis, a fresh draw
-  /// per call (std::mt19937_64 + Box-Muller, bit-reproducible for a given seed).
+  /// per call (Rng::boxMullerPair, bit-reproducible for a given seed).
   Eigen::VectorXd observe() const override;
   /// True (noise-free) hand speed |J(q)·qdot| [m/s], as the spec's settle detector uses.
   double handSpeed_m_per_s() const override;
@@ -111,7 +112,6 @@ class PneumaticArmPlant final : public Plant {
   void checkedSetControl(const Eigen::VectorXd& control);
   void step(double h);
   Eigen::Matrix2d handJacobian() const;
-  double nextUniform() const;                   // (0, 1], 53 bits
   Eigen::Vector2d nextStandardNormals() const;  // Box-Muller pair
 
   PneumaticArmParams params_;
@@ -131,7 +131,7 @@ class PneumaticArmPlant final : public Plant {
   Vector5d damping_N_s_per_m_;
   // sensor noise stream; mutable because observe() is const and draws a fresh sample
   std::uint64_t seed_{1};
-  mutable std::mt19937_64 rng_;
+  mutable Rng rng_;
   mutable std::uint64_t draws_{0};
 };
 

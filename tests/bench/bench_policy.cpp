@@ -20,7 +20,7 @@
 
 #include "core/learn/forward_model.h"
 #include "core/learn/policy.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 namespace {
 

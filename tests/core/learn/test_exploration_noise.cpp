@@ -1,4 +1,4 @@
-// Tests for core/learn/exploration_noise.h (eqs. 11-12) and core/learn/rng.h (reproducibility).
+// Tests for core/learn/exploration_noise.h (eqs. 11-12); the Rng has tests/core/base/test_rng.cpp.
 #include <Eigen/Dense>
 #include <QtTest>
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "core/learn/exploration_noise.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 class TestExplorationNoise : public QObject {
   Q_OBJECT
@@ -135,71 +135,6 @@ class TestExplorationNoise : public QObject {
     eq::Rng c(9), d(9);
     const Eigen::VectorXd full = eq::explorationNoise(L, 10, eq::NoiseConfig{}, c);
     QVERIFY((full - eq::sampleNoise(L, d)).norm() == 0.0);
-  }
-
-  // ---- Rng ----------------------------------------------------------------------------------
-  void engineIsTheStandardMersenneTwister() {
-    // C++ standard [rand.predef]: the 10000th output of a default mt19937_64 is this number
-    eq::Rng rng(5489);
-    std::uint64_t x = 0;
-    for (int i = 0; i < 10000; ++i) x = rng.nextU64();
-    QCOMPARE(x, std::uint64_t(9981545732273789042ULL));
-  }
-
-  void sameSeedGivesSameSequence() {
-    eq::Rng a(42), b(42);
-    for (int i = 0; i < 1000; ++i) {
-      QCOMPARE(a.uniform01(), b.uniform01());
-      QCOMPARE(a.normal(), b.normal());
-      QCOMPARE(a.uniformInt(37), b.uniformInt(37));
-    }
-    std::vector<int> p(50), q(50);
-    std::iota(p.begin(), p.end(), 0);
-    q = p;
-    a.shuffle(p);
-    b.shuffle(q);
-    QVERIFY(p == q);
-    std::vector<int> sorted = p;
-    std::sort(sorted.begin(), sorted.end());
-    for (int i = 0; i < 50; ++i) QCOMPARE(sorted[static_cast<std::size_t>(i)], i);  // permutation
-    eq::Rng copy = a;  // copies include the cached normal deviate
-    QCOMPARE(copy.normal(), a.normal());
-  }
-
-  void differentStreamsDiffer() {
-    QCOMPARE(eq::Rng::deriveSeed(1, 0), eq::Rng::deriveSeed(1, 0));
-    QVERIFY(eq::Rng::deriveSeed(1, 0) != eq::Rng::deriveSeed(1, 1));
-    QVERIFY(eq::Rng::deriveSeed(1, 0) != eq::Rng::deriveSeed(2, 0));
-    eq::Rng a(eq::Rng::deriveSeed(1, 0)), b(eq::Rng::deriveSeed(1, 1));
-    int equal = 0;
-    for (int i = 0; i < 100; ++i) equal += a.nextU64() == b.nextU64() ? 1 : 0;
-    QCOMPARE(equal, 0);
-    // pinned values (splitmix64 checked independently): a change here changes every project's
-    // random streams, so saved runs would no longer reproduce
-    QCOMPARE(eq::Rng::deriveSeed(1, 0), std::uint64_t(0xbfef8030ddc2d772ULL));
-    QCOMPARE(eq::Rng(1).uniform01(), 0.13387664401253263);
-  }
-
-  void distributionsHaveTheirMoments() {
-    eq::Rng rng(eq::Rng::deriveSeed(2018, 5));
-    const int N = 100000;
-    double sum = 0, sum2 = 0, usum = 0;
-    int counts[4] = {0, 0, 0, 0};
-    for (int i = 0; i < N; ++i) {
-      const double z = rng.normal();
-      sum += z;
-      sum2 += z * z;
-      const double u = rng.uniform01();
-      QVERIFY(u >= 0.0 && u < 1.0);
-      usum += u;
-      ++counts[rng.uniformInt(4)];
-    }
-    // 5 standard errors: mean 1/sqrt(N), variance sqrt(2/N), uniform mean sqrt(1/12/N)
-    QVERIFY(std::abs(sum / N) < 5.0 / std::sqrt(N));
-    QVERIFY(std::abs(sum2 / N - 1.0) < 5.0 * std::sqrt(2.0 / N));
-    QVERIFY(std::abs(usum / N - 0.5) < 5.0 * std::sqrt(1.0 / 12.0 / N));
-    for (int c : counts) QVERIFY(std::abs(c - N / 4) < 5.0 * std::sqrt(N * 0.25 * 0.75));
-    QVERIFY_EXCEPTION_THROWN(rng.uniformInt(0), std::invalid_argument);
   }
 };
 

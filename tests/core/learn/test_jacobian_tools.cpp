@@ -5,7 +5,7 @@
 
 #include "core/learn/differentiable_map.h"
 #include "core/learn/jacobian_tools.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include "core/learn/differentiable_map.h"
 #include "core/learn/policy.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 namespace {
 
