@@ -22,7 +22,7 @@ function(eq_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT})
 endfunction()
 
-foreach(dir core/muscle core/plant core/learn core/eval core/project core/session widgets app)
+foreach(dir core/base core/muscle core/plant core/learn core/eval core/project core/run core/session widgets app)
   if(TARGET eq_${dir} OR EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

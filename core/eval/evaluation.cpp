@@ -60,9 +60,13 @@ ReachSummary summariseReaches(const std::vector<ReachResult>& reaches) {
 
 ReachSummary summariseAllReaches(const GridEvaluation& g) {
   std::vector<ReachResult> all = g.reaches;
-  for (ReachResult& r : all) r.settled = true;
+  int unsettled = 0;
+  for (ReachResult& r : all) {
+    unsettled += r.settled ? 0 : 1;
+    r.settled = true;
+  }
   ReachSummary s = summariseReaches(all);
-  s.failed = g.summary.failed;
+  s.failed = unsettled;
   return s;
 }
 
@@ -85,7 +89,7 @@ GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetLi
   for (size_t k = 0; k < order.size(); ++k)
     g.reaches.push_back(reach(plant, policy, targets[order[k]], settle, from_rest && k > 0,
                               seed + k));
-  g.summary = summariseReaches(g.reaches);
+  g.summary = summariseAllReaches(g);  // the one summary rule (evaluation.h)
   return g;
 }
 

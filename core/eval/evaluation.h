@@ -9,7 +9,7 @@
 
 #include "core/learn/forward_model.h"
 #include "core/learn/policy.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 #include "core/learn/target_paths.h"
 #include "core/plant/plant.h"
 #include "core/plant/settle.h"
@@ -28,7 +28,7 @@ struct ReachResult {
 /// Summary of a set of reaches (errors in mm as the paper reports them).
 struct ReachSummary {
   int count{0};
-  int failed{0};                 ///< reaches that did not settle (excluded from the errors)
+  int failed{0};                 ///< reaches that did not settle within the timeout
   double mean_error_mm{0.0}, sd_error_mm{0.0}, max_error_mm{0.0}, median_error_mm{0.0};
   double mean_stimulation{0.0};  ///< mean over reaches and muscles of u
   int zero_component_count{0};   ///< solutions with at least one u_i < zero_threshold
@@ -37,6 +37,7 @@ struct ReachSummary {
 
 struct GridEvaluation {
   std::vector<ReachResult> reaches;  ///< in the order reached
+  /// summariseAllReaches: the one summary rule of every grid (run, compare, workbench).
   ReachSummary summary;
 };
 
@@ -52,10 +53,13 @@ using PolicyFn = std::function<PolicyResult(const Eigen::Vector2d& x_ref)>;
 /// evaluateGrid with any policy; the eq. 4 overload above is this one with solvePolicy.
 GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetList& targets,
                             const SettleOptions& settle, bool from_rest, std::uint64_t seed);
+/// Errors over the settled reaches only (`failed` counts the others): a building block, not the
+/// summary of a grid.
 ReachSummary summariseReaches(const std::vector<ReachResult>& reaches);
 /// The summary of a grid over all its reaches: one that did not settle within the timeout counts
-/// with the hand where the timeout left it (excluding it would favour the policies that fail);
-/// `failed` still counts them. The method comparison ranks methods by this.
+/// with the hand where the timeout left it (excluding it would reward a policy for sending the
+/// arm where it never comes to rest); `failed` still counts them. evaluateGrid fills
+/// GridEvaluation::summary with this, so run, compare and the workbench use this one rule.
 ReachSummary summariseAllReaches(const GridEvaluation& grid);
 
 /// Circle following (paper Fig. 4b): the static policy for each target, switched at equal

@@ -11,8 +11,6 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// independent random streams of one project seed
-enum Stream : std::uint64_t { kStreamWeights = 1, kStreamNoise = 2, kStreamTraining = 3 };
 
 }  // namespace
 
@@ -44,14 +42,14 @@ ForwardModel makeForwardModel(int controls, const Eigen::Vector2d& x0, const Mod
   norm.input_scale = Eigen::VectorXd::Constant(controls, 0.5);
   norm.output_offset = x0;
   norm.output_scale = Eigen::VectorXd::Constant(2, s.output_scale_m);
-  return ForwardModel(controls, 2, s.mlp, norm, Rng::deriveSeed(seed, kStreamWeights));
+  return ForwardModel(controls, 2, s.mlp, norm, Rng::deriveSeed(seed, RandomStream::kNetworkWeights));
 }
 
 Babbler::Babbler(Plant& plant, BabblingConfig config)
     : plant_(plant),
       config_(std::move(config)),
-      noise_rng_(Rng::deriveSeed(config_.seed, kStreamNoise)),
-      train_rng_(Rng::deriveSeed(config_.seed, kStreamTraining)) {
+      noise_rng_(Rng::deriveSeed(config_.seed, RandomStream::kExplorationNoise)),
+      train_rng_(Rng::deriveSeed(config_.seed, RandomStream::kTraining)) {
   setConfig(config_);
 }
 
@@ -82,8 +80,16 @@ void Babbler::buildModel() {
 
 bool Babbler::initialise(std::string* failure) {
   const auto t0 = std::chrono::steady_clock::now();
-  plant_.reset(config_.seed);
-  const Equilibrium e = settle(plant_, config_.policy.u0, config_.settle);
+  RecordedMeasurement recorded;
+  Equilibrium e;
+  if (replay_ && replay_(0, config_.policy.u0, &recorded)) {
+    e.x = recorded.x;
+    e.time_s = recorded.settle_time_s;
+    e.settled = recorded.usable;
+  } else {
+    plant_.reset(config_.seed);
+    e = settle(plant_, config_.policy.u0, config_.settle);
+  }
   timings_.simulate_s += secondsSince(t0);
   if (!e.usable()) {
     if (failure)
@@ -103,6 +109,7 @@ bool Babbler::initialise(std::string* failure) {
   s.settle_time_s = e.time_s;
   dataset_.samples.push_back(s);
   initialised_ = true;
+  if (observer_) observer_(0, s);
   retrain();
   return true;
 }
@@ -168,12 +175,20 @@ StepReport Babbler::step() {
                       : Eigen::VectorXd::Constant(2, std::nan(""));  // no forward model
 
   t0 = std::chrono::steady_clock::now();
-  if (config_.reach_from_rest) plant_.reset(config_.seed + static_cast<std::uint64_t>(n));
-  const Equilibrium e = settle(plant_, r.u, config_.settle);
+  RecordedMeasurement recorded;
+  const bool replayed = replay_ && replay_(n, r.u, &recorded);
+  Equilibrium e;
+  if (replayed) {
+    e.x = recorded.x;
+    e.time_s = recorded.settle_time_s;
+  } else {
+    if (config_.reach_from_rest) plant_.reset(config_.seed + static_cast<std::uint64_t>(n));
+    e = settle(plant_, r.u, config_.settle);
+  }
   r.simulate_s = secondsSince(t0);
   timings_.simulate_s += r.simulate_s;
   // a lost robot or an emergency stop ends the run: nothing was measured, nothing is stored
-  if (isFatalStatus(e.step.status)) {
+  if (!replayed && isFatalStatus(e.step.status)) {
     r.fatal = true;
     r.usable = false;
     r.n = n;
@@ -188,11 +203,14 @@ StepReport Babbler::step() {
   s.x_ref = r.x_ref;
   s.noisy = r.noise_scale > 0.0;
   s.settle_time_s = e.time_s;
-  s.usable = e.usable();
-  if (!s.usable)
+  s.usable = replayed ? recorded.usable : e.usable();
+  if (replayed)
+    s.failure = recorded.failure;
+  else if (!s.usable)
     s.failure = e.step.ok() ? "did not settle within " + std::to_string(config_.settle.timeout_s) + " s"
                             : std::string(stepStatusName(e.step.status)) + ": " + e.step.message;
   dataset_.samples.push_back(s);
+  if (observer_) observer_(n, s);
   r.n = static_cast<int>(dataset_.samples.size());
   r.x = e.x;
   r.usable = s.usable;

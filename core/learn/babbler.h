@@ -13,7 +13,7 @@
 #include "core/learn/exploration_noise.h"
 #include "core/learn/forward_model.h"
 #include "core/learn/policy.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 #include "core/learn/target_paths.h"
 #include "core/plant/plant.h"
 #include "core/plant/settle.h"
@@ -89,6 +89,21 @@ struct BabblingTimings {
 /// Progress callback: return false to stop after this step.
 using BabblingProgressFn = std::function<bool(const StepReport&)>;
 
+/// A measurement taken earlier (a run's journal) that a resumed run uses instead of settling
+/// the plant again: on a robot a sample costs seconds.
+struct RecordedMeasurement {
+  Eigen::VectorXd x;          ///< reached equilibrium hand position [m]
+  double settle_time_s{0.0};
+  bool usable{true};
+  std::string failure;
+};
+/// Asked before sample `index` (0: the u0 sample) is measured, with the stimulation the run
+/// chose: returns true and fills *measurement to use a recorded one, false to settle the plant.
+using MeasurementReplay =
+    std::function<bool(int index, const Eigen::VectorXd& u, RecordedMeasurement* measurement)>;
+/// Called with every new sample (index 0: the u0 sample) before the model trains on it.
+using SampleObserver = std::function<void(int index, const Sample& sample)>;
+
 class Babbler;
 
 /// What a strategy proposes for one babbling step (before exploration noise).
@@ -151,6 +166,10 @@ class Babbler {
   /// initialise() so that the strategy also learns from the first sample.
   void setStrategy(std::shared_ptr<BabblingStrategy> strategy) { strategy_ = std::move(strategy); }
   const BabblingStrategy* strategy() const { return strategy_.get(); }
+  /// Resume: recorded measurements replace settling while `replay` returns true (nullptr: off).
+  void setMeasurementReplay(MeasurementReplay replay) { replay_ = std::move(replay); }
+  /// The journal: sees every sample before training (nullptr: off).
+  void setSampleObserver(SampleObserver observer) { observer_ = std::move(observer); }
 
  private:
   void buildModel();
@@ -167,6 +186,8 @@ class Babbler {
   bool initialised_{false};
   std::shared_ptr<BabblingStrategy> strategy_;
   double strategy_loss_{0.0};
+  MeasurementReplay replay_;
+  SampleObserver observer_;
 };
 
 /// The forward model a config describes: input box [u_min, u_max] -> [-1, 1], output

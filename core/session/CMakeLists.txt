@@ -9,4 +9,4 @@ add_library(eq_session STATIC
 add_library(eq::session ALIAS eq_session)
 set_target_properties(eq_session PROPERTIES AUTOMOC ON)
 target_include_directories(eq_session PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(eq_session PUBLIC eq::project eq::eval eq::learn eq::plant Qt5::Core)
+target_link_libraries(eq_session PUBLIC eq::run eq::project eq::eval eq::learn eq::plant Qt5::Core)

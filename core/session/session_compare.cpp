@@ -5,6 +5,7 @@
 
 #include "core/learn/baselines.h"
 #include "core/project/plant_factory.h"
+#include "core/run/experiment_engine.h"
 #include "core/session/session_state.h"
 #include "core/session/session_worker.h"
 
@@ -19,8 +20,7 @@ void SessionWorker::compareMethods() {
   ev.kind = EvaluationSnapshot::Kind::Compare;
   ev.samples = budget;
   beginJob();
-  QElapsedTimer clock, since_status;
-  clock.start();
+  QElapsedTimer since_status;
   since_status.start();
   for (size_t k = 0; k < methods.size() && !aborting(); ++k) {
     const MethodDescription& d = methods[k];
@@ -31,13 +31,18 @@ void SessionWorker::compareMethods() {
     try {
       GuardedPlant plant(makePlant(project));
       plant.setAbort([this] { return aborting(); });
-      MethodLearner learner(plant, project.babbling, d.method);
-      if (!learner.initialise(&r.message)) throw std::runtime_error(r.message);
-      learner.babbler().run(budget, [&](const StepReport& step) {
+      ExperimentEngine engine(plant, project, d.method);
+      engine.setAbortCheck([this] { return aborting(); });
+      if (!engine.initialise(&r.message)) throw std::runtime_error(r.message);
+      engine.runToEnd([&](const EngineStep& es) {
+        const StepReport& step = es.report;
         if (since_status.elapsed() >= 100) {
           since_status.restart();
           const int done = static_cast<int>(k) * budget + step.n;
-          const double eta = clock.elapsed() / 1000.0 / std::max(done, 1) * (total - done);
+          // this method's ETA, and each method after it as long as this one in all
+          const double this_method_s = es.progress.elapsed_s + std::max(0.0, es.progress.eta_s);
+          const double eta = std::max(0.0, es.progress.eta_s) +
+                             static_cast<double>(methods.size() - k - 1) * this_method_s;
           setStatus(RunStatus::Activity::Evaluating,
                     QString("comparing methods: %1 (%2 of %3), sample %4 / %5")
                         .arg(QString::fromStdString(d.label)).arg(k + 1).arg(methods.size())
@@ -46,14 +51,8 @@ void SessionWorker::compareMethods() {
         }
         return !aborting();
       });
-      const Babbler& b = learner.babbler();
-      const TargetList grid = projectEvaluationGrid(project.evaluation, b.x0(), b.trainingTargets());
-      const PolicyFn pi = [&](const Eigen::Vector2d& x) { return learner.policy(x); };
-      const GridEvaluation g = eq::evaluateGrid(plant, pi, grid, learner.config().settle,
-                                                project.evaluation.grid_from_rest,
-                                                Rng::deriveSeed(project.seed, 7));
-      r.grid = summariseAllReaches(g);
-      r.samples = static_cast<int>(b.dataset().samples.size());
+      r.grid = engine.evaluateGridNow().summary;
+      r.samples = static_cast<int>(engine.babbler().dataset().samples.size());
       r.ok = !aborting();
     } catch (const std::exception& e) {
       r.message = e.what();

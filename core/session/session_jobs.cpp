@@ -205,18 +205,12 @@ void SessionWorker::processNullspace() {
 
 // ---------------------------------------------------------------- evaluations
 
-GridEvaluation SessionWorker::runGrid() {
-  Session& s = *session_;
-  const Project& p = s.project;
-  return eq::evaluateGrid(*s.plant, s.babbler->model(), p.babbling.policy, s.grid,
-                          p.babbling.settle, p.evaluation.grid_from_rest,
-                          Rng::deriveSeed(p.seed, 7));
-}
+GridEvaluation SessionWorker::runGrid() { return session_->engine->evaluateGridNow(); }
 
 void SessionWorker::evaluateGrid() {
   if (!session_ || shutdown_.load()) return;
   setStatus(RunStatus::Activity::Evaluating,
-            QString("grid evaluation (%1 targets)").arg(session_->grid.size()));
+            QString("grid evaluation (%1 targets)").arg(session_->engine->grid().size()));
   beginJob();
   EvaluationSnapshot ev;
   ev.kind = EvaluationSnapshot::Kind::Grid;

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "core/learn/babbler.h"
+#include "core/run/experiment_engine.h"
 #include "core/session/guarded_plant.h"
 #include "core/session/session_worker.h"
 
@@ -11,10 +12,10 @@ namespace eq {
 
 struct SessionWorker::Session {
   Project project;                        ///< settings and history (no dataset, no network)
-  std::unique_ptr<GuardedPlant> plant;    ///< declared before the babbler, which refers to it
-  std::unique_ptr<Babbler> babbler;
+  std::unique_ptr<GuardedPlant> plant;    ///< declared before the engine, which refers to it
+  std::unique_ptr<ExperimentEngine> engine;  ///< the run: learner, grid schedule, curve, ETA
+  Babbler* babbler{nullptr};              ///< the engine's learner (engine->babbler())
   PlantSnapshot rest, u0_posture;
-  TargetList grid;
 
   // the current reach target and the stimulation that holds it (base of co-contraction)
   bool has_target{false};
@@ -30,7 +31,8 @@ struct SessionWorker::Session {
   double nullspace_gain{0.5}, nullspace_step{0.01};
 
   ~Session() {
-    babbler.reset();
+    babbler = nullptr;
+    engine.reset();
     plant.reset();
   }
 };

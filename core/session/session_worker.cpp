@@ -65,24 +65,25 @@ std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project proj
     const int m = s->plant->info().controlCount();
     s->plant->reset(project.seed);
     s->rest = s->plant->snapshot();
-    s->babbler = std::make_unique<Babbler>(*s->plant, project.babbling);
+    s->engine = std::make_unique<ExperimentEngine>(*s->plant, project);
+    s->babbler = &s->engine->babbler();
     if (!project.dataset.samples.empty()) {
       // continue a saved session: its dataset and network (retrained if it has none)
       ForwardModel model = makeForwardModel(m, project.x0_m, project.babbling.model, project.seed);
       if (project.network) model.setWeights(*project.network);
-      s->babbler->restore(project.dataset, std::move(model), project.x0_m);
+      s->engine->restore(project.dataset, std::move(model), project.x0_m);
       if (!project.network) s->babbler->retrain();
       s->plant->reset(project.seed);
       settle(*s->plant, project.babbling.policy.u0, project.babbling.settle);
     } else {
       std::string failure;
-      if (!s->babbler->initialise(&failure)) throw std::runtime_error(failure);
+      if (!s->engine->initialise(&failure)) throw std::runtime_error(failure);
       project.x0_m = s->babbler->x0();
     }
     if (shutdown_.load()) throw std::runtime_error("stopped");
     s->u0_posture = s->plant->snapshot();
-    s->grid = projectEvaluationGrid(project.evaluation, s->babbler->x0(),
-                                    s->babbler->trainingTargets());
+    // a grid evaluation cut short by a cancel is not a point of the curve
+    s->engine->setAbortCheck([this] { return aborting(); });
     s->project = settingsOnly(project);
     s->project.x0_m = s->babbler->x0();
     return s;
@@ -116,7 +117,7 @@ SessionSnapshot SessionWorker::snapshot() const {
   s.initialised = session_->babbler->initialised();
   s.x0_m = session_->babbler->x0();
   s.training_targets = session_->babbler->trainingTargets();
-  s.grid_targets = session_->grid;
+  s.grid_targets = session_->engine->grid();
   s.samples = session_->babbler->dataset().samples;
   s.rest = session_->rest;
   s.u0_posture = session_->u0_posture;
@@ -213,6 +214,7 @@ void SessionWorker::runSteps(int steps) {
   paused_ = false;
   run_generation_ = cancel_generation_.load();
   run_clock_.start();
+  session_->engine->markRunStart();
   if (!run_scheduled_) {
     run_scheduled_ = true;
     QMetaObject::invokeMethod(this, &SessionWorker::babbleNext, Qt::QueuedConnection);
@@ -244,11 +246,14 @@ void SessionWorker::babbleNext() {
     idle();
     return;
   }
-  // one sample, then (every K samples) the grid evaluation of the error curve
+  // one sample, then (every K samples) the grid evaluation of the error curve: the engine
+  ExperimentEngine& engine = *session_->engine;
   const auto t0 = std::chrono::steady_clock::now();
   StepSnapshot s;
+  EngineStep step;
   try {
-    s.report = b.step();
+    step = engine.sampleOnce();
+    s.report = step.report;
   } catch (const std::exception& e) {
     run_total_ = run_done_;
     emit failed(QString("babbling step failed: %1").arg(e.what()));
@@ -265,7 +270,7 @@ void SessionWorker::babbleNext() {
   s.run_done = run_done_;
   s.run_total = run_total_;
   s.run_elapsed_s = run_clock_.elapsed() / 1000.0;
-  s.eta_s = s.run_elapsed_s / run_done_ * (run_total_ - run_done_);
+  s.eta_s = engine.progress(s.samples - run_done_ + run_total_).eta_s;
   session_->nullspace_valid = false;  // the plant moved
   emit stepDone(s);
   // the status line at most 10 times a second: fast runs would flood the GUI with text
@@ -276,20 +281,20 @@ void SessionWorker::babbleNext() {
                   .arg(s.samples).arg(s.budget),
               run_done_, run_total_, s.eta_s);
   }
-  const int every = session_->project.evaluation.evaluate_every;
-  if (every > 0 && s.samples % every == 0) {
+  if (engine.evaluationDue()) {
     setStatus(RunStatus::Activity::Babbling,
               QString("grid evaluation at %1 samples").arg(s.samples), run_done_, run_total_,
               s.eta_s);
     beginJob();
     job_generation_ = run_generation_;
+    engine.evaluateIfDue(&step);
+    const bool ok = step.evaluated && !aborting();
+    endJob();
     EvaluationSnapshot ev;
     ev.kind = EvaluationSnapshot::Kind::Grid;
     ev.samples = s.samples;
     ev.during_babbling = true;
-    ev.grid = runGrid();
-    const bool ok = !aborting();
-    endJob();
+    ev.grid = step.grid;
     if (ok) {
       appendHistory({s.samples, "evaluation", ev.grid.summary.mean_error_mm,
                      ev.grid.summary.sd_error_mm, ev.grid.summary.mean_stimulation, ""});
@@ -309,7 +314,7 @@ void SessionWorker::applySetting(const QString& key, const QJsonValue& value) {
   try {
     Project next = withSetting(session_->project, key, value);
     Babbler& b = *session_->babbler;
-    b.setConfig(next.babbling);
+    session_->engine->setBabblingConfig(next.babbling);
     if (next.babbling.model.mlp.hidden_sizes != session_->project.babbling.model.mlp.hidden_sizes) {
       // a new architecture: a fresh network, trained on the dataset so far
       ForwardModel model = makeForwardModel(session_->plant->info().controlCount(), b.x0(),
@@ -320,8 +325,7 @@ void SessionWorker::applySetting(const QString& key, const QJsonValue& value) {
     next.history = session_->project.history;
     next.x0_m = session_->project.x0_m;
     session_->project = next;
-    if (key.startsWith("evaluation."))
-      session_->grid = projectEvaluationGrid(next.evaluation, b.x0(), b.trainingTargets());
+    if (key.startsWith("evaluation.")) session_->engine->setEvaluationConfig(next.evaluation);
   } catch (const std::exception& e) {
     emit failed(QString::fromStdString(e.what()));
     emit settingsChanged(session_->project);  // views fall back to the value in force
