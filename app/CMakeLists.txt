@@ -7,7 +7,7 @@ target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_repor
   figures/robot_figures.cpp figures/compare_figures.cpp)
 target_link_libraries(equilibria PRIVATE QCustomPlot::QCustomPlot Qt5::PrintSupport)
 target_include_directories(equilibria PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(equilibria PRIVATE eq::project eq::eval eq::learn eq::plant eq::remote Qt5::Core
+target_link_libraries(equilibria PRIVATE eq::run eq::project eq::eval eq::learn eq::plant eq::remote Qt5::Core
   Qt5::Widgets)
 install(TARGETS equilibria RUNTIME DESTINATION bin)
 

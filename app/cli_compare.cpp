@@ -15,6 +15,7 @@
 #include <ctime>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "app/cli.h"
@@ -24,6 +25,8 @@
 #include "core/learn/baselines.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
+#include "core/run/experiment_engine.h"
+#include "core/run/run_journal.h"
 
 namespace eq::cli {
 namespace {
@@ -50,45 +53,68 @@ int costRank(Method m) {
   }
 }
 
-/// Babbles one method with one seed on its own plant and writes its files into `abs_dir`.
-CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
+/// Babbles one method with one seed on its own plant and writes its files into `abs_dir`, with
+/// a journal there; `resume`: continues the journal's run, or returns a finished run's result.
+CompareRun runOne(const Project& project, Method method, const QString& abs_dir, bool resume,
                  const std::function<void(const std::string&)>& log) {
   CompareRun res;
   res.method = method;
   res.seed = project.seed;
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = threadCpuSeconds();
-  const std::unique_ptr<Plant> plant = makePlant(project);
-  MethodLearner learner(*plant, project.babbling, method);
-  if (!learner.initialise(&res.failure)) return res;
-  const Babbler& babbler = learner.babbler();
-  const EvaluationConfig& ev = project.evaluation;
-  const TargetList grid = projectEvaluationGrid(ev, babbler.x0(), babbler.trainingTargets());
-  const PolicyFn pi = [&](const Eigen::Vector2d& x) { return learner.policy(x); };
   const std::string tag = describeMethod(method).name + " seed " + std::to_string(project.seed);
-  GridEvaluation last;
-  auto evaluateNow = [&](int n) {
-    const auto te = std::chrono::steady_clock::now();
-    last = evaluateGrid(*plant, pi, grid, learner.config().settle, ev.grid_from_rest,
-                        Rng::deriveSeed(project.seed, 7));
-    res.evaluation_s += secondsSince(te);
-    const ReachSummary s = summariseAllReaches(last);
-    res.curve.push_back({n, s});
+  const std::string method_name = describeMethod(method).name;
+  QDir().mkpath(abs_dir);
+  const std::string journal_path = (abs_dir + "/" + kJournalFileName).toStdString();
+  std::optional<JournalContents> recorded;
+  if (resume && QFile::exists(QString::fromStdString(journal_path))) {
+    recorded = readJournal(journal_path);
+    if (!recorded->has_header) recorded.reset();  // killed at its very start: nothing recorded
+  }
+  if (recorded) {
+    std::vector<std::string> differences =
+        settingsDifferences(recorded->settings, journalSettings(project));
+    if (recorded->method != method_name)
+      differences.push_back("method: " + recorded->method + " in the journal, " + method_name + " now");
+    if (!differences.empty()) {
+      std::string why = journal_path + " belongs to another project or settings:";
+      for (const std::string& d : differences) why += "\n  " + d;
+      throw std::runtime_error(why);
+    }
+    QFile result_file(abs_dir + "/run.json");
+    if (recorded->finished && result_file.open(QIODevice::ReadOnly)) {
+      log("[" + tag + "] finished before; not run again");
+      return compareRunFromJson(QJsonDocument::fromJson(result_file.readAll()).object());
+    }
+    log("[" + tag + "] resuming: " + std::to_string(recorded->samples.size()) +
+        " samples in the journal");
+  }
+  JournalWriter journal = recorded ? JournalWriter(journal_path, recorded->valid_bytes)
+                                   : JournalWriter(journal_path, journalSettings(project), method_name);
+  const std::unique_ptr<Plant> plant = makePlant(project);
+  ExperimentEngine engine(*plant, project, method);
+  engine.attachJournal(&journal);
+  if (recorded) engine.replay(*recorded);
+  if (!engine.initialise(&res.failure)) return res;
+  const Babbler& babbler = engine.babbler();
+  engine.runToEnd([&](const EngineStep& step) {
+    if (!step.report.usable) ++res.failed_samples;
+    if (!step.evaluated) return true;
+    const ReachSummary& s = step.summary;
     char line[256];
     std::snprintf(line, sizeof line,
-                  "[%s] %5d/%d  grid error %6.2f +- %6.2f mm, mean u %.3f, %2d zero, %2d unsettled | %.0f s",
-                  tag.c_str(), n, project.babbling.samples, s.mean_error_mm, s.sd_error_mm,
-                  s.mean_stimulation, s.zero_component_count, s.failed, secondsSince(t0));
+                  "[%s] %5d/%d  grid error %6.2f +- %6.2f mm, mean u %.3f, %2d zero, "
+                  "%2d unsettled | %.0f s", tag.c_str(), step.report.n, project.babbling.samples,
+                  s.mean_error_mm, s.sd_error_mm, s.mean_stimulation, s.zero_component_count,
+                  s.failed, secondsSince(t0));
     log(line);
-  };
-  learner.babbler().run(project.babbling.samples, [&](const StepReport& r) {
-    if (!r.usable) ++res.failed_samples;
-    if (ev.evaluate_every > 0 && r.n % ev.evaluate_every == 0) evaluateNow(r.n);
     return true;
   });
+  const GridEvaluation last = engine.evaluateGridNow();
   res.samples = static_cast<int>(babbler.dataset().samples.size());
-  if (res.curve.empty() || res.curve.back().samples != res.samples) evaluateNow(res.samples);
+  res.curve = engine.curve();
   res.final_grid = res.curve.back().grid;
+  res.evaluation_s = engine.evaluation_s();
 
   // dataset statistics (paper: 910 of 1200 samples with a zero component for lambda = 0, 133 for 1)
   const int m = plant->info().controlCount();
@@ -113,6 +139,9 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
   res.wall_s = secondsSince(t0);
   res.cpu_s = threadCpuSeconds() - cpu0;
   res.ok = true;
+  // the result for a later `compare --resume`, then the journal's end: the run is complete
+  writeTextFile(abs_dir + "/run.json", QJsonDocument(compareRunJson(res)).toJson());
+  journal.appendEnd();
   return res;
 }
 
@@ -150,12 +179,13 @@ int summarizeCommand(const std::string& dir_text) {
 int compareCommand(const std::vector<std::string>& args) {
   const std::vector<std::string> value_options{"--out", "--methods", "--seeds", "--samples",
                                                "--jobs", "--set", "--summarize"};
+  const bool resume = hasFlag(args, "--resume");
   if (!optionValue(args, "--summarize").empty()) return summarizeCommand(optionValue(args, "--summarize"));
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
     throw UsageError("usage: equilibria compare PROJECT --out DIR [--methods ours,distal,weighted,"
-                     "uniform,lambda0] [--seeds 1,2,3] [--samples N] [--jobs J] [--set key=value]");
+                     "uniform,lambda0] [--seeds 1,2,3] [--samples N] [--jobs J] [--set key=value] [--resume]");
   // methods, seeds, overrides
   std::vector<Method> methods;
   std::string method_text = optionValue(args, "--methods");
@@ -224,7 +254,8 @@ int compareCommand(const std::vector<std::string>& args) {
   auto worker = [&] {
     for (size_t i = next++; i < queue.size(); i = next++) {
       try {
-        results[i] = runOne(queue[i].project, queue[i].method, dir + "/" + queue[i].rel_dir, log);
+        results[i] = runOne(queue[i].project, queue[i].method, dir + "/" + queue[i].rel_dir,
+                            resume, log);
         results[i].dir = queue[i].rel_dir;
         if (!results[i].ok) errors[i] = results[i].failure;
       } catch (const std::exception& e) {

@@ -7,8 +7,12 @@
 #include <QTextStream>
 #include <algorithm>
 #include <chrono>
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 
 #include "app/cli.h"
 #include "core/eval/evaluation.h"
@@ -16,6 +20,8 @@
 #include "core/learn/babbler.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
+#include "core/run/experiment_engine.h"
+#include "core/run/run_journal.h"
 #include "app/run_files.h"
 
 namespace eq::cli {
@@ -57,6 +63,44 @@ PaperGrid paperGrid(const Project& p) {
   return {8.0, 4.0, "-"};  // the pneumatic robot (and a remote robot)
 }
 
+// SIGINT / SIGTERM: the first finishes the sample in flight and stops cleanly (journal,
+// report.json "interrupted", exit 130 / 143); a second one stops at once (the journal holds
+// every sample up to the one in flight, each record synced).
+std::atomic<int> g_stop_signal{0};
+
+extern "C" void onStopSignal(int signal_number) {
+  if (g_stop_signal.load() != 0) {
+    std::signal(signal_number, SIG_DFL);
+    std::raise(signal_number);
+    return;
+  }
+  g_stop_signal.store(signal_number);
+}
+
+/// Installs the handlers for the life of a run and restores the previous ones.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal.store(0);
+    struct sigaction action {};
+    action.sa_handler = onStopSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static int received() { return g_stop_signal.load(); }
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -71,10 +115,71 @@ int runCommand(const std::vector<std::string>& args) {
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
     throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value] "
-                     "[--robot host:port]");
+                     "[--robot host:port] [--resume]");
   Project project = loadWithOverrides(args, file);
   if (!QDir().mkpath(QString::fromStdString(out))) throw UsageError("--out: cannot create " + out);
   const QString dir = QString::fromStdString(out) + "/";
+  const std::string journal_path = (dir + kJournalFileName).toStdString();
+  const std::string resume_command = "equilibria run " + file + " --out " + out + " --resume";
+
+  // the journal: resume from it (--resume), or start a new one
+  std::optional<JournalContents> recorded;
+  if (hasFlag(args, "--resume")) {
+    if (!QFile::exists(QString::fromStdString(journal_path))) {
+      std::fprintf(stderr, "equilibria run: %s holds no journal; starting a new run\n", out.c_str());
+    } else {
+      try {
+        recorded = readJournal(journal_path);
+      } catch (const std::runtime_error& e) {
+        throw UsageError(std::string("--resume: ") + e.what());
+      }
+      if (!recorded->has_header) {
+        std::fprintf(stderr, "equilibria run: %s holds an empty journal; starting a new run\n",
+                     out.c_str());
+        recorded.reset();
+      }
+    }
+    if (recorded) {
+      const std::vector<std::string> differences =
+          settingsDifferences(recorded->settings, journalSettings(project));
+      if (!differences.empty() || recorded->method != "ours") {
+        std::string why = journal_path + " belongs to another project or settings:";
+        for (const std::string& d : differences) why += "\n  " + d;
+        if (recorded->method != "ours") why += "\n  method: " + recorded->method + ", run uses ours";
+        throw UsageError(why);
+      }
+      if (recorded->finished) {
+        std::fprintf(stderr, "equilibria run: the run in %s is finished (%zu samples); nothing to "
+                     "do\n", out.c_str(), recorded->samples.size());
+        return 0;
+      }
+      std::fprintf(stderr, "equilibria run: resuming %s: %zu samples and %zu grid evaluations in "
+                   "the journal%s\n", out.c_str(), recorded->samples.size(),
+                   recorded->curve.size(),
+                   recorded->dropped_bytes > 0 ? " (a torn last record dropped)" : "");
+    }
+  }
+  // a saved project's dataset is continued the same way: its samples are replayed, not measured
+  const bool continue_dataset = !recorded && !project.dataset.samples.empty();
+  if (continue_dataset) {
+    recorded = JournalContents{};
+    recorded->samples = project.dataset.samples;
+    std::vector<HistoryEntry> kept;  // its error curve is evaluated again
+    for (const HistoryEntry& h : project.history)
+      if (h.event != "evaluation") kept.push_back(h);
+    project.history = kept;
+    std::fprintf(stderr, "equilibria run: continuing the %zu samples of %s\n",
+                 project.dataset.samples.size(), file.c_str());
+  }
+  // EQ_NO_JOURNAL=1: no journal (to measure what it costs); such a run cannot be resumed
+  std::unique_ptr<JournalWriter> journal;
+  if (std::getenv("EQ_NO_JOURNAL") != nullptr)
+    QFile::remove(QString::fromStdString(journal_path));
+  else if (recorded && !continue_dataset)
+    journal = std::make_unique<JournalWriter>(journal_path, recorded->valid_bytes);
+  else
+    journal = std::make_unique<JournalWriter>(journal_path, journalSettings(project), "ours");
+  const StopSignals stop_signals;
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
 
@@ -82,9 +187,19 @@ int runCommand(const std::vector<std::string>& args) {
   Plant& plant = *plant_ptr;
   const PlantInfo info = plant.info();
   const bool remote = info.kind == "remote";
-  Babbler babbler(plant, project.babbling);
-  // a lost robot or an emergency stop ends the run cleanly: the data so far is saved, exit 1
-  auto saveSoFar = [&](const std::string& why) {
+  ExperimentEngine engine(plant, project);
+  const Babbler& babbler = engine.babbler();
+  engine.attachJournal(journal.get());
+  if (recorded) engine.replay(*recorded, !continue_dataset, !continue_dataset);
+  // the error curve in the project's history (saved in trained-project.json)
+  auto appendCurveToHistory = [&] {
+    for (const CurvePoint& c : engine.curve())
+      project.history.push_back({c.samples, "evaluation", c.grid.mean_error_mm,
+                                 c.grid.sd_error_mm, c.grid.mean_stimulation, ""});
+  };
+  // a lost robot or an emergency stop ends the run cleanly: the data so far is saved, exit 1;
+  // a stop signal the same way, exit 130 (SIGINT) or 143 (SIGTERM)
+  auto saveSoFar = [&](const std::string& why, const char* status = "failed") {
     const int m = info.controlCount();
     writeTextFile(dir + "dataset.csv", datasetCsv(babbler.dataset(), m));
     project.dataset = babbler.dataset();
@@ -92,27 +207,38 @@ int runCommand(const std::vector<std::string>& args) {
       project.x0_m = babbler.x0();
       project.network = babbler.model().weights();
     }
+    appendCurveToHistory();
     saveProject(project, (dir + "trained-project.json").toStdString());
     const int n = static_cast<int>(babbler.dataset().samples.size());
     writeTextFile(dir + "report.json",
               QJsonDocument(QJsonObject{{"project", QString::fromStdString(project.name)},
-                                        {"status", "failed"},
+                                        {"status", status},
                                         {"message", QString::fromStdString(why)},
-                                        {"samples", n}})
+                                        {"samples", n},
+                                        {"resume", QString::fromStdString(resume_command)}})
                   .toJson());
     std::fprintf(stderr, "equilibria run: %s\n", why.c_str());
     std::fprintf(stderr, "equilibria run: the run ended early; the %d samples so far are saved in %s "
-                 "(dataset.csv, trained-project.json)\n", n, dir.toStdString().c_str());
-    return 1;
+                 "(dataset.csv, trained-project.json, %s)\n", n, dir.toStdString().c_str(),
+                 kJournalFileName);
+    std::fprintf(stderr, "equilibria run: to continue it: %s\n", resume_command.c_str());
+    const int signal_number = StopSignals::received();
+    if (signal_number == 0) return 1;
+    return signal_number == SIGTERM ? 143 : 130;
+  };
+  auto stopRequested = [] { return StopSignals::received() != 0; };
+  auto stoppedBy = [] {
+    return std::string("stopped by ") + (StopSignals::received() == SIGTERM ? "SIGTERM" : "SIGINT");
   };
   std::string failure;
-  if (!babbler.initialise(&failure)) {
+  if (!engine.initialise(&failure)) {
     if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
     throw std::runtime_error(failure);
   }
+  if (stopRequested()) return saveSoFar(stoppedBy(), "interrupted");
   project.x0_m = babbler.x0();
   const EvaluationConfig& ev = project.evaluation;
-  const TargetList grid = projectEvaluationGrid(ev, babbler.x0(), babbler.trainingTargets());
+  const TargetList& grid = engine.grid();
   const double grid_clearance_mm = 1e3 * minDistanceToPath(grid, babbler.trainingTargets());
   std::fprintf(stderr, "%s: x0 = (%.4f, %.4f) m, %d training targets per pass, %zu grid targets "
                "(>= %.1f mm from any training target), budget %d samples\n",
@@ -120,76 +246,57 @@ int runCommand(const std::vector<std::string>& args) {
                static_cast<int>(babbler.trainingTargets().size()), grid.size(), grid_clearance_mm,
                project.babbling.samples);
 
-  // babbling with the grid evaluated every k samples (error vs samples)
-  double eval_s = 0.0;
-  QString curve = "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
-  QJsonArray curve_json;
-  GridEvaluation last_grid;
-  int last_grid_samples = -1;
-  auto evaluateNow = [&](int n) {
-    if (n == last_grid_samples) return last_grid;  // same model, same seed: same result
-    const auto t0 = std::chrono::steady_clock::now();
-    const GridEvaluation g = evaluateGrid(plant, babbler.model(), project.babbling.policy, grid,
-                                          project.babbling.settle, ev.grid_from_rest,
-                                          Rng::deriveSeed(project.seed, 7));
-    eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const ReachSummary& s = g.summary;
-    curve += QString("%1,%2,%3,%4,%5,%6\n").arg(n).arg(s.mean_error_mm).arg(s.sd_error_mm)
-                 .arg(s.max_error_mm).arg(s.mean_stimulation).arg(s.zero_component_count);
-    QJsonObject o = summaryJson(s);
-    o.insert("samples", n);
-    curve_json.append(o);
-    project.history.push_back({n, "evaluation", s.mean_error_mm, s.sd_error_mm, s.mean_stimulation, ""});
-    last_grid = g;
-    last_grid_samples = n;
-    return g;
-  };
+  // babbling with the grid evaluated every k samples (error vs samples): the engine
   int failed_samples = 0;
-  std::string fatal;
-  babbler.run(project.babbling.samples, [&](const StepReport& r) {
-    if (r.fatal) {
-      fatal = r.failure;
-      return false;
-    }
+  engine.runToEnd([&](const EngineStep& step) {
+    const StepReport& r = step.report;
+    if (r.fatal) return false;
     // a robot is slow: say how every sample went
     if (remote)
-      std::fprintf(stderr, "sample %d/%d: reach error %.1f mm%s\n", r.n, project.babbling.samples,
-                   1e3 * r.reach_error_m, r.noise_scale > 0 ? " (noisy)" : "");
+      std::fprintf(stderr, "sample %d/%d: reach error %.1f mm%s%s\n", r.n, project.babbling.samples,
+                   1e3 * r.reach_error_m, r.noise_scale > 0 ? " (noisy)" : "",
+                   recorded && r.n <= static_cast<int>(recorded->samples.size())
+                       ? " (from the journal)" : "");
     if (!r.usable) {
       ++failed_samples;
       std::fprintf(stderr, "sample %d excluded: %s\n", r.n, r.failure.c_str());
     }
-    if (ev.evaluate_every > 0 && r.n % ev.evaluate_every == 0 && plant.fault().ok()) {
-      const GridEvaluation g = evaluateNow(r.n);
-      const double t = elapsed();
-      const double eta = t / r.n * (project.babbling.samples - r.n);
-      std::fprintf(stderr, "[%5d/%d] grid error %.2f +- %.2f mm, mean u %.3f | %.0f s elapsed, ~%.0f s left\n",
-                   r.n, project.babbling.samples, g.summary.mean_error_mm, g.summary.sd_error_mm,
-                   g.summary.mean_stimulation, t, eta);
-    }
-    return true;
+    if (step.evaluated)
+      std::fprintf(stderr, "[%5d/%d] grid error %.2f +- %.2f mm, mean u %.3f | %.0f s elapsed, "
+                   "~%.0f s left\n", r.n, project.babbling.samples, step.summary.mean_error_mm,
+                   step.summary.sd_error_mm, step.summary.mean_stimulation, elapsed(),
+                   step.progress.eta_s);
+    return !stopRequested();
   });
-  if (!fatal.empty() || !plant.fault().ok())
-    return saveSoFar(plant.fault().ok() ? fatal : plant.fault().message);
+  if (engine.fatal() || !plant.fault().ok())
+    return saveSoFar(plant.fault().ok() ? engine.fatalMessage() : plant.fault().message);
+  if (stopRequested()) return saveSoFar(stoppedBy(), "interrupted");
   const int n_samples = static_cast<int>(babbler.dataset().samples.size());
   const double babbling_s = elapsed();
 
   // final evaluations
-  const GridEvaluation final_grid = evaluateNow(n_samples);
-  CircleEvaluation circle;
-  if (ev.circle_enabled)
-    circle = evaluateCircle(plant, babbler.model(), project.babbling.policy, babbler.x0(),
-                            ev.circle_radius_m, ev.circle_targets, ev.circle_duration_s,
-                            project.babbling.settle);
-  StiffnessRun with_fb, without_fb;
-  if (ev.stiffness_enabled) {
-    with_fb = evaluateStiffnessModulation(plant, babbler.model(), project.babbling.policy,
-                                          ev.stiffness, project.babbling.settle, true);
-    without_fb = evaluateStiffnessModulation(plant, babbler.model(), project.babbling.policy,
-                                             ev.stiffness, project.babbling.settle, false);
-  }
+  const FinalEvaluations final_eval = engine.evaluateFinal();
+  const GridEvaluation& final_grid = final_eval.grid;
+  const CircleEvaluation& circle = final_eval.circle;
+  const StiffnessRun& with_fb = final_eval.stiffness_with_feedback;
+  const StiffnessRun& without_fb = final_eval.stiffness_without_feedback;
   const double total_s = elapsed();
   if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
+  if (stopRequested()) return saveSoFar(stoppedBy(), "interrupted");
+  const double eval_s = engine.evaluation_s();
+  QString curve = "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,"
+                  "zero_component_solutions\n";
+  QJsonArray curve_json;
+  for (const CurvePoint& c : engine.curve()) {
+    const ReachSummary& s = c.grid;
+    curve += QString("%1,%2,%3,%4,%5,%6\n").arg(c.samples).arg(s.mean_error_mm)
+                 .arg(s.sd_error_mm).arg(s.max_error_mm).arg(s.mean_stimulation)
+                 .arg(s.zero_component_count);
+    QJsonObject o = summaryJson(s);
+    o.insert("samples", c.samples);
+    curve_json.append(o);
+  }
+  appendCurveToHistory();
 
   // the paper's Fig. 8 summaries, for every plant: precision per batch of 100 noise-free
   // training reaches (8b) and the mean stimulation per muscle (8c)
@@ -281,7 +388,7 @@ int runCommand(const std::vector<std::string>& args) {
       {"failed_samples", failed_samples},
       {"x0_m", toJsonArray(Eigen::VectorXd(babbler.x0()))},
       {"grid_clearance_mm", grid_clearance_mm},
-      {"grid", summaryJson(final_grid.summary)},
+      {"grid", summaryJson(final_eval.grid_summary)},
       {"grid_from_rest", ev.grid_from_rest},
       {"precision_per_batch", QJsonObject{{"batch_size", 100},
                                           {"excludes", "noisy and unusable samples, and u0"},
@@ -310,13 +417,20 @@ int runCommand(const std::vector<std::string>& args) {
                              {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9},
                              {"training_kernels", ForwardModel::trainingKernels()},
                              {"training_threads", train_threads}}},
+      {"journal", QJsonObject{{"file", journal ? kJournalFileName : ""},
+                              {"write_s", journal ? journal->write_s() : 0.0},
+                              {"bytes", journal ? static_cast<double>(journal->bytes()) : 0.0},
+                              {"replayed_samples", recorded ? static_cast<double>(
+                                                                  recorded->samples.size()) : 0.0},
+                              {"continued_project_dataset", continue_dataset}}},
       {"paper", QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},
                             {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
                             {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
   writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
+  if (journal) journal->appendEnd();  // every file is written: a resume has nothing left to do
 
-  const ReachSummary& g = final_grid.summary;
+  const ReachSummary& g = final_eval.grid_summary;
   std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,
               failed_samples, static_cast<unsigned long long>(project.seed));
   std::printf("%-44s %18s %18s\n", "measure", "ours", "paper");

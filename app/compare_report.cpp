@@ -92,33 +92,53 @@ ReachSummary reachSummaryFromJson(const QJsonObject& o) {
 }
 }  // namespace
 
+CompareRun compareRunFromJson(const QJsonObject& o) {
+  CompareRun r;
+  r.method = parseMethod(o.value("method").toString().toStdString());
+  r.seed = static_cast<std::uint64_t>(o.value("seed").toDouble());
+  r.dir = o.value("dir").toString();
+  r.ok = o.value("ok").toBool();
+  r.failure = o.value("failure").toString().toStdString();
+  r.samples = o.value("samples").toInt();
+  r.failed_samples = o.value("failed_samples").toInt();
+  r.usable_samples = o.value("usable_samples").toInt();
+  r.dataset_zero_component = o.value("dataset_zero_component").toInt();
+  r.final_grid = reachSummaryFromJson(o.value("grid").toObject());
+  for (const QJsonValue& c : o.value("error_vs_samples").toArray())
+    r.curve.push_back({c.toObject().value("samples").toInt(), reachSummaryFromJson(c.toObject())});
+  const QJsonObject t = o.value("timing").toObject();
+  r.wall_s = t.value("wall_s").toDouble();
+  r.cpu_s = t.value("cpu_s").toDouble();
+  r.simulate_s = t.value("simulation_s").toDouble();
+  r.train_s = t.value("training_s").toDouble();
+  r.policy_s = t.value("policy_s").toDouble();
+  r.evaluation_s = t.value("evaluation_s").toDouble();
+  return r;
+}
+
 std::vector<CompareRun> compareRunsFromJson(const QJsonObject& report) {
   std::vector<CompareRun> runs;
-  for (const QJsonValue& v : report.value("runs").toArray()) {
-    const QJsonObject o = v.toObject();
-    CompareRun r;
-    r.method = parseMethod(o.value("method").toString().toStdString());
-    r.seed = static_cast<std::uint64_t>(o.value("seed").toDouble());
-    r.dir = o.value("dir").toString();
-    r.ok = o.value("ok").toBool();
-    r.failure = o.value("failure").toString().toStdString();
-    r.samples = o.value("samples").toInt();
-    r.failed_samples = o.value("failed_samples").toInt();
-    r.usable_samples = o.value("usable_samples").toInt();
-    r.dataset_zero_component = o.value("dataset_zero_component").toInt();
-    r.final_grid = reachSummaryFromJson(o.value("grid").toObject());
-    for (const QJsonValue& c : o.value("error_vs_samples").toArray())
-      r.curve.push_back({c.toObject().value("samples").toInt(), reachSummaryFromJson(c.toObject())});
-    const QJsonObject t = o.value("timing").toObject();
-    r.wall_s = t.value("wall_s").toDouble();
-    r.cpu_s = t.value("cpu_s").toDouble();
-    r.simulate_s = t.value("simulation_s").toDouble();
-    r.train_s = t.value("training_s").toDouble();
-    r.policy_s = t.value("policy_s").toDouble();
-    r.evaluation_s = t.value("evaluation_s").toDouble();
-    runs.push_back(r);
-  }
+  for (const QJsonValue& v : report.value("runs").toArray()) runs.push_back(compareRunFromJson(v.toObject()));
   return runs;
+}
+
+QJsonObject compareRunJson(const CompareRun& r) {
+  QJsonArray curve;
+  for (const CurvePoint& c : r.curve) {
+    QJsonObject o = reachSummaryJson(c.grid);
+    o.insert("samples", c.samples);
+    curve.append(o);
+  }
+  return QJsonObject{
+      {"method", QString::fromStdString(describeMethod(r.method).name)},
+      {"seed", static_cast<double>(r.seed)}, {"dir", r.dir},
+      {"ok", r.ok}, {"failure", QString::fromStdString(r.failure)}, {"samples", r.samples},
+      {"failed_samples", r.failed_samples}, {"usable_samples", r.usable_samples},
+      {"dataset_zero_component", r.dataset_zero_component}, {"grid", reachSummaryJson(r.final_grid)},
+      {"error_vs_samples", curve},
+      {"timing", QJsonObject{{"wall_s", r.wall_s}, {"cpu_s", r.cpu_s}, {"simulation_s", r.simulate_s},
+                             {"training_s", r.train_s}, {"policy_s", r.policy_s},
+                             {"evaluation_s", r.evaluation_s}}}};
 }
 
 QString writeCompareReport(const QString& dir, const CompareSetup& setup,
@@ -307,25 +327,11 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
   QJsonArray runs_json, curve_rows;
   QString curve_csv = "method,seed,samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
   for (const CompareRun& r : runs) {
-    QJsonArray curve;
-    for (const CurvePoint& c : r.curve) {
-      QJsonObject o = reachSummaryJson(c.grid);
-      o.insert("samples", c.samples);
-      curve.append(o);
+    for (const CurvePoint& c : r.curve)
       curve_csv += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(QString::fromStdString(describeMethod(r.method).name))
                        .arg(r.seed).arg(c.samples).arg(c.grid.mean_error_mm).arg(c.grid.sd_error_mm)
                        .arg(c.grid.max_error_mm).arg(c.grid.mean_stimulation).arg(c.grid.zero_component_count);
-    }
-    runs_json.append(QJsonObject{
-        {"method", QString::fromStdString(describeMethod(r.method).name)},
-        {"seed", static_cast<double>(r.seed)}, {"dir", r.dir},
-        {"ok", r.ok}, {"failure", QString::fromStdString(r.failure)}, {"samples", r.samples},
-        {"failed_samples", r.failed_samples}, {"usable_samples", r.usable_samples},
-        {"dataset_zero_component", r.dataset_zero_component}, {"grid", reachSummaryJson(r.final_grid)},
-        {"error_vs_samples", curve},
-        {"timing", QJsonObject{{"wall_s", r.wall_s}, {"cpu_s", r.cpu_s}, {"simulation_s", r.simulate_s},
-                               {"training_s", r.train_s}, {"policy_s", r.policy_s},
-                               {"evaluation_s", r.evaluation_s}}}});
+    runs_json.append(compareRunJson(r));
   }
   QJsonArray method_names, seed_values;
   for (Method m : setup.methods) method_names.append(QString::fromStdString(describeMethod(m).name));

@@ -13,14 +13,9 @@
 #include "core/eval/evaluation.h"
 #include "core/learn/baselines.h"
 #include "core/project/project.h"
+#include "core/run/experiment_engine.h"
 
 namespace eq::cli {
-
-/// The grid evaluated after `samples` samples.
-struct CurvePoint {
-  int samples{0};
-  ReachSummary grid;  ///< over all reaches (unsettled ones at their timeout position)
-};
 
 /// One (method, seed) run of a comparison.
 struct CompareRun {
@@ -55,6 +50,9 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
 /// The runs recorded in a compare.json (the inverse of its "runs" array), so that the report can
 /// be rewritten without running again (`compare --summarize DIR`).
 std::vector<CompareRun> compareRunsFromJson(const QJsonObject& report);
+/// One run as compare.json's "runs" array holds it (also each run's runs/.../run.json), and back.
+QJsonObject compareRunJson(const CompareRun& run);
+CompareRun compareRunFromJson(const QJsonObject& run);
 /// The summary's JSON fields (counts, errors in mm, stimulation, zero-component solutions).
 QJsonObject reachSummaryJson(const ReachSummary& s);
 /// Writes `text` to `path` (UTF-8); throws std::runtime_error if it cannot.
