@@ -130,6 +130,9 @@ GridEvaluation ExperimentEngine::evaluateGridNow() {
 EngineStep ExperimentEngine::sampleOnce() {
   if (start_samples_ < 0) markRunStart();
   const auto t0 = std::chrono::steady_clock::now();
+  // the last sample's record is on disk before the next one is measured (it was synced while
+  // the model trained on it)
+  if (journal_) journal_->waitDurable();
   EngineStep step;
   step.report = babbler().step();
   if (step.report.fatal) {

@@ -182,6 +182,9 @@ JournalContents readJournal(const std::string& path) {
       }
     }
     if (!valid) {
+      // a whole first line that is no header: another file, never overwrite it
+      if (!have_header && newline != std::string::npos)
+        throw std::runtime_error(path + ": not an Equilibria journal (no valid header record)");
       // only the last record can be torn (the file is append-only, each append synced)
       const std::size_t rest = bytes.find('\n', offset);
       if (rest != std::string::npos && rest + 1 < bytes.size())
@@ -250,6 +253,10 @@ JournalWriter::JournalWriter(const std::string& path, const QJsonObject& setting
     ::fsync(dir_fd);
     ::close(dir_fd);
   }
+  // the header synchronously (no sync thread yet: a failure here throws cleanly)
+  if (::fdatasync(fd_) != 0) ioError(path, "cannot sync the journal");
+  synced_seq_ = written_seq_;
+  startSyncThread();
 }
 
 JournalWriter::JournalWriter(const std::string& path, std::int64_t valid_bytes) : path_(path) {
@@ -258,10 +265,47 @@ JournalWriter::JournalWriter(const std::string& path, std::int64_t valid_bytes) 
   if (::ftruncate(fd_, valid_bytes) != 0) ioError(path, "cannot cut the torn record");
   if (::lseek(fd_, 0, SEEK_END) < 0) ioError(path, "cannot seek");
   if (::fdatasync(fd_) != 0) ioError(path, "cannot sync");
+  startSyncThread();
 }
 
 JournalWriter::~JournalWriter() {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return synced_seq_ >= written_seq_ || sync_errno_ != 0; });
+    stop_ = true;
+  }
+  changed_.notify_all();
+  if (sync_thread_.joinable()) sync_thread_.join();
   if (fd_ >= 0) ::close(fd_);
+}
+
+void JournalWriter::startSyncThread() { sync_thread_ = std::thread([this] { syncLoop(); }); }
+
+void JournalWriter::syncLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return stop_ || written_seq_ > synced_seq_; });
+    if (written_seq_ == synced_seq_ && stop_) return;
+    const std::int64_t target = written_seq_;
+    lock.unlock();
+    const int result = ::fdatasync(fd_);
+    const int error = result == 0 ? 0 : errno;
+    lock.lock();
+    if (error != 0) sync_errno_ = error;
+    synced_seq_ = target;
+    changed_.notify_all();
+  }
+}
+
+void JournalWriter::waitDurable() {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return synced_seq_ >= written_seq_ || sync_errno_ != 0; });
+  write_s_ += secondsSince(t0);
+  if (sync_errno_ != 0) {
+    errno = sync_errno_;
+    ioError(path_, "cannot sync the journal");
+  }
 }
 
 void JournalWriter::appendRecord(const QJsonObject& record) {
@@ -281,9 +325,13 @@ void JournalWriter::appendRecord(const QJsonObject& record) {
     data += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fdatasync(fd_) != 0) ioError(path_, "cannot sync the journal");
   bytes_ += line.size();
   write_s_ += secondsSince(t0);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++written_seq_;
+  }
+  changed_.notify_all();  // the sync thread makes it durable while the caller goes on
 }
 
 void JournalWriter::appendSample(int index, const Sample& s) {
@@ -304,6 +352,9 @@ void JournalWriter::appendCurvePoint(int samples, const ReachSummary& summary) {
   appendRecord({{"type", "grid"}, {"samples", samples}, {"summary", summaryRecord(summary)}});
 }
 
-void JournalWriter::appendEnd() { appendRecord({{"type", "end"}}); }
+void JournalWriter::appendEnd() {
+  appendRecord({{"type", "end"}});
+  waitDurable();
+}
 
 }  // namespace eq

@@ -6,8 +6,11 @@
 
 #include <Eigen/Core>
 #include <QJsonObject>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -50,7 +53,11 @@ std::vector<std::string> settingsDifferences(const QJsonObject& journal, const Q
 /// file that is not a journal, has an unknown version, or is damaged before its last record.
 JournalContents readJournal(const std::string& path);
 
-/// Appends records to a journal; every append is on disk (fdatasync) when it returns.
+/// Appends records to a journal. Each record goes to the file with one write() when append*()
+/// returns (so it survives a kill of the process); a helper thread then makes it durable
+/// (fdatasync) while the caller goes on (the model trains), and waitDurable() waits for that:
+/// the engine calls it before it measures the next sample, so a power cut loses at most the
+/// sample in flight too. Not thread-safe: one thread appends.
 class JournalWriter {
  public:
   /// Creates `path` (replacing any file there) with a header record.
@@ -61,22 +68,35 @@ class JournalWriter {
   JournalWriter& operator=(const JournalWriter&) = delete;
   ~JournalWriter();
 
+  /// Blocks until every record appended so far is on disk; throws std::runtime_error (naming
+  /// the file) if a sync failed.
+  void waitDurable();
   void appendSample(int index, const Sample& sample);
   void appendCurvePoint(int samples, const ReachSummary& summary);
-  /// The run and its output files are complete.
+  /// The run and its output files are complete (durable when it returns).
   void appendEnd();
-  /// Wall time spent writing and syncing so far [s], and bytes written by this writer.
+  /// Wall time the caller spent in writes and waiting for syncs so far [s] (what the journal
+  /// adds to a run), and bytes written by this writer.
   double write_s() const { return write_s_; }
   std::int64_t bytes() const { return bytes_; }
   const std::string& path() const { return path_; }
 
  private:
   void appendRecord(const QJsonObject& record);
+  void startSyncThread();
+  void syncLoop();
 
   std::string path_;
   int fd_{-1};
   double write_s_{0.0};
   std::int64_t bytes_{0};
+  // the sync thread: records written (seq) and made durable so far
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::int64_t written_seq_{0}, synced_seq_{0};
+  int sync_errno_{0};
+  bool stop_{false};
+  std::thread sync_thread_;
 };
 
 }  // namespace eq

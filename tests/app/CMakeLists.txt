@@ -13,3 +13,8 @@ if(TARGET eq_gui)
   eq_add_test(test_gui_command SOURCES test_gui_command.cpp LIBS Qt5::Gui)
   add_dependencies(test_gui_command equilibria)
 endif()
+# kill / resume of `equilibria run` (issue 10): SIGKILL at random moments, clean stop signals
+eq_add_test(test_run_resume SOURCES test_run_resume.cpp LIBS Qt5::Core TIMEOUT 1500)
+add_dependencies(test_run_resume equilibria)
+eq_add_test(test_robot_resume SOURCES test_robot_resume.cpp LIBS Qt5::Core TIMEOUT 900)
+add_dependencies(test_robot_resume equilibria)

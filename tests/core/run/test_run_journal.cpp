@@ -15,8 +15,10 @@ eq::Sample makeSample(int i) {
   eq::Sample s;
   s.u = Eigen::VectorXd::LinSpaced(6, 0.1 / (i + 1), 0.9 / (i + 3));
   s.u_policy = s.u * (1.0 / 3.0);
-  s.x = Eigen::Vector2d(0.4 + i * 1e-17, -std::nextafter(0.3, 1.0));
-  s.x_ref = Eigen::Vector2d(std::sqrt(2.0), std::numeric_limits<double>::denorm_min());
+  s.x = Eigen::VectorXd(2);
+  s.x << 0.4 + i * 1e-17, -std::nextafter(0.3, 1.0);
+  s.x_ref = Eigen::VectorXd(2);
+  s.x_ref << std::sqrt(2.0), std::numeric_limits<double>::denorm_min();
   s.usable = i % 3 != 0;
   s.noisy = i % 2 == 0;
   s.settle_time_s = 0.1 * i + 1.0 / 7.0;
@@ -169,7 +171,7 @@ class TestRunJournal : public QObject {
     // empty, or a torn header: nothing recorded (a kill right at the start), not an error
     writeAll(path, "");
     QVERIFY(!eq::readJournal(path).has_header);
-    writeAll(path, "12345678 {\"type\":\"hea");
+    writeAll(path, "12345678 {\"type\":\"hea");  // no newline yet: a torn first write
     QVERIFY(!eq::readJournal(path).has_header);
   }
 

@@ -1,0 +1,227 @@
+// `equilibria run --resume` end to end: runs killed with SIGKILL at random moments (and while a
+// grid evaluation runs, and with a torn last journal record) resume to the bits of a run that
+// was never stopped; SIGINT / SIGTERM stop cleanly; the --resume contract of the sweep tools.
+#include <QDir>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QRandomGenerator>
+#include <QTemporaryDir>
+#include <QThread>
+#include <QtTest>
+#include <csignal>
+
+#include "tests/support/run_equilibria.h"
+
+namespace {
+
+const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
+const QString kBinary = EQ_BINARY_DIR "/app/equilibria";
+// 60 samples with the grid every 20: long enough to be killed often, short enough for CTest
+const QStringList kSettings{"--samples", "60", "--set", "evaluation.evaluate_every=20"};
+
+QByteArray readFile(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+QStringList runArgs(const QString& out, int seed, bool resume) {
+  QStringList a{"run", kFast, "--out", out, "--seed", QString::number(seed)};
+  a += kSettings;
+  if (resume) a << "--resume";
+  return a;
+}
+
+/// Sample records and whether the last record is a sample that completes a multiple of 20
+/// (the grid evaluation after it is running or due).
+struct JournalState {
+  int samples{0};
+  bool grid_pending{false};
+};
+JournalState journalState(const QString& path) {
+  JournalState s;
+  int last_grid_at = -1;
+  for (const QByteArray& line : readFile(path).split('\n')) {
+    if (line.contains("\"type\":\"sample\"")) ++s.samples;
+    if (line.contains("\"type\":\"grid\"")) last_grid_at = s.samples;
+  }
+  s.grid_pending = s.samples > 0 && s.samples % 20 == 0 && last_grid_at != s.samples;
+  return s;
+}
+
+/// The numbers of report.json without the parts that differ between runs (wall times, journal).
+QJsonObject reportNumbers(const QString& dir) {
+  QJsonObject o = QJsonDocument::fromJson(readFile(dir + "/report.json")).object();
+  o.remove("timing");
+  o.remove("journal");
+  return o;
+}
+
+}  // namespace
+
+class TestRunResume : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void killedRunsResumeToTheSameBits() {
+    QRandomGenerator random(2018);  // fixed: the test repeats its kill schedule
+    int kills = 0, grid_kills = 0, torn = 0;
+    for (int seed : {1, 2, 3}) {
+      QTemporaryDir ref, killed;
+      const eq_test::Result r = eq_test::runEquilibria(runArgs(ref.path(), seed, false));
+      QVERIFY2(r.code == 0, qPrintable(r.err));
+      const QString journal = killed.path() + "/journal.eqj";
+      int seed_kills = 0;
+      for (int attempt = 0; attempt < 40; ++attempt) {
+        QProcess p;
+        p.start(kBinary, runArgs(killed.path(), seed, attempt > 0));
+        QVERIFY(p.waitForStarted());
+        // every third kill while a grid evaluation runs, the others after a random delay
+        const bool at_grid = seed_kills < 7 && seed_kills % 3 == 1;
+        const int delay_ms = 150 + static_cast<int>(random.bounded(1200));
+        QElapsedTimer clock;
+        clock.start();
+        bool killed_it = false;
+        while (seed_kills < 7 && !p.waitForFinished(5)) {
+          const bool grid_now = at_grid && journalState(journal).grid_pending;
+          if (grid_now || (!at_grid && clock.elapsed() >= delay_ms)) {
+            p.kill();  // SIGKILL
+            p.waitForFinished();
+            killed_it = true;
+            grid_kills += grid_now ? 1 : 0;
+            break;
+          }
+        }
+        if (!killed_it) {
+          QVERIFY(p.waitForFinished(300000));
+          QVERIFY2(p.exitCode() == 0, p.readAllStandardError().constData());
+          break;
+        }
+        ++seed_kills;
+        // a kill inside a journal write leaves a torn record: emulate one now and then
+        if (seed_kills % 4 == 0 && QFile::exists(journal)) {
+          QFile f(journal);
+          QVERIFY(f.open(QIODevice::Append));
+          f.write("0badc0de {\"type\":\"sample\",\"index\":");
+          ++torn;
+        }
+      }
+      kills += seed_kills;
+      QCOMPARE(seed_kills, 7);
+      // the same dataset, weights, history and report numbers as the run never stopped
+      QVERIFY(!readFile(ref.path() + "/dataset.csv").isEmpty());
+      QCOMPARE(readFile(killed.path() + "/dataset.csv"), readFile(ref.path() + "/dataset.csv"));
+      QCOMPARE(readFile(killed.path() + "/trained-project.json"),
+               readFile(ref.path() + "/trained-project.json"));
+      QCOMPARE(readFile(killed.path() + "/error_vs_samples.csv"),
+               readFile(ref.path() + "/error_vs_samples.csv"));
+      QCOMPARE(readFile(killed.path() + "/grid.csv"), readFile(ref.path() + "/grid.csv"));
+      QCOMPARE(reportNumbers(killed.path()), reportNumbers(ref.path()));
+    }
+    qInfo("survived %d SIGKILLs (%d during a grid evaluation, %d with a torn last record)", kills,
+          grid_kills, torn);
+    QVERIFY(kills >= 20);
+    QVERIFY(grid_kills >= 3);
+  }
+
+  void stopSignalsStopCleanlyAndSayHowToResume_data() {
+    QTest::addColumn<int>("signal_number");
+    QTest::addColumn<int>("exit_code");
+    QTest::newRow("SIGINT") << int(SIGINT) << 130;
+    QTest::newRow("SIGTERM") << int(SIGTERM) << 143;
+  }
+  void stopSignalsStopCleanlyAndSayHowToResume() {
+    QFETCH(int, signal_number);
+    QFETCH(int, exit_code);
+    QTemporaryDir ref, dir;
+    QCOMPARE(eq_test::runEquilibria(runArgs(ref.path(), 4, false)).code, 0);
+    QProcess p;
+    p.start(kBinary, runArgs(dir.path(), 4, false));
+    QVERIFY(p.waitForStarted());
+    while (journalState(dir.path() + "/journal.eqj").samples < 10 && !p.waitForFinished(5)) {
+    }
+    QCOMPARE(p.state(), QProcess::Running);
+    ::kill(static_cast<pid_t>(p.processId()), signal_number);
+    QVERIFY(p.waitForFinished(120000));
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(p.exitCode(), exit_code);
+    const QString err = p.readAllStandardError();
+    QVERIFY2(err.contains("--resume"), qPrintable(err));
+    const QJsonObject report = QJsonDocument::fromJson(readFile(dir.path() + "/report.json")).object();
+    QCOMPARE(report.value("status").toString(), QString("interrupted"));
+    const int stopped_at = report.value("samples").toInt();
+    QVERIFY(stopped_at >= 10 && stopped_at < 60);
+    QCOMPARE(journalState(dir.path() + "/journal.eqj").samples, stopped_at);
+    const eq_test::Result resumed = eq_test::runEquilibria(runArgs(dir.path(), 4, true));
+    QVERIFY2(resumed.code == 0, qPrintable(resumed.err));
+    QCOMPARE(readFile(dir.path() + "/dataset.csv"), readFile(ref.path() + "/dataset.csv"));
+    QCOMPARE(readFile(dir.path() + "/trained-project.json"),
+             readFile(ref.path() + "/trained-project.json"));
+  }
+
+  void resumeContract() {
+    QTemporaryDir dir;
+    // no journal: a new run, and it says so
+    eq_test::Result r = eq_test::runEquilibria(runArgs(dir.path(), 5, true));
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.err.contains("holds no journal; starting a new run"), qPrintable(r.err));
+    QCOMPARE(QJsonDocument::fromJson(readFile(dir.path() + "/report.json")).object()
+                 .value("status").toString(), QString("ok"));
+    // a finished run: exit 0 without redoing it
+    const QByteArray report = readFile(dir.path() + "/report.json");
+    r = eq_test::runEquilibria(runArgs(dir.path(), 5, true));
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.contains("is finished"), qPrintable(r.err));
+    QCOMPARE(readFile(dir.path() + "/report.json"), report);
+    // other settings: refused, naming what differs
+    r = eq_test::runEquilibria(runArgs(dir.path(), 6, true));
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("seed: 5 in the journal, 6 now"), qPrintable(r.err));
+  }
+
+  void compareResumesUnfinishedRunsAndSkipsFinishedOnes() {
+    QTemporaryDir ref, dir;
+    const QStringList options{"--methods", "ours,uniform", "--seeds", "1", "--samples", "40",
+                              "--jobs", "1", "--set", "evaluation.evaluate_every=20"};
+    QCOMPARE(eq_test::runEquilibria(QStringList{"compare", kFast, "--out", ref.path()} + options).code, 0);
+    QProcess p;
+    p.start(kBinary, QStringList{"compare", kFast, "--out", dir.path()} + options);
+    QVERIFY(p.waitForStarted());
+    // kill it inside the second run (uniform), when the first (ours) is finished
+    const QString second = dir.path() + "/runs/uniform-seed1/journal.eqj";
+    while (journalState(second).samples < 15 && !p.waitForFinished(5)) {
+    }
+    QCOMPARE(p.state(), QProcess::Running);
+    p.kill();
+    p.waitForFinished();
+    const eq_test::Result r = eq_test::runEquilibria(
+        QStringList{"compare", kFast, "--out", dir.path(), "--resume"} + options);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.err.contains("[ours seed 1] finished before; not run again"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("[uniform seed 1] resuming"), qPrintable(r.err));
+    QCOMPARE(readFile(dir.path() + "/summary.csv"), readFile(ref.path() + "/summary.csv"));
+    QCOMPARE(readFile(dir.path() + "/runs/uniform-seed1/dataset.csv"),
+             readFile(ref.path() + "/runs/uniform-seed1/dataset.csv"));
+  }
+
+  void aTrainedProjectContinuesItsDataset() {
+    // 30 samples saved, then continued to 60: the same bits as 60 in one go
+    QTemporaryDir first, second, ref;
+    QStringList a{"run", kFast, "--out", first.path(), "--seed", "7", "--samples", "30",
+                  "--set", "evaluation.evaluate_every=20"};
+    QCOMPARE(eq_test::runEquilibria(a).code, 0);
+    QCOMPARE(eq_test::runEquilibria(runArgs(ref.path(), 7, false)).code, 0);
+    QStringList b{"run", first.path() + "/trained-project.json", "--out", second.path(),
+                  "--samples", "60"};
+    const eq_test::Result r = eq_test::runEquilibria(b);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.err.contains("continuing the 30 samples"), qPrintable(r.err));
+    QCOMPARE(readFile(second.path() + "/dataset.csv"), readFile(ref.path() + "/dataset.csv"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestRunResume)
+#include "test_run_resume.moc"
