@@ -2,7 +2,8 @@
 # it. Append further sources to EQ_LEARN_SOURCES (or use target_sources(eq_learn ...)).
 set(EQ_LEARN_SOURCES
   differentiable_map.h
-  forward_model.h forward_model.cpp
+  forward_model.h forward_model.cpp forward_model_impl.h
+  mlp_kernels.h mlp_kernels_avx512.cpp mlp_train_step.cpp
 )
 add_library(eq_learn STATIC ${EQ_LEARN_SOURCES})
 add_library(eq::learn ALIAS eq_learn)
