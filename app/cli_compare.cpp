@@ -75,7 +75,8 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
     std::vector<std::string> differences =
         settingsDifferences(recorded->settings, journalSettings(project));
     if (recorded->method != method_name)
-      differences.push_back("method: " + recorded->method + " in the journal, " + method_name + " now");
+      differences.push_back("method: " + recorded->method + " in the journal, " + method_name +
+                            " now");
     if (!differences.empty()) {
       std::string why = journal_path + " belongs to another project or settings:";
       for (const std::string& d : differences) why += "\n  " + d;
@@ -89,8 +90,9 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
     log("[" + tag + "] resuming: " + std::to_string(recorded->samples.size()) +
         " samples in the journal");
   }
-  JournalWriter journal = recorded ? JournalWriter(journal_path, recorded->valid_bytes)
-                                   : JournalWriter(journal_path, journalSettings(project), method_name);
+  JournalWriter journal =
+      recorded ? JournalWriter(journal_path, recorded->valid_bytes)
+               : JournalWriter(journal_path, journalSettings(project), method_name);
   const std::unique_ptr<Plant> plant = makePlant(project);
   ExperimentEngine engine(*plant, project, method);
   engine.attachJournal(&journal);
@@ -185,7 +187,8 @@ int compareCommand(const std::vector<std::string>& args) {
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
     throw UsageError("usage: equilibria compare PROJECT --out DIR [--methods ours,distal,weighted,"
-                     "uniform,lambda0] [--seeds 1,2,3] [--samples N] [--jobs J] [--set key=value] [--resume]");
+                     "uniform,lambda0] [--seeds 1,2,3] [--samples N] [--jobs J] [--set key=value] "
+                     "[--resume]");
   // methods, seeds, overrides
   std::vector<Method> methods;
   std::string method_text = optionValue(args, "--methods");

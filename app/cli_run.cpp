@@ -126,7 +126,8 @@ int runCommand(const std::vector<std::string>& args) {
   std::optional<JournalContents> recorded;
   if (hasFlag(args, "--resume")) {
     if (!QFile::exists(QString::fromStdString(journal_path))) {
-      std::fprintf(stderr, "equilibria run: %s holds no journal; starting a new run\n", out.c_str());
+      std::fprintf(stderr, "equilibria run: %s holds no journal; starting a new run\n",
+                   out.c_str());
     } else {
       try {
         recorded = readJournal(journal_path);
@@ -145,7 +146,8 @@ int runCommand(const std::vector<std::string>& args) {
       if (!differences.empty() || recorded->method != "ours") {
         std::string why = journal_path + " belongs to another project or settings:";
         for (const std::string& d : differences) why += "\n  " + d;
-        if (recorded->method != "ours") why += "\n  method: " + recorded->method + ", run uses ours";
+        if (recorded->method != "ours")
+          why += "\n  method: " + recorded->method + " in the journal, ours now";
         throw UsageError(why);
       }
       if (recorded->finished) {

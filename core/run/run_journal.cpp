@@ -54,7 +54,8 @@ Eigen::VectorXd parseHexVector(const QJsonValue& value, const std::string& what)
     numbers.push_back(parseHexDouble(text.substr(start, end - start), what));
     start = end + 1;
   }
-  return Eigen::Map<const Eigen::VectorXd>(numbers.data(), static_cast<Eigen::Index>(numbers.size()));
+  return Eigen::Map<const Eigen::VectorXd>(numbers.data(),
+                                           static_cast<Eigen::Index>(numbers.size()));
 }
 
 QJsonObject summaryRecord(const ReachSummary& s) {
@@ -103,8 +104,9 @@ void flattenInto(const QJsonValue& v, const QString& prefix, QJsonObject* out) {
 QString valueText(const QJsonValue& v) {
   if (v.isUndefined()) return "absent";
   if (v.isString()) return "\"" + v.toString() + "\"";
-  if (v.isArray()) return QString::fromUtf8(QJsonDocument(v.toArray()).toJson(QJsonDocument::Compact));
-  if (v.isObject()) return QString::fromUtf8(QJsonDocument(v.toObject()).toJson(QJsonDocument::Compact));
+  const auto compact = QJsonDocument::Compact;
+  if (v.isArray()) return QString::fromUtf8(QJsonDocument(v.toArray()).toJson(compact));
+  if (v.isObject()) return QString::fromUtf8(QJsonDocument(v.toObject()).toJson(compact));
   return QJsonDocument(QJsonArray{v}).toJson(QJsonDocument::Compact).mid(1).chopped(1);
 }
 
@@ -247,7 +249,8 @@ JournalWriter::JournalWriter(const std::string& path, const QJsonObject& setting
                 {"method", QString::fromStdString(method)},
                 {"settings", settings}});
   // the new file's directory entry must survive a power cut too
-  const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
+  const std::string dir =
+      path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
   const int dir_fd = ::open(dir.empty() ? "/" : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir_fd >= 0) {
     ::fsync(dir_fd);
@@ -313,7 +316,8 @@ void JournalWriter::appendRecord(const QJsonObject& record) {
   const QByteArray payload = QJsonDocument(record).toJson(QJsonDocument::Compact);
   char crc_text[10];
   std::snprintf(crc_text, sizeof crc_text, "%08x ",
-                static_cast<unsigned>(crc32(payload.constData(), static_cast<std::size_t>(payload.size()))));
+                static_cast<unsigned>(
+                    crc32(payload.constData(), static_cast<std::size_t>(payload.size()))));
   // one write() per record, so a kill leaves at most the last record torn
   const QByteArray line = QByteArray(crc_text, 9) + payload + '\n';
   const char* data = line.constData();

@@ -49,7 +49,8 @@ QJsonObject journalSettings(const Project& project);
 std::vector<std::string> settingsDifferences(const QJsonObject& journal, const QJsonObject& now);
 
 /// Reads a journal. A torn last record (no newline, bad checksum, bad JSON) is dropped and
-/// counted in dropped_bytes; an empty file or a torn header gives has_header false. Throws std::runtime_error naming the file and byte offset for a
+/// counted in dropped_bytes; an empty file or a torn header gives has_header false. Throws
+/// std::runtime_error naming the file and byte offset for a
 /// file that is not a journal, has an unknown version, or is damaged before its last record.
 JournalContents readJournal(const std::string& path);
 

@@ -48,7 +48,8 @@ class TestRobotResume : public QObject {
     int kills = 0;
     for (int attempt = 0; attempt < 30; ++attempt) {
       QProcess p;
-      p.start(kBinary, robotRun(remote.path()) + QStringList{"--robot", server.address(), "--resume"});
+      p.start(kBinary,
+              robotRun(remote.path()) + QStringList{"--robot", server.address(), "--resume"});
       QVERIFY(p.waitForStarted());
       QString err;
       const int kill_after = 2 + static_cast<int>(random.bounded(6));  // samples measured

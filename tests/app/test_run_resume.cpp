@@ -150,7 +150,8 @@ class TestRunResume : public QObject {
     QCOMPARE(p.exitCode(), exit_code);
     const QString err = p.readAllStandardError();
     QVERIFY2(err.contains("--resume"), qPrintable(err));
-    const QJsonObject report = QJsonDocument::fromJson(readFile(dir.path() + "/report.json")).object();
+    const QJsonObject report =
+        QJsonDocument::fromJson(readFile(dir.path() + "/report.json")).object();
     QCOMPARE(report.value("status").toString(), QString("interrupted"));
     const int stopped_at = report.value("samples").toInt();
     QVERIFY(stopped_at >= 10 && stopped_at < 60);
@@ -186,7 +187,8 @@ class TestRunResume : public QObject {
     QTemporaryDir ref, dir;
     const QStringList options{"--methods", "ours,uniform", "--seeds", "1", "--samples", "40",
                               "--jobs", "1", "--set", "evaluation.evaluate_every=20"};
-    QCOMPARE(eq_test::runEquilibria(QStringList{"compare", kFast, "--out", ref.path()} + options).code, 0);
+    QCOMPARE(eq_test::runEquilibria(QStringList{"compare", kFast, "--out", ref.path()} + options)
+                 .code, 0);
     QProcess p;
     p.start(kBinary, QStringList{"compare", kFast, "--out", dir.path()} + options);
     QVERIFY(p.waitForStarted());

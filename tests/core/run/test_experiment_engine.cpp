@@ -44,7 +44,8 @@ class TestExperimentEngine : public QObject {
     const double c = 1e-4;
     const int n = 1100, N = 1200;
     const double train_s = c * n * n / 2.0;
-    QCOMPARE(eq::estimateRemaining_s(0, n, N, train_s, 0.0), c * (double(N) * N - double(n) * n) / 2.0);
+    QCOMPARE(eq::estimateRemaining_s(0, n, N, train_s, 0.0),
+             c * (double(N) * N - double(n) * n) / 2.0);
     // the case: 11 s left at 1100 / 1200 when training dominates (a linear model said 5)
     QVERIFY(std::abs(eq::estimateRemaining_s(0, 1100, 1200, 60.0, 0.0) - 11.40) < 0.01);
     // the rest of the work is the same per sample: linear

@@ -41,7 +41,8 @@ void writeAll(const std::string& path, const std::string& bytes) {
 }
 
 QJsonObject settings() {
-  return {{"seed", 1}, {"babbling", QJsonObject{{"samples", 150}, {"noise", QJsonObject{{"sigma1", 0.1}}}}}};
+  const QJsonObject noise{{"sigma1", 0.1}};
+  return {{"seed", 1}, {"babbling", QJsonObject{{"samples", 150}, {"noise", noise}}}};
 }
 
 }  // namespace
