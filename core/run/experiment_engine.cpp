@@ -14,13 +14,29 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-double estimateRemaining_s(int n_start, int n_done, int budget, double train_s, double other_s) {
-  if (n_done <= n_start) return -1.0;
+TrainingCostModel fitTrainingCost(double count, double sum_k, double sum_kk, double sum_t,
+                                  double sum_kt) {
+  TrainingCostModel m;
+  if (count <= 0) return m;
+  const double det = count * sum_kk - sum_k * sum_k;
+  if (det > 0) m.per_sample_s = (count * sum_kt - sum_k * sum_t) / det;
+  if (m.per_sample_s < 0) m.per_sample_s = 0.0;
+  m.fixed_s = (sum_t - m.per_sample_s * sum_k) / count;
+  if (m.fixed_s < 0) {  // all of it in the growing part: t(k) = b k through the origin
+    m.fixed_s = 0.0;
+    m.per_sample_s = sum_kk > 0 ? sum_kt / sum_kk : 0.0;
+  }
+  return m;
+}
+
+double estimateRemaining_s(int n_done, int budget, const TrainingCostModel& training,
+                           double other_per_step_s) {
   if (n_done >= budget) return 0.0;
-  const double n0 = n_start, n = n_done, total = budget;
-  const double train_left_s = train_s * (total * total - n * n) / (n * n - n0 * n0);
-  const double other_left_s = other_s * (total - n) / (n - n0);
-  return std::max(0.0, train_left_s) + std::max(0.0, other_left_s);
+  const double steps = budget - n_done;
+  // sum of k over k = n_done + 1 .. budget
+  const double sum_k = (double(budget) * (budget + 1) - double(n_done) * (n_done + 1)) / 2.0;
+  return training.fixed_s * steps + training.per_sample_s * sum_k +
+         std::max(0.0, other_per_step_s) * steps;
 }
 
 ExperimentEngine::ExperimentEngine(Plant& plant, const Project& project, Method method)
@@ -95,8 +111,9 @@ int ExperimentEngine::pendingReplay() const {
 
 void ExperimentEngine::markRunStart() {
   start_samples_ = static_cast<int>(babbler().dataset().samples.size());
-  start_train_s_ = babbler().timings().train_s;
   start_wall_s_ = step_wall_s_;
+  fit_count_ = fit_sum_k_ = fit_sum_kk_ = fit_sum_t_ = fit_sum_kt_ = 0.0;
+  steps_since_start_ = 0;
 }
 
 PolicyFn ExperimentEngine::policy() const {
@@ -135,6 +152,15 @@ EngineStep ExperimentEngine::sampleOnce() {
   if (journal_) journal_->waitDurable();
   EngineStep step;
   step.report = babbler().step();
+  ++steps_since_start_;
+  if (step.report.train_s > 0.0) {
+    const double k = step.report.n, t = step.report.train_s;
+    fit_count_ += 1.0;
+    fit_sum_k_ += k;
+    fit_sum_kk_ += k * k;
+    fit_sum_t_ += t;
+    fit_sum_kt_ += k * t;
+  }
   if (step.report.fatal) {
     fatal_ = true;
     fatal_message_ = step.report.failure;
@@ -195,9 +221,11 @@ RunProgress ExperimentEngine::progress(int target_samples) const {
   p.budget = target_samples < 0 ? babbler().config().samples : target_samples;
   p.start_samples = start_samples_ < 0 ? p.samples : start_samples_;
   p.elapsed_s = step_wall_s_ - start_wall_s_;
-  const double train_s = babbler().timings().train_s - start_train_s_;
-  p.eta_s = estimateRemaining_s(p.start_samples, p.samples, p.budget, train_s,
-                                std::max(0.0, p.elapsed_s - train_s));
+  if (steps_since_start_ == 0) return p;  // nothing measured yet: eta unknown
+  const TrainingCostModel training =
+      fitTrainingCost(fit_count_, fit_sum_k_, fit_sum_kk_, fit_sum_t_, fit_sum_kt_);
+  const double other_per_step_s = (p.elapsed_s - fit_sum_t_) / steps_since_start_;
+  p.eta_s = estimateRemaining_s(p.samples, p.budget, training, other_per_step_s);
   return p;
 }
 

@@ -26,12 +26,24 @@ struct CurvePoint {
   ReachSummary grid;  ///< GridEvaluation::summary (the one rule) at that dataset size
 };
 
-/// Time left of a babbling run [s], modelling the O(n^2) growth of the training cost: every
-/// retrain passes over the whole dataset, so training sample k costs ~k and training from
-/// n_start to n costs ~(n^2 - n_start^2); everything else (simulation, policy, grid
-/// evaluations every K samples) costs the same per sample. Each part is extrapolated from the
-/// time it took so far. Returns -1 when nothing is known yet (no sample since n_start).
-double estimateRemaining_s(int n_start, int n_done, int budget, double train_s, double other_s);
+/// The training time of the step that brings the dataset to k samples, t(k) = fixed_s +
+/// per_sample_s * k: every retrain passes over the whole dataset (the O(n^2) growth of a run's
+/// training cost), plus a fixed cost per call. Fitted by least squares to a run's steps.
+struct TrainingCostModel {
+  double fixed_s{0.0};
+  double per_sample_s{0.0};
+};
+
+/// Least-squares fit of t(k) to `count` steps given the sums of k, k^2, t and k t (a negative
+/// slope, from noise, becomes a constant cost).
+TrainingCostModel fitTrainingCost(double count, double sum_k, double sum_kk, double sum_t,
+                                  double sum_kt);
+
+/// Time left of a babbling run at dataset size n_done of `budget` [s]: the training of the
+/// steps n_done + 1 .. budget by `training`, and everything else (simulation, policy, grid
+/// evaluations every K samples) at `other_per_step_s` per step. Returns 0 at the budget.
+double estimateRemaining_s(int n_done, int budget, const TrainingCostModel& training,
+                           double other_per_step_s);
 
 /// Progress of a run, for every front end.
 struct RunProgress {
@@ -39,7 +51,7 @@ struct RunProgress {
   int budget{0};         ///< dataset size at the end
   int start_samples{0};  ///< dataset size at markRunStart()
   double elapsed_s{0.0}; ///< wall time of the steps and evaluations since markRunStart()
-  double eta_s{-1.0};    ///< estimateRemaining_s (-1: unknown)
+  double eta_s{-1.0};    ///< estimateRemaining_s (-1: unknown, no step since markRunStart)
 };
 
 /// What one stepOnce() did.
@@ -157,8 +169,10 @@ class ExperimentEngine {
   double evaluation_s_{0.0};
   double step_wall_s_{0.0};  ///< wall time inside stepOnce() (steps and their evaluations)
   int start_samples_{-1};
-  double start_train_s_{0.0};  ///< the babbler's training time at markRunStart()
   double start_wall_s_{0.0};   ///< step_wall_s_ at markRunStart()
+  // the training time per step since markRunStart(), for the fit of the ETA
+  double fit_count_{0}, fit_sum_k_{0}, fit_sum_kk_{0}, fit_sum_t_{0}, fit_sum_kt_{0};
+  int steps_since_start_{0};
   std::function<bool()> aborted_;
   JournalWriter* journal_{nullptr};
   std::vector<Sample> replay_samples_;

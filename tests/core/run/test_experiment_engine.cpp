@@ -40,21 +40,36 @@ class TestExperimentEngine : public QObject {
 
  private slots:
   void etaModelsTheQuadraticTrainingCost() {
-    // training sample k costs c k: from 0 to n it took c n^2 / 2, the rest costs c (N^2 - n^2) / 2
-    const double c = 1e-4;
-    const int n = 1100, N = 1200;
-    const double train_s = c * n * n / 2.0;
-    QCOMPARE(eq::estimateRemaining_s(0, n, N, train_s, 0.0),
-             c * (double(N) * N - double(n) * n) / 2.0);
-    // the case: 11 s left at 1100 / 1200 when training dominates (a linear model said 5)
-    QVERIFY(std::abs(eq::estimateRemaining_s(0, 1100, 1200, 60.0, 0.0) - 11.40) < 0.01);
-    // the rest of the work is the same per sample: linear
-    QCOMPARE(eq::estimateRemaining_s(100, 300, 500, 0.0, 20.0), 20.0);
-    // a resumed run extrapolates from its own start only
-    QCOMPARE(eq::estimateRemaining_s(100, 200, 300, 30.0, 0.0),
-             30.0 * (300.0 * 300 - 200.0 * 200) / (200.0 * 200 - 100.0 * 100));
-    QCOMPARE(eq::estimateRemaining_s(50, 50, 100, 1.0, 1.0), -1.0);  // nothing measured yet
-    QCOMPARE(eq::estimateRemaining_s(0, 100, 100, 1.0, 1.0), 0.0);
+    // the case: training step k costs b k, 60 s of it up to 1100 samples; 11.4 s are
+    // left at 1100 / 1200 (a linear extrapolation said 5)
+    const double b = 60.0 / (1100.0 * 1101.0 / 2.0);
+    const eq::TrainingCostModel quadratic{0.0, b};
+    const double left_s = eq::estimateRemaining_s(1100, 1200, quadratic, 0.0);
+    QVERIFY2(std::abs(left_s - 60.0 * (1200.0 * 1201 - 1100.0 * 1101) / (1100.0 * 1101)) < 1e-9,
+             qPrintable(QString::number(left_s)));
+    QVERIFY(std::abs(left_s - 11.40) < 0.01);
+    // a fixed cost per step and the rest of the work are linear in the steps left
+    QCOMPARE(eq::estimateRemaining_s(300, 500, eq::TrainingCostModel{0.02, 0.0}, 0.1), 24.0);
+    QCOMPARE(eq::estimateRemaining_s(100, 100, quadratic, 1.0), 0.0);
+  }
+
+  void trainingCostFitRecoversALine() {
+    // exact data t(k) = 0.003 + 2e-5 k for k = 10 .. 60: the fit is the line
+    double n = 0, sk = 0, skk = 0, st = 0, skt = 0;
+    for (int k = 10; k <= 60; ++k) {
+      const double t = 0.003 + 2e-5 * k;
+      n += 1, sk += k, skk += double(k) * k, st += t, skt += k * t;
+    }
+    const eq::TrainingCostModel m = eq::fitTrainingCost(n, sk, skk, st, skt);
+    QVERIFY(std::abs(m.fixed_s - 0.003) < 1e-12);
+    QVERIFY(std::abs(m.per_sample_s - 2e-5) < 1e-14);
+    // one step: no slope can be told, the cost is taken as fixed
+    const eq::TrainingCostModel one = eq::fitTrainingCost(1, 50, 2500, 0.01, 0.5);
+    QCOMPARE(one.per_sample_s, 0.0);
+    QCOMPARE(one.fixed_s, 0.01);
+    // falling costs (noise) are no reason to expect a negative time: constant
+    const eq::TrainingCostModel falling = eq::fitTrainingCost(2, 30, 500, 0.3, 3.0);
+    QVERIFY(falling.per_sample_s >= 0.0 && falling.fixed_s >= 0.0);
   }
 
   void gridIsEvaluatedEveryKSamplesWithTheOneSummaryRule() {
