@@ -129,9 +129,9 @@ GridEvaluation ExperimentEngine::runGrid() {
   return g;
 }
 
-GridEvaluation ExperimentEngine::evaluateGridNow() {
+GridEvaluation ExperimentEngine::evaluateGridNow(bool reuse_last) {
   const int n = static_cast<int>(babbler().dataset().samples.size());
-  if (n == last_grid_samples_) return last_grid_;
+  if (reuse_last && n == last_grid_samples_) return last_grid_;
   GridEvaluation g = runGrid();
   if (aborted_ && aborted_()) return g;  // cut short: not a point of the curve
   last_grid_ = std::move(g);

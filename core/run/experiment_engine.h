@@ -110,9 +110,11 @@ class ExperimentEngine {
   int runToEnd(const std::function<bool(const EngineStep&)>& progress = {},
                const std::atomic<bool>* cancel = nullptr);
 
-  /// The grid at the current dataset size (the last curve evaluation again when it is at this
-  /// size: same model, same seed, same result), added to the curve if new.
-  GridEvaluation evaluateGridNow();
+  /// The grid at the current dataset size, added to the curve if new. `reuse_last`: the last
+  /// evaluation when it is at this size (same model, same seed, same result) without moving
+  /// the plant; false: evaluated on the plant again (the workbench's Evaluate > Grid, which
+  /// leaves the arm at the last grid target).
+  GridEvaluation evaluateGridNow(bool reuse_last = true);
   /// The final grid, then the circle and the stiffness modulation if the project enables them.
   FinalEvaluations evaluateFinal();
 

@@ -205,7 +205,7 @@ void SessionWorker::processNullspace() {
 
 // ---------------------------------------------------------------- evaluations
 
-GridEvaluation SessionWorker::runGrid() { return session_->engine->evaluateGridNow(); }
+GridEvaluation SessionWorker::runGrid() { return session_->engine->evaluateGridNow(false); }
 
 void SessionWorker::evaluateGrid() {
   if (!session_ || shutdown_.load()) return;
