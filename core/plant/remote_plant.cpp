@@ -1,6 +1,7 @@
 #include "core/plant/remote_plant.h"
 
-#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -23,25 +24,6 @@ std::string excerpt(const std::string& line) {
   std::string out;
   for (char c : line.substr(0, 60)) out += (c >= 32 && c < 127) ? c : '?';
   return "'" + out + (line.size() > 60 ? "...'" : "'");
-}
-
-QJsonArray toArray(const Eigen::VectorXd& v) {
-  QJsonArray a;
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.append(v[i]);
-  return a;
-}
-
-// a numeric array of `size` finite entries (size < 0: any); false if not
-bool numbers(const QJsonValue& value, int size, Eigen::VectorXd* out) {
-  if (!value.isArray()) return false;
-  const QJsonArray a = value.toArray();
-  if (size >= 0 && a.size() != size) return false;
-  out->resize(a.size());
-  for (int i = 0; i < a.size(); ++i) {
-    if (!a[i].isDouble() || !std::isfinite(a[i].toDouble())) return false;
-    (*out)[i] = a[i].toDouble();
-  }
-  return true;
 }
 
 std::string addressOf(const RobotConnection& c) {
@@ -68,25 +50,28 @@ void checkSettings(const RobotConnection& c) {
 }
 
 // one request/reply on a fresh socket (estop); throws with the reason
-QJsonObject exchange(LineSocket& socket, const RobotConnection& c, QJsonObject message,
-                     long long id, double timeout_s) {
-  message.insert("id", static_cast<double>(id));
+RobotReply exchange(LineSocket& socket, const RobotConnection& c, const RobotRequest& message,
+                    long long id, double timeout_s) {
   const Deadline deadline = deadlineIn(timeout_s);
   std::string error, line;
-  const std::string cmd = message.value("cmd").toString().toStdString();
-  if (socket.writeLine(encodeMessage(message), deadline, &error) != IoStatus::Ok)
+  const std::string cmd = robotCommandName(message);
+  if (socket.writeLine(encodeRobotRequest(message, static_cast<double>(id)), deadline, &error) !=
+      IoStatus::Ok)
     throw std::runtime_error(addressOf(c) + ": cannot send '" + cmd + "': " + error);
   if (socket.readLine(&line, deadline, &error) != IoStatus::Ok)
     throw std::runtime_error(addressOf(c) + ": no reply to '" + cmd + "': " + error);
-  QJsonObject reply;
-  if (!decodeMessage(line, &reply, &error))
+  RobotReply reply;
+  QJsonValue reply_id;
+  if (!decodeRobotReply(line, message, &reply, &reply_id, &error))
     throw std::runtime_error(addressOf(c) + ": malformed reply to '" + cmd + "': " + error);
-  if (!reply.value("ok").toBool())
+  if (const auto* refusal = std::get_if<RobotRefusal>(&reply))
     throw std::runtime_error(addressOf(c) + ": '" + cmd + "' refused: " +
-                             reply.value("error").toString().toStdString() + ": " +
-                             reply.value("message").toString().toStdString());
+                             robotErrorCode(refusal->error) + ": " + refusal->message);
   return reply;
 }
+
+// zero stimulation, as a set request
+RobotRequest zeroSet(const PlantInfo& info) { return RobotSet{info.control_min, 0.0}; }
 
 }  // namespace
 
@@ -120,88 +105,59 @@ RemotePlant::RemotePlant(const RobotConnection& connection) : connection_(connec
   socket_ = LineSocket::connectTo(connection_.host, connection_.port,
                                   connection_.connect_timeout_s, &error);
   if (!socket_.valid()) throw std::runtime_error(where() + ": cannot connect: " + error);
-  QJsonObject hello{{"version", kRobotProtocolVersion},
-                    {"client", "equilibria"},
-                    {"watchdog_s", connection_.watchdog_s}};
-  QJsonObject reply;
+  RobotHello hello;
+  hello.client = "equilibria";
+  hello.watchdog_s = connection_.watchdog_s;
+  RobotReply reply;
   StepResult refusal;
-  if (!request("hello", hello, &reply, connection_.connect_timeout_s, &refusal))
+  if (!request(hello, &reply, connection_.connect_timeout_s, &refusal))
     throw std::runtime_error(fault_.ok() ? refusal.message : fault_.message);
-  handleHello(reply);
+  handleHello(std::get<RobotHelloReply>(reply));
 }
 
 RemotePlant::~RemotePlant() {
   if (!socket_.valid()) return;
   // leave the robot unstimulated: zero, then close (the server also zeroes on disconnect)
-  QJsonObject zero{{"cmd", "set"},
-                   {"id", static_cast<double>(next_id_++)},
-                   {"u", toArray(info_.control_min)},
-                   {"hold_s", 0.0}};
+  const std::string zero =
+      encodeRobotRequest(zeroSet(info_), static_cast<double>(next_id_++));
   const Deadline deadline = deadlineIn(kFarewell_s);
   std::string line;
-  if (socket_.writeLine(encodeMessage(zero), deadline) == IoStatus::Ok)
-    socket_.readLine(&line, deadline);
+  if (socket_.writeLine(zero, deadline) == IoStatus::Ok) socket_.readLine(&line, deadline);
   socket_.close();
 }
 
 std::string RemotePlant::where() const { return addressOf(connection_); }
 
-void RemotePlant::handleHello(const QJsonObject& r) {
-  auto bad = [&](const std::string& what) {
+void RemotePlant::handleHello(const RobotHelloReply& r) {
+  // the shape of the reply was checked by its codec; here what this client needs of it
+  if (r.version != kRobotProtocolVersion) {
     socket_.close();
-    throw std::runtime_error(where() + ": malformed hello reply: " + what);
-  };
-  if (r.value("version").toInt(-1) != kRobotProtocolVersion)
-    bad("version " + std::to_string(r.value("version").toInt(-1)) + ", this client speaks " +
-        std::to_string(kRobotProtocolVersion));
-  served_kind_ = r.value("plant").toString("robot").toStdString();
+    throw std::runtime_error(where() + ": malformed hello reply: version " +
+                             std::to_string(r.version) + ", this client speaks " +
+                             std::to_string(kRobotProtocolVersion));
+  }
+  served_kind_ = r.plant.empty() ? "robot" : r.plant;
   info_.kind = "remote";
-  // controls: names and limits
-  const QJsonArray controls = r.value("controls").toArray();
-  if (controls.isEmpty()) bad("'controls' must list at least one control");
-  const int m = controls.size();
+  const int m = static_cast<int>(r.controls.size());
   info_.control_min.resize(m);
   info_.control_max.resize(m);
   for (int i = 0; i < m; ++i) {
-    const QJsonObject c = controls[i].toObject();
-    const QJsonValue lo = c.value("min"), hi = c.value("max");
-    if (!c.value("name").isString() || !lo.isDouble() || !hi.isDouble() ||
-        !(lo.toDouble() <= hi.toDouble()) || !std::isfinite(lo.toDouble()) ||
-        !std::isfinite(hi.toDouble()))
-      bad("controls[" + std::to_string(i) + "] needs a name and finite min <= max");
-    info_.control_names.push_back(c.value("name").toString().toStdString());
-    info_.control_min[i] = lo.toDouble();
-    info_.control_max[i] = hi.toDouble();
+    info_.control_names.push_back(r.controls[i].name);
+    info_.control_min[i] = r.controls[i].min;
+    info_.control_max[i] = r.controls[i].max;
   }
-  // observations: names and the range of a correct reading
-  const QJsonArray obs = r.value("observations").toArray();
-  if (obs.isEmpty()) bad("'observations' must list at least one observation");
-  obs_min_.resize(obs.size());
-  obs_max_.resize(obs.size());
-  for (int i = 0; i < obs.size(); ++i) {
-    const QJsonObject o = obs[i].toObject();
-    if (!o.value("name").isString() || !o.value("min").isDouble() || !o.value("max").isDouble() ||
-        !(o.value("min").toDouble() < o.value("max").toDouble()))
-      bad("observations[" + std::to_string(i) + "] needs a name and min < max");
-    info_.observation_names.push_back(o.value("name").toString().toStdString());
-    obs_min_[i] = o.value("min").toDouble();
-    obs_max_[i] = o.value("max").toDouble();
+  const int n = static_cast<int>(r.observations.size());
+  obs_min_.resize(n);
+  obs_max_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    info_.observation_names.push_back(r.observations[i].name);
+    obs_min_[i] = r.observations[i].min;
+    obs_max_[i] = r.observations[i].max;
   }
-  // antagonist pairs and lone controls for the exploration noise
-  for (const QJsonValue& v : r.value("antagonist_pairs").toArray()) {
-    const QJsonArray p = v.toArray();
-    const int a = p.size() == 2 ? p[0].toInt(-1) : -1, b = p.size() == 2 ? p[1].toInt(-1) : -1;
-    if (a < 0 || b < 0 || a >= m || b >= m || a == b)
-      bad("antagonist_pairs entries must be two different control indices");
-    info_.antagonist_pairs.emplace_back(a, b);
-  }
-  for (const QJsonValue& v : r.value("unpaired").toArray()) {
-    const int k = v.toInt(-1);
-    if (k < 0 || k >= m) bad("unpaired entries must be control indices");
-    info_.unpaired_controls.push_back(k);
-  }
+  info_.antagonist_pairs = r.antagonist_pairs;
+  info_.unpaired_controls = r.unpaired;
   info_.has_exact_state = false;
-  info_.is_deterministic = r.value("deterministic").toBool(false);
+  info_.is_deterministic = r.deterministic;
   // the robot must be the one the project expects
   if (!connection_.expected_controls.empty() &&
       connection_.expected_controls != info_.control_names) {
@@ -216,7 +172,7 @@ void RemotePlant::handleHello(const QJsonObject& r) {
                              join(connection_.expected_controls) + ")");
   }
   u_cmd_ = info_.control_min;
-  last_x_ = Eigen::VectorXd::Zero(obs.size());
+  last_x_ = Eigen::VectorXd::Zero(n);
 }
 
 void RemotePlant::latch(StepStatus status, const std::string& message) const {
@@ -227,29 +183,25 @@ void RemotePlant::latch(StepStatus status, const std::string& message) const {
   }
   if (!socket_.valid()) return;
   // best effort: zero stimulation, then drop the connection (the server zeroes on close too)
-  QJsonObject zero{{"cmd", "set"},
-                   {"id", static_cast<double>(next_id_++)},
-                   {"u", toArray(info_.control_min)},
-                   {"hold_s", 0.0}};
-  socket_.writeLine(encodeMessage(zero), deadlineIn(kFarewell_s));
+  socket_.writeLine(encodeRobotRequest(zeroSet(info_), static_cast<double>(next_id_++)),
+                    deadlineIn(kFarewell_s));
   socket_.close();
 }
 
-bool RemotePlant::request(const char* cmd, QJsonObject message, QJsonObject* reply,
-                          double timeout_s, StepResult* refusal) const {
+bool RemotePlant::request(const RobotRequest& message, RobotReply* reply, double timeout_s,
+                          StepResult* refusal) const {
   if (!fault_.ok() || !socket_.valid()) {
     if (fault_.ok()) latch(StepStatus::Disconnected, where() + ": not connected");
     *refusal = fault_;
     return false;
   }
   const long long id = next_id_++;
-  message.insert("cmd", cmd);
-  message.insert("id", static_cast<double>(id));
   const Deadline deadline = deadlineIn(timeout_s);
   std::string error, line;
-  const std::string what = std::string("'") + cmd + "'";
+  const std::string what = std::string("'") + robotCommandName(message) + "'";
   // send, then wait for the one reply
-  IoStatus s = socket_.writeLine(encodeMessage(message), deadline, &error);
+  IoStatus s = socket_.writeLine(encodeRobotRequest(message, static_cast<double>(id)), deadline,
+                                 &error);
   if (s == IoStatus::Ok) s = socket_.readLine(&line, deadline, &error);
   if (s == IoStatus::Timeout) {
     latch(StepStatus::Disconnected, where() + ": no reply to " + what + " within " +
@@ -264,62 +216,57 @@ bool RemotePlant::request(const char* cmd, QJsonObject message, QJsonObject* rep
     *refusal = fault_;
     return false;
   }
-  // a reply is one JSON object with our id and an ok flag
-  if (!decodeMessage(line, reply, &error)) {
+  // a reply is the reply to this request, with our id
+  QJsonValue reply_id;
+  if (!decodeRobotReply(line, message, reply, &reply_id, &error)) {
     latch(StepStatus::Disconnected,
           where() + ": malformed reply to " + what + ": " + error + ": " + excerpt(line));
-  } else if (!reply->value("id").isDouble() || reply->value("id").toDouble() != double(id)) {
+  } else if (!reply_id.isDouble() || reply_id.toDouble() != double(id)) {
+    const std::string shown =
+        QJsonDocument(QJsonObject{{"id", reply_id}}).toJson(QJsonDocument::Compact).toStdString();
     latch(StepStatus::Disconnected, where() + ": reply to " + what + " has id " +
-                                        excerpt(encodeMessage({{"id", reply->value("id")}})) +
-                                        ", expected " + std::to_string(id));
-  } else if (!reply->value("ok").isBool()) {
-    latch(StepStatus::Disconnected, where() + ": malformed reply to " + what + ": no 'ok' flag");
+                                        excerpt(shown) + ", expected " + std::to_string(id));
   }
   if (!fault_.ok()) {
     *refusal = fault_;
     return false;
   }
-  if (reply->value("ok").toBool()) return true;
+  const auto* refused = std::get_if<RobotRefusal>(reply);
+  if (!refused) return true;
   // a refusal: simulated plant failures are per-step outcomes, the rest end the session
-  const std::string code = reply->value("error").toString("unknown").toStdString();
-  const std::string text = where() + " refused " + what + ": " + code + ": " +
-                           reply->value("message").toString().toStdString();
-  if (code == "diverged" || code == "solver_failed") {
-    *refusal = {code == "diverged" ? StepStatus::Diverged : StepStatus::SolverFailed, time_s_, text};
+  const std::string text = where() + " refused " + what + ": " +
+                           robotErrorCode(refused->error) + ": " + refused->message;
+  if (refused->error == RobotError::Diverged || refused->error == RobotError::SolverFailed) {
+    *refusal = {refused->error == RobotError::Diverged ? StepStatus::Diverged
+                                                       : StepStatus::SolverFailed,
+                time_s_, text};
     return false;
   }
-  latch(code == "stopped" || code == "watchdog" ? StepStatus::Stopped : StepStatus::Disconnected,
-        text);
+  const bool stopped =
+      refused->error == RobotError::Stopped || refused->error == RobotError::Watchdog;
+  latch(stopped ? StepStatus::Stopped : StepStatus::Disconnected, text);
   *refusal = fault_;
   return false;
 }
 
-bool RemotePlant::readNumber(const QJsonObject& reply, const char* key, double min, double max,
-                             double* out, const char* cmd) const {
-  const QJsonValue v = reply.value(key);
-  const double d = v.toDouble(std::nan(""));
-  if (!v.isDouble() || !std::isfinite(d) || d < min || d > max) {
-    latch(StepStatus::Disconnected,
-          where() + ": reply to '" + cmd + "' out of range: " + key + " = " +
-              (v.isDouble() ? fmt(d) : excerpt(encodeMessage({{key, v}}))) + " is outside [" +
-              fmt(min) + ", " + fmt(max) + "]");
-    return false;
-  }
-  *out = d;
-  return true;
+bool RemotePlant::inRange(const char* cmd, const char* key, double value, double min,
+                          double max) const {
+  if (value >= min && value <= max) return true;
+  latch(StepStatus::Disconnected, where() + ": reply to '" + cmd + "' out of range: " + key +
+                                      " = " + fmt(value) + " is outside [" + fmt(min) + ", " +
+                                      fmt(max) + "]");
+  return false;
 }
 
 PlantInfo RemotePlant::info() const { return info_; }
 
 void RemotePlant::reset(std::uint64_t seed) {
   if (estop_requested_.load()) latch(StepStatus::Stopped, where() + ": emergency stop");
-  QJsonObject reply;
+  RobotReply reply;
   StepResult refusal;
-  if (!request("reset", {{"seed", QString::number(static_cast<qulonglong>(seed))}}, &reply,
-               connection_.reset_timeout_s, &refusal))
-    return;
-  double t = 0.0;
-  if (!readNumber(reply, "t", 0.0, 1e12, &t, "reset")) return;
+  if (!request(RobotReset{seed}, &reply, connection_.reset_timeout_s, &refusal)) return;
+  const double t = std::get<RobotResetReply>(reply).t_s;
+  if (!inRange("reset", "t", t, 0.0, 1e12)) return;
   time_s_ = t;
   u_cmd_ = info_.control_min;
   speed_m_per_s_ = 0.0;
@@ -351,25 +298,19 @@ StepResult RemotePlant::advance(const Eigen::VectorXd& control, double dt_s) {
       // the last ramp chunk ends on the target: hold the rest in one set
       if (gap <= step) next = target;
     }
-    QJsonObject reply;
+    RobotReply reply;
     StepResult refusal;
-    if (!request("set", {{"u", toArray(next)}, {"hold_s", chunk}}, &reply,
-                 connection_.reply_timeout_s + chunk, &refusal))
+    if (!request(RobotSet{next, chunk}, &reply, connection_.reply_timeout_s + chunk, &refusal))
       return refusal;
     u_cmd_ = next;
-    double t = 0.0, speed = 0.0;
-    if (!readNumber(reply, "t", time_s_ - 1e-9, 1e12, &t, "set") ||
-        !readNumber(reply, "speed", 0.0, 1e3, &speed, "set"))
+    const RobotSetReply& r = std::get<RobotSetReply>(reply);
+    if (!inRange("set", "t", r.t_s, time_s_ - 1e-9, 1e12) ||
+        !inRange("set", "speed", r.speed_m_per_s, 0.0, 1e3))
       return fault_;
-    if (!reply.value("ready").isBool()) {
-      latch(StepStatus::Disconnected, where() + ": reply to 'set' has no 'ready' flag");
-      return fault_;
-    }
-    time_s_ = t;
-    speed_m_per_s_ = speed;
-    ready_ = reply.value("ready").toBool();
-    Eigen::VectorXd q;
-    if (reply.contains("q") && numbers(reply.value("q"), -1, &q)) q_ = q;
+    time_s_ = r.t_s;
+    speed_m_per_s_ = r.speed_m_per_s;
+    ready_ = r.ready;
+    if (r.q_rad.size() > 0) q_ = r.q_rad;
     left -= chunk;
     if (left <= 1e-12 || chunk <= 0.0) break;
   }
@@ -378,11 +319,11 @@ StepResult RemotePlant::advance(const Eigen::VectorXd& control, double dt_s) {
 
 Eigen::VectorXd RemotePlant::observe() const {
   if (!fault_.ok()) return last_x_;
-  QJsonObject reply;
+  RobotReply reply;
   StepResult refusal;
-  if (!request("read", {}, &reply, connection_.reply_timeout_s, &refusal)) return last_x_;
-  Eigen::VectorXd x;
-  if (!numbers(reply.value("x"), static_cast<int>(obs_min_.size()), &x)) {
+  if (!request(RobotRead{}, &reply, connection_.reply_timeout_s, &refusal)) return last_x_;
+  const Eigen::VectorXd x = std::get<RobotReadReply>(reply).x_m;
+  if (x.size() != obs_min_.size()) {
     latch(StepStatus::Disconnected, where() + ": reply to 'read' out of range: 'x' must be " +
                                         std::to_string(obs_min_.size()) + " finite numbers");
     return last_x_;
@@ -434,12 +375,11 @@ std::string sendEmergencyStop(const RobotConnection& connection) {
   LineSocket socket =
       LineSocket::connectTo(connection.host, connection.port, connection.connect_timeout_s, &error);
   if (!socket.valid()) throw std::runtime_error(addressOf(connection) + ": cannot connect: " + error);
-  exchange(socket, connection,
-           {{"cmd", "hello"}, {"version", kRobotProtocolVersion}, {"client", "equilibria estop"}}, 1,
-           connection.connect_timeout_s);
-  const QJsonObject reply =
-      exchange(socket, connection, {{"cmd", "stop"}}, 2, connection.reply_timeout_s);
-  if (!reply.value("stopped").toBool())
+  RobotHello hello;
+  hello.client = "equilibria estop";
+  exchange(socket, connection, hello, 1, connection.connect_timeout_s);
+  const RobotReply reply = exchange(socket, connection, RobotStop{}, 2, connection.reply_timeout_s);
+  if (!std::get<RobotStopReply>(reply).stopped)
     throw std::runtime_error(addressOf(connection) + ": 'stop' was not confirmed");
   return addressOf(connection) + ": stopped (zero stimulation, latched until a new session)";
 }

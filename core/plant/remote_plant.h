@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <QJsonObject>
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -13,6 +12,7 @@
 #include "core/plant/plant.h"
 #include "core/plant/robot_connection.h"
 #include "core/plant/robot_protocol.h"
+#include "core/plant/robot_socket.h"
 
 namespace eq {
 
@@ -69,12 +69,12 @@ class RemotePlant final : public Plant {
 
  private:
   // one request/reply; false = the session ended (fault latched) or the server refused
-  bool request(const char* cmd, QJsonObject message, QJsonObject* reply, double hold_s,
+  bool request(const RobotRequest& message, RobotReply* reply, double timeout_s,
                StepResult* refusal) const;
   void latch(StepStatus status, const std::string& message) const;
-  bool readNumber(const QJsonObject& reply, const char* key, double min, double max, double* out,
-                  const char* cmd) const;
-  void handleHello(const QJsonObject& reply);
+  // false (fault latched) unless min <= value <= max
+  bool inRange(const char* cmd, const char* key, double value, double min, double max) const;
+  void handleHello(const RobotHelloReply& reply);
   std::string where() const;
 
   RobotConnection connection_;

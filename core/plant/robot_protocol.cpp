@@ -1,316 +1,664 @@
 #include "core/plant/robot_protocol.h"
 
+#include "core/plant/robot_socket.h"
+
+#include <QJsonArray>
 #include <QJsonDocument>
-#include <arpa/inet.h>
-#include <cerrno>
-#include <cstring>
-#include <fcntl.h>
-#include <netdb.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <poll.h>
-#include <stdexcept>
-#include <sys/socket.h>
-#include <unistd.h>
+#include <QJsonObject>
+#include <cmath>
+#include <set>
+#include <sstream>
 
 namespace eq {
 namespace {
 
-void setError(std::string* error, const std::string& text) {
-  if (error) *error = text;
+// the commands, in the order of RobotRequest's alternatives
+constexpr const char* kCommandNames[] = {"hello", "reset", "set", "read", "status", "stop"};
+
+std::string knownCommands() {
+  std::string list;
+  for (const char* name : kCommandNames) list += (list.empty() ? "" : ", ") + std::string(name);
+  return list;
+}
+constexpr double kTwoTo53 = 9007199254740992.0;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
 }
 
-std::string errnoText() { return std::strerror(errno); }
-
-void makeNonBlocking(int fd) {
-  const int flags = fcntl(fd, F_GETFL, 0);
-  fcntl(fd, F_SETFL, flags | O_NONBLOCK);
-  const int one = 1;
-  setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+bool sameVector(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() && (a.size() == 0 || a == b);
 }
 
-// milliseconds left until the deadline, at least 0, at most ~24 days (poll's int)
-int msLeft(Deadline deadline) {
-  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                        deadline - std::chrono::steady_clock::now())
-                        .count();
-  if (left <= 0) return 0;
-  return left > 2000000000 ? 2000000000 : static_cast<int>(left);
+QJsonArray toArray(const Eigen::VectorXd& v) {
+  QJsonArray a;
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.append(v[i]);
+  return a;
 }
 
-// waits for `events` on fd until the deadline: Ok, Timeout or Error
-IoStatus waitFor(int fd, short events, Deadline deadline, std::string* error) {
-  for (;;) {
-    pollfd p{fd, events, 0};
-    const int ms = msLeft(deadline);
-    const int r = ::poll(&p, 1, ms);
-    if (r > 0) return IoStatus::Ok;  // readable/writable, or an error the next call reports
-    if (r == 0) return IoStatus::Timeout;
-    if (errno == EINTR) continue;
-    setError(error, "poll: " + errnoText());
-    return IoStatus::Error;
+QJsonObject refusalObject(const RobotRefusal& r) {
+  return {{"ok", false},
+          {"error", robotErrorCode(r.error)},
+          {"message", QString::fromStdString(r.message)}};
+}
+
+// ---- request fields: each getter refuses a missing field or a wrong type ---------------
+
+class RequestFields {
+ public:
+  RequestFields(const QJsonObject& o, const char* cmd) : o_(o), cmd_(cmd) {}
+  bool has(const char* key) {
+    used_.insert(key);
+    return o_.contains(key);
   }
-}
-
-}  // namespace
-
-const char* ioStatusName(IoStatus s) {
-  switch (s) {
-    case IoStatus::Ok: return "ok";
-    case IoStatus::Timeout: return "timeout";
-    case IoStatus::Closed: return "closed";
-    case IoStatus::Error: return "error";
-    case IoStatus::TooLong: return "line too long";
-    case IoStatus::WouldBlock: return "would block";
+  bool number(const char* key, double* out, RobotRefusal* r) {
+    const QJsonValue v = o_.value(key);
+    if (!v.isDouble()) return fail(robot_refusal::wrongType(cmd_, key, "a number"), r);
+    *out = v.toDouble();
+    return true;
   }
-  return "unknown";
-}
-
-Deadline deadlineIn(double seconds) {
-  if (!(seconds < 1e6)) seconds = 1e6;  // also catches NaN
-  if (seconds < 0) seconds = 0;
-  return std::chrono::steady_clock::now() +
-         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-             std::chrono::duration<double>(seconds));
-}
-
-LineSocket::LineSocket(int fd) : fd_(fd) {
-  if (fd_ >= 0) makeNonBlocking(fd_);
-}
-
-LineSocket::~LineSocket() { close(); }
-
-LineSocket::LineSocket(LineSocket&& o) noexcept : fd_(o.fd_), buffer_(std::move(o.buffer_)) {
-  o.fd_ = -1;
-}
-
-LineSocket& LineSocket::operator=(LineSocket&& o) noexcept {
-  if (this != &o) {
-    close();
-    fd_ = o.fd_;
-    buffer_ = std::move(o.buffer_);
-    o.fd_ = -1;
+  bool requiredNumber(const char* key, double* out, RobotRefusal* r) {
+    if (!has(key)) return fail(robot_refusal::missingField(cmd_, key, "a number"), r);
+    return number(key, out, r);
   }
-  return *this;
-}
+  bool string(const char* key, std::string* out, RobotRefusal* r) {
+    const QJsonValue v = o_.value(key);
+    if (!v.isString()) return fail(robot_refusal::wrongType(cmd_, key, "a string"), r);
+    *out = v.toString().toStdString();
+    return true;
+  }
+  bool numbers(const char* key, Eigen::VectorXd* out, RobotRefusal* r) {
+    if (!has(key)) return fail(robot_refusal::missingField(cmd_, key, "an array of numbers"), r);
+    const QJsonValue v = o_.value(key);
+    if (!v.isArray()) return fail(robot_refusal::wrongType(cmd_, key, "an array of numbers"), r);
+    const QJsonArray a = v.toArray();
+    out->resize(a.size());
+    for (int i = 0; i < a.size(); ++i) {
+      if (!a[i].isDouble())
+        return fail(robot_refusal::wrongType(cmd_, std::string(key) + "[" + std::to_string(i) +
+                                                       "]", "a number"), r);
+      (*out)[i] = a[i].toDouble();
+    }
+    return true;
+  }
+  // every key must have been asked for: a typo must not pass silently on a robot
+  bool noOthers(RobotRefusal* r) const {
+    for (auto it = o_.begin(); it != o_.end(); ++it)
+      if (!used_.count(it.key().toStdString()))
+        return fail(robot_refusal::unknownField(cmd_, it.key().toStdString()), r);
+    return true;
+  }
+  static bool fail(RobotRefusal refusal, RobotRefusal* r) {
+    *r = std::move(refusal);
+    return false;
+  }
 
-void LineSocket::close() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-  buffer_.clear();
-}
+ private:
+  const QJsonObject& o_;
+  const char* cmd_;
+  std::set<std::string> used_{"cmd", "id"};
+};
 
-LineSocket LineSocket::connectTo(const std::string& host, int port, double timeout_s,
-                                 std::string* error) {
-  // resolve (numeric addresses never block; names use the system resolver)
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  addrinfo* found = nullptr;
-  const std::string service = std::to_string(port);
-  const int rc = ::getaddrinfo(host.c_str(), service.c_str(), &hints, &found);
-  if (rc != 0 || !found) {
-    setError(error, "unknown host '" + host + "' (" + gai_strerror(rc) + ")");
-    return {};
+// a seed: a decimal string of at most 64 bits, or an integer JSON number below 2^53
+bool parseSeed(const QJsonValue& v, std::uint64_t* seed) {
+  if (v.isString()) {
+    const std::string s = v.toString().toStdString();
+    if (s.empty() || s.size() > 20) return false;
+    std::uint64_t n = 0;
+    for (char c : s) {
+      if (c < '0' || c > '9') return false;
+      const std::uint64_t digit = static_cast<std::uint64_t>(c - '0');
+      if (n > (UINT64_MAX - digit) / 10) return false;  // would not fit in 64 bits
+      n = n * 10 + digit;
+    }
+    *seed = n;
+    return true;
   }
-  const Deadline deadline = deadlineIn(timeout_s);
-  std::string last = "no address";
-  for (addrinfo* a = found; a; a = a->ai_next) {
-    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
-    if (fd < 0) {
-      last = "socket: " + errnoText();
-      continue;
-    }
-    LineSocket s(fd);
-    // non-blocking connect, then wait for writability with the deadline
-    if (::connect(fd, a->ai_addr, a->ai_addrlen) == 0) {
-      ::freeaddrinfo(found);
-      return s;
-    }
-    if (errno != EINPROGRESS) {
-      last = errnoText();
-      continue;
-    }
-    const IoStatus w = waitFor(fd, POLLOUT, deadline, &last);
-    if (w == IoStatus::Timeout) {
-      last = "timed out after " + std::to_string(timeout_s) + " s";
-      continue;
-    }
-    int so_error = 0;
-    socklen_t len = sizeof so_error;
-    if (w == IoStatus::Ok && ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &so_error, &len) == 0 &&
-        so_error == 0) {
-      ::freeaddrinfo(found);
-      return s;
-    }
-    if (so_error != 0) last = std::strerror(so_error);
-  }
-  ::freeaddrinfo(found);
-  setError(error, last);
-  return {};
-}
-
-IoStatus LineSocket::writeLine(const std::string& line, Deadline deadline, std::string* error) {
-  if (fd_ < 0) {
-    setError(error, "not connected");
-    return IoStatus::Closed;
-  }
-  const std::string data = line + "\n";
-  std::size_t sent = 0;
-  while (sent < data.size()) {
-    const ssize_t n = ::send(fd_, data.data() + sent, data.size() - sent, MSG_NOSIGNAL);
-    if (n > 0) {
-      sent += static_cast<std::size_t>(n);
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      const IoStatus w = waitFor(fd_, POLLOUT, deadline, error);
-      if (w == IoStatus::Timeout) {
-        setError(error, "send timed out");
-        return w;
-      }
-      if (w != IoStatus::Ok) return w;
-      continue;
-    }
-    setError(error, errno == EPIPE || errno == ECONNRESET ? "connection closed by the peer"
-                                                          : "send: " + errnoText());
-    return errno == EPIPE || errno == ECONNRESET ? IoStatus::Closed : IoStatus::Error;
-  }
-  return IoStatus::Ok;
-}
-
-IoStatus LineSocket::fill(std::string* error) {
-  if (fd_ < 0) {
-    setError(error, "not connected");
-    return IoStatus::Closed;
-  }
-  char chunk[65536];
-  for (;;) {
-    const ssize_t n = ::recv(fd_, chunk, sizeof chunk, 0);
-    if (n > 0) {
-      buffer_.append(chunk, static_cast<std::size_t>(n));
-      return IoStatus::Ok;
-    }
-    if (n == 0) {
-      setError(error, "connection closed by the peer");
-      return IoStatus::Closed;
-    }
-    if (errno == EINTR) continue;
-    if (errno == EAGAIN || errno == EWOULDBLOCK) return IoStatus::WouldBlock;
-    setError(error, errno == ECONNRESET ? "connection reset by the peer" : "recv: " + errnoText());
-    return errno == ECONNRESET ? IoStatus::Closed : IoStatus::Error;
-  }
-}
-
-bool LineSocket::takeLine(std::string* line) {
-  const std::size_t nl = buffer_.find('\n');
-  if (nl == std::string::npos) return false;
-  *line = buffer_.substr(0, nl);
-  buffer_.erase(0, nl + 1);
-  if (!line->empty() && line->back() == '\r') line->pop_back();
+  const double d = v.toDouble(-1.0);
+  if (!v.isDouble() || !(d >= 0.0) || !(d < kTwoTo53) || d != std::floor(d)) return false;
+  *seed = static_cast<std::uint64_t>(d);
   return true;
 }
 
-bool LineSocket::overflowing() const {
-  return buffer_.size() > kRobotMaxLineBytes && buffer_.find('\n') == std::string::npos;
+bool decodeHello(RequestFields& f, RobotHello* h, RobotRefusal* r) {
+  double version = 0.0;
+  if (!f.requiredNumber("version", &version, r)) return false;
+  if (version != std::floor(version) || std::abs(version) >= kTwoTo53)
+    return RequestFields::fail(robot_refusal::wrongType("hello", "version", "an integer"), r);
+  h->version = static_cast<long long>(version);
+  if (f.has("client") && !f.string("client", &h->client, r)) return false;
+  if (f.has("watchdog_s") && !f.number("watchdog_s", &h->watchdog_s, r)) return false;
+  return true;
 }
 
-IoStatus LineSocket::readLine(std::string* line, Deadline deadline, std::string* error) {
-  for (;;) {
-    if (takeLine(line)) {
-      if (line->size() > kRobotMaxLineBytes) {
-        setError(error, "line longer than " + std::to_string(kRobotMaxLineBytes) + " bytes");
-        return IoStatus::TooLong;
-      }
-      return IoStatus::Ok;
-    }
-    if (overflowing()) {
-      setError(error, "line longer than " + std::to_string(kRobotMaxLineBytes) + " bytes");
-      return IoStatus::TooLong;
-    }
-    const IoStatus f = fill(error);
-    if (f == IoStatus::Ok) continue;
-    if (f != IoStatus::WouldBlock) return f;
-    const IoStatus w = waitFor(fd_, POLLIN, deadline, error);
-    if (w == IoStatus::Timeout) {
-      setError(error, "timed out");
-      return w;
-    }
-    if (w != IoStatus::Ok) return w;
+bool decodeReset(const QJsonObject& o, RequestFields& f, RobotReset* m, RobotRefusal* r) {
+  if (f.has("seed") && !parseSeed(o.value("seed"), &m->seed))
+    return RequestFields::fail(robot_refusal::badSeed(), r);
+  return true;
+}
+
+bool decodeSet(RequestFields& f, RobotSet* m, RobotRefusal* r) {
+  return f.numbers("u", &m->u, r) && f.requiredNumber("hold_s", &m->hold_s, r);
+}
+
+// ---- reply fields: each getter names the field that is missing or wrong -----------------
+
+class ReplyFields {
+ public:
+  explicit ReplyFields(const QJsonObject& o) : o_(o) {}
+  bool number(const char* key, double* out, std::string* e) const {
+    const QJsonValue v = o_.value(key);
+    if (!v.isDouble() || !std::isfinite(v.toDouble()))
+      return fail(std::string("'") + key + "' is not a finite number", e);
+    *out = v.toDouble();
+    return true;
   }
-}
-
-ListenSocket::~ListenSocket() { close(); }
-
-void ListenSocket::close() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-}
-
-void ListenSocket::listenOn(const std::string& host, int port) {
-  close();
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  hints.ai_flags = AI_PASSIVE;
-  addrinfo* found = nullptr;
-  const std::string service = std::to_string(port);
-  const int rc = ::getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(), &hints, &found);
-  const std::string where = host + ":" + std::to_string(port);
-  if (rc != 0 || !found)
-    throw std::runtime_error("robot server: cannot resolve " + where + " (" + gai_strerror(rc) + ")");
-  std::string last = "no address";
-  for (addrinfo* a = found; a; a = a->ai_next) {
-    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
-    if (fd < 0) continue;
-    const int one = 1;
-    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (::bind(fd, a->ai_addr, a->ai_addrlen) == 0 && ::listen(fd, 8) == 0) {
-      fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
-      sockaddr_storage addr{};
-      socklen_t len = sizeof addr;
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-      port_ = addr.ss_family == AF_INET6
-                  ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
-                  : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
-      fd_ = fd;
-      ::freeaddrinfo(found);
-      return;
-    }
-    last = errnoText();
-    ::close(fd);
+  bool optionalNumber(const char* key, double* out, std::string* e) const {
+    return !o_.contains(key) || number(key, out, e);
   }
-  ::freeaddrinfo(found);
-  throw std::runtime_error("robot server: cannot listen on " + where + " (" + last + ")");
+  bool boolean(const char* key, bool* out, std::string* e) const {
+    if (!o_.value(key).isBool()) return fail(std::string("no '") + key + "' flag", e);
+    *out = o_.value(key).toBool();
+    return true;
+  }
+  bool optionalBoolean(const char* key, bool* out, std::string* e) const {
+    return !o_.contains(key) || boolean(key, out, e);
+  }
+  bool optionalString(const char* key, std::string* out, std::string* e) const {
+    if (!o_.contains(key)) return true;
+    if (!o_.value(key).isString()) return fail(std::string("'") + key + "' is not a string", e);
+    *out = o_.value(key).toString().toStdString();
+    return true;
+  }
+  bool numbers(const char* key, Eigen::VectorXd* out, std::string* e) const {
+    const QJsonValue v = o_.value(key);
+    const std::string what = std::string("'") + key + "' must be an array of finite numbers";
+    if (!v.isArray()) return fail(what, e);
+    const QJsonArray a = v.toArray();
+    out->resize(a.size());
+    for (int i = 0; i < a.size(); ++i) {
+      if (!a[i].isDouble() || !std::isfinite(a[i].toDouble())) return fail(what, e);
+      (*out)[i] = a[i].toDouble();
+    }
+    return true;
+  }
+  bool integer(const QJsonValue& v, long long* out) const {
+    const double d = v.toDouble(0.5);
+    if (!v.isDouble() || d != std::floor(d) || std::abs(d) >= kTwoTo53) return false;
+    *out = static_cast<long long>(d);
+    return true;
+  }
+  static bool fail(const std::string& text, std::string* e) {
+    if (e) *e = text;
+    return false;
+  }
+
+ private:
+  const QJsonObject& o_;
+};
+
+bool decodeChannels(const QJsonValue& v, const char* key, bool strict_order,
+                    std::vector<RobotChannel>* out, std::string* e) {
+  const QJsonArray a = v.toArray();
+  if (!v.isArray() || a.isEmpty())
+    return ReplyFields::fail(std::string("'") + key + "' must list at least one entry", e);
+  for (int i = 0; i < a.size(); ++i) {
+    const QJsonObject c = a[i].toObject();
+    const QJsonValue lo = c.value("min"), hi = c.value("max");
+    const bool ordered = strict_order ? lo.toDouble() < hi.toDouble()
+                                      : lo.toDouble() <= hi.toDouble();
+    if (!c.value("name").isString() || !lo.isDouble() || !hi.isDouble() ||
+        !std::isfinite(lo.toDouble()) || !std::isfinite(hi.toDouble()) || !ordered)
+      return ReplyFields::fail(std::string(key) + "[" + std::to_string(i) +
+                                   "] needs a name and finite min " +
+                                   (strict_order ? "< max" : "<= max"), e);
+    out->push_back({c.value("name").toString().toStdString(), lo.toDouble(), hi.toDouble()});
+  }
+  return true;
 }
 
-LineSocket ListenSocket::acceptOne() {
-  if (fd_ < 0) return {};
-  const int fd = ::accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
-  if (fd < 0) return {};
-  return LineSocket(fd);
+bool decodeHelloReply(const QJsonObject& o, RobotHelloReply* h, std::string* e) {
+  const ReplyFields f(o);
+  if (!f.integer(o.value("version"), &h->version))
+    return ReplyFields::fail("'version' is not an integer", e);
+  if (!f.optionalString("server", &h->server, e) || !f.optionalString("plant", &h->plant, e) ||
+      !decodeChannels(o.value("controls"), "controls", false, &h->controls, e) ||
+      !decodeChannels(o.value("observations"), "observations", true, &h->observations, e))
+    return false;
+  const int m = static_cast<int>(h->controls.size());
+  for (const QJsonValue& v : o.value("antagonist_pairs").toArray()) {
+    const QJsonArray p = v.toArray();
+    long long a = -1, b = -1;
+    if (p.size() != 2 || !f.integer(p[0], &a) || !f.integer(p[1], &b) || a < 0 || b < 0 ||
+        a >= m || b >= m || a == b)
+      return ReplyFields::fail("antagonist_pairs entries must be two different control indices",
+                               e);
+    h->antagonist_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
+  }
+  for (const QJsonValue& v : o.value("unpaired").toArray()) {
+    long long k = -1;
+    if (!f.integer(v, &k) || k < 0 || k >= m)
+      return ReplyFields::fail("unpaired entries must be control indices", e);
+    h->unpaired.push_back(static_cast<int>(k));
+  }
+  h->deterministic = false;
+  return f.optionalBoolean("deterministic", &h->deterministic, e) &&
+         f.optionalString("clock", &h->clock, e) &&
+         f.optionalNumber("watchdog_s", &h->watchdog_s, e) &&
+         f.optionalNumber("max_hold_s", &h->max_hold_s, e);
 }
 
-std::string encodeMessage(const QJsonObject& message) {
-  return QJsonDocument(message).toJson(QJsonDocument::Compact).toStdString();
+// one encoder per reply
+QJsonObject toJson(const RobotHelloReply& h) {
+  QJsonArray controls, observations, pairs, unpaired;
+  for (const RobotChannel& c : h.controls)
+    controls.append(QJsonObject{
+        {"name", QString::fromStdString(c.name)}, {"min", c.min}, {"max", c.max}});
+  for (const RobotChannel& c : h.observations)
+    observations.append(QJsonObject{
+        {"name", QString::fromStdString(c.name)}, {"min", c.min}, {"max", c.max}});
+  for (const auto& [a, b] : h.antagonist_pairs) pairs.append(QJsonArray{a, b});
+  for (int k : h.unpaired) unpaired.append(k);
+  return {{"ok", true},
+          {"version", static_cast<double>(h.version)},
+          {"server", QString::fromStdString(h.server)},
+          {"plant", QString::fromStdString(h.plant)},
+          {"controls", controls},
+          {"observations", observations},
+          {"antagonist_pairs", pairs},
+          {"unpaired", unpaired},
+          {"deterministic", h.deterministic},
+          {"clock", QString::fromStdString(h.clock)},
+          {"watchdog_s", h.watchdog_s},
+          {"max_hold_s", h.max_hold_s}};
+}
+QJsonObject toJson(const RobotResetReply& r) { return {{"ok", true}, {"t", r.t_s}}; }
+QJsonObject toJson(const RobotSetReply& r) {
+  QJsonObject o{{"ok", true}, {"t", r.t_s}, {"speed", r.speed_m_per_s}, {"ready", r.ready}};
+  if (r.q_rad.size() > 0) o.insert("q", toArray(r.q_rad));
+  return o;
+}
+QJsonObject toJson(const RobotReadReply& r) {
+  return {{"ok", true}, {"t", r.t_s}, {"x", toArray(r.x_m)}};
+}
+QJsonObject toJson(const RobotStatusReply& r) {
+  return {{"ok", true},
+          {"t", r.t_s},
+          {"u", toArray(r.u)},
+          {"speed", r.speed_m_per_s},
+          {"ready", r.ready},
+          {"stopped", r.stopped},
+          {"watchdog_tripped", r.watchdog_tripped},
+          {"controller", r.controller},
+          {"watchdog_s", r.watchdog_s}};
+}
+QJsonObject toJson(const RobotStopReply& r) { return {{"ok", true}, {"stopped", r.stopped}}; }
+QJsonObject toJson(const RobotRefusal& r) { return refusalObject(r); }
+
+// one decoder per reply (the refusal is decoded by decodeRobotReply itself)
+bool fromJson(const QJsonObject& o, RobotHelloReply* r, std::string* e) {
+  return decodeHelloReply(o, r, e);
+}
+bool fromJson(const QJsonObject& o, RobotResetReply* r, std::string* e) {
+  return ReplyFields(o).number("t", &r->t_s, e);
+}
+bool fromJson(const QJsonObject& o, RobotSetReply* r, std::string* e) {
+  const ReplyFields f(o);
+  if (!f.number("t", &r->t_s, e) || !f.number("speed", &r->speed_m_per_s, e) ||
+      !f.boolean("ready", &r->ready, e))
+    return false;
+  r->q_rad.resize(0);
+  return !o.contains("q") || f.numbers("q", &r->q_rad, e);
+}
+bool fromJson(const QJsonObject& o, RobotReadReply* r, std::string* e) {
+  const ReplyFields f(o);
+  return f.number("t", &r->t_s, e) && f.numbers("x", &r->x_m, e);
+}
+bool fromJson(const QJsonObject& o, RobotStatusReply* r, std::string* e) {
+  const ReplyFields f(o);
+  return f.number("t", &r->t_s, e) && f.numbers("u", &r->u, e) &&
+         f.number("speed", &r->speed_m_per_s, e) && f.boolean("ready", &r->ready, e) &&
+         f.boolean("stopped", &r->stopped, e) &&
+         f.boolean("watchdog_tripped", &r->watchdog_tripped, e) &&
+         f.boolean("controller", &r->controller, e) && f.number("watchdog_s", &r->watchdog_s, e);
+}
+bool fromJson(const QJsonObject& o, RobotStopReply* r, std::string* e) {
+  return ReplyFields(o).boolean("stopped", &r->stopped, e);
 }
 
-bool decodeMessage(const std::string& line, QJsonObject* message, std::string* error) {
+// the JSON text of one object, or false with the reason
+bool parseObject(const std::string& line, QJsonObject* out, std::string* error) {
   QJsonParseError err;
   const QJsonDocument doc =
       QJsonDocument::fromJson(QByteArray(line.data(), static_cast<int>(line.size())), &err);
   if (err.error != QJsonParseError::NoError) {
-    setError(error, "malformed JSON at byte " + std::to_string(err.offset) + ": " +
-                        err.errorString().toStdString());
+    *error = "malformed JSON at byte " + std::to_string(err.offset) + ": " +
+             err.errorString().toStdString();
     return false;
   }
   if (!doc.isObject()) {
-    setError(error, "not a JSON object");
+    *error = "not a JSON object";
     return false;
   }
-  *message = doc.object();
+  *out = doc.object();
   return true;
 }
+
+// ---- duplicate keys: a scan of text that already parsed as JSON -------------------------
+
+class DuplicateScan {
+ public:
+  explicit DuplicateScan(const std::string& s) : s_(s) {}
+  std::string run() {
+    value("");
+    return found_;
+  }
+
+ private:
+  void space() {
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' ||
+                              s_[i_] == '\r'))
+      ++i_;
+  }
+  // the raw text of a string (escapes kept: two spellings of one key are not caught, which
+  // no honest writer produces)
+  std::string string() {
+    const std::size_t start = ++i_;
+    while (i_ < s_.size() && s_[i_] != '"') i_ += s_[i_] == '\\' ? 2 : 1;
+    return s_.substr(start, (i_++) - start);
+  }
+  void value(const std::string& path) {
+    space();
+    if (i_ >= s_.size() || !found_.empty()) return;
+    const char c = s_[i_];
+    if (c == '{') {
+      ++i_;
+      std::set<std::string> keys;
+      for (space(); i_ < s_.size() && s_[i_] != '}' && found_.empty(); space()) {
+        if (s_[i_] == ',') {
+          ++i_;
+          continue;
+        }
+        const std::string key = string();
+        const std::string key_path = path.empty() ? key : path + "." + key;
+        if (!keys.insert(key).second) {
+          found_ = key_path;
+          return;
+        }
+        space();
+        ++i_;  // ':'
+        value(key_path);
+      }
+      ++i_;
+    } else if (c == '[') {
+      ++i_;
+      int index = 0;
+      for (space(); i_ < s_.size() && s_[i_] != ']' && found_.empty(); space()) {
+        if (s_[i_] == ',') {
+          ++i_;
+          ++index;
+          continue;
+        }
+        value(path + "[" + std::to_string(index) + "]");
+      }
+      ++i_;
+    } else if (c == '"') {
+      string();
+    } else {
+      while (i_ < s_.size() && std::string(",}] \t\n\r").find(s_[i_]) == std::string::npos)
+        ++i_;
+    }
+  }
+
+  const std::string& s_;
+  std::size_t i_{0};
+  std::string found_;
+};
+
+}  // namespace
+
+// ---- refusal codes and texts ------------------------------------------------------------
+
+const std::vector<RobotErrorInfo>& robotErrors() {
+  static const std::vector<RobotErrorInfo> kErrors{
+      {RobotError::Malformed, "malformed", "the line is not one JSON object"},
+      {RobotError::UnknownCommand, "unknown_command", "`cmd` missing or not known"},
+      {RobotError::Version, "version", "the client's protocol version is not served"},
+      {RobotError::BadRequest, "bad_request",
+       "a field is missing, unknown, repeated or of the wrong type, or no hello yet"},
+      {RobotError::OutOfRange, "out_of_range", "a stimulation or hold time outside the limits"},
+      {RobotError::Busy, "busy", "another connection controls the robot"},
+      {RobotError::Stopped, "stopped", "an emergency stop is latched"},
+      {RobotError::Watchdog, "watchdog", "the watchdog zeroed the stimulation"},
+      {RobotError::Diverged, "diverged", "a simulated plant diverged on this step"},
+      {RobotError::SolverFailed, "solver_failed", "a simulated plant's solver failed"},
+  };
+  return kErrors;
+}
+
+const char* robotErrorCode(RobotError error) {
+  for (const RobotErrorInfo& e : robotErrors())
+    if (e.error == error) return e.code;
+  return "bad_request";
+}
+
+bool parseRobotError(const std::string& code, RobotError* error) {
+  for (const RobotErrorInfo& e : robotErrors()) {
+    if (code == e.code) {
+      *error = e.error;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace robot_refusal {
+RobotRefusal notJson(const std::string& parser_error) {
+  return {RobotError::Malformed, parser_error};
+}
+RobotRefusal notAnObject() { return {RobotError::Malformed, "not a JSON object"}; }
+RobotRefusal lineTooLong() {
+  return {RobotError::Malformed,
+          "line longer than " + std::to_string(kRobotMaxLineBytes) + " bytes"};
+}
+RobotRefusal duplicateKey(const std::string& key_path) {
+  return {RobotError::BadRequest, "duplicate key '" + key_path + "'"};
+}
+RobotRefusal unknownCommand(const std::string& cmd) {
+  return {RobotError::UnknownCommand,
+          "unknown command '" + cmd + "' (known: " + knownCommands() + ")"};
+}
+RobotRefusal missingCommand() {
+  return {RobotError::UnknownCommand,
+          "'cmd' missing or not a string (known: " + knownCommands() + ")"};
+}
+RobotRefusal missingField(const char* cmd, const char* field, const char* type) {
+  return {RobotError::BadRequest,
+          std::string(cmd) + ": missing '" + field + "' (" + type + ")"};
+}
+RobotRefusal wrongType(const char* cmd, const std::string& field, const char* type) {
+  return {RobotError::BadRequest, std::string(cmd) + ": '" + field + "' must be " + type};
+}
+RobotRefusal unknownField(const char* cmd, const std::string& field) {
+  return {RobotError::BadRequest, std::string(cmd) + ": unknown field '" + field + "'"};
+}
+RobotRefusal badSeed() {
+  return {RobotError::BadRequest,
+          "reset: 'seed' must be a decimal string (64-bit) or an integer below 2^53"};
+}
+RobotRefusal helloFirst() { return {RobotError::BadRequest, "say hello first"}; }
+RobotRefusal helloTwice() {
+  return {RobotError::BadRequest, "hello: this connection has already said hello"};
+}
+RobotRefusal versionNotServed(long long asked) {
+  return {RobotError::Version, "this server speaks version " +
+                                   std::to_string(kRobotProtocolVersion) +
+                                   ", the client asked for " + std::to_string(asked)};
+}
+RobotRefusal wrongControlCount(int expected, int got) {
+  return {RobotError::BadRequest, "set: 'u' must have " + std::to_string(expected) +
+                                      " entries, got " + std::to_string(got)};
+}
+RobotRefusal controlOutOfRange(int index, const std::string& name, double value, double min,
+                               double max) {
+  return {RobotError::OutOfRange, "u[" + std::to_string(index) + "] (" + name + ") = " +
+                                      fmt(value) + " is outside [" + fmt(min) + ", " +
+                                      fmt(max) + "]"};
+}
+RobotRefusal holdOutOfRange(double hold_s, double max_hold_s) {
+  return {RobotError::OutOfRange,
+          "hold_s = " + fmt(hold_s) + " is outside [0, " + fmt(max_hold_s) + "]"};
+}
+RobotRefusal busy() { return {RobotError::Busy, "another connection controls the robot"}; }
+RobotRefusal stopped() {
+  return {RobotError::Stopped, "emergency stop is latched (zero stimulation)"};
+}
+RobotRefusal watchdogTripped(double watchdog_s) {
+  return {RobotError::Watchdog, "no message for " + fmt(watchdog_s) +
+                                    " s: stimulation was set to zero; reset first"};
+}
+}  // namespace robot_refusal
+
+// ---- requests ---------------------------------------------------------------------------
+
+bool RobotSet::operator==(const RobotSet& o) const {
+  return sameVector(u, o.u) && hold_s == o.hold_s;
+}
+
+const char* robotCommandName(const RobotRequest& request) {
+  return kCommandNames[request.index()];
+}
+
+std::string encodeRobotRequest(const RobotRequest& request, const QJsonValue& id) {
+  QJsonObject o{{"cmd", robotCommandName(request)}};
+  if (!id.isUndefined()) o.insert("id", id);
+  if (const auto* h = std::get_if<RobotHello>(&request)) {
+    o.insert("version", static_cast<double>(h->version));
+    if (!h->client.empty()) o.insert("client", QString::fromStdString(h->client));
+    if (h->watchdog_s >= 0.0) o.insert("watchdog_s", h->watchdog_s);
+  } else if (const auto* r = std::get_if<RobotReset>(&request)) {
+    o.insert("seed", QString::number(static_cast<qulonglong>(r->seed)));
+  } else if (const auto* s = std::get_if<RobotSet>(&request)) {
+    o.insert("u", toArray(s->u));
+    o.insert("hold_s", s->hold_s);
+  }
+  return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString();
+}
+
+bool decodeRobotRequest(const std::string& line, RobotRequest* request, QJsonValue* id,
+                        RobotRefusal* refusal) {
+  *id = QJsonValue(QJsonValue::Undefined);
+  QJsonObject o;
+  std::string error;
+  if (!parseObject(line, &o, &error)) {
+    *refusal = error == "not a JSON object" ? robot_refusal::notAnObject()
+                                            : robot_refusal::notJson(error);
+    return false;
+  }
+  const std::string duplicate = firstDuplicateJsonKey(line);
+  if (duplicate != "id") *id = o.value("id");  // a repeated id is echoed by none of its copies
+  if (!duplicate.empty()) {
+    *refusal = robot_refusal::duplicateKey(duplicate);
+    return false;
+  }
+  const QJsonValue cmd_value = o.value("cmd");
+  if (!cmd_value.isString()) {
+    *refusal = robot_refusal::missingCommand();
+    return false;
+  }
+  const std::string cmd = cmd_value.toString().toStdString();
+  const char* name = nullptr;
+  for (const char* known : kCommandNames)
+    if (cmd == known) name = known;
+  if (!name) {
+    *refusal = robot_refusal::unknownCommand(cmd);
+    return false;
+  }
+  RequestFields f(o, name);
+  bool ok = true;
+  if (cmd == "hello") {
+    RobotHello h;
+    ok = decodeHello(f, &h, refusal);
+    *request = h;
+  } else if (cmd == "reset") {
+    RobotReset r;
+    ok = decodeReset(o, f, &r, refusal);
+    *request = r;
+  } else if (cmd == "set") {
+    RobotSet s;
+    ok = decodeSet(f, &s, refusal);
+    *request = s;
+  } else if (cmd == "read") {
+    *request = RobotRead{};
+  } else if (cmd == "status") {
+    *request = RobotStatus{};
+  } else {
+    *request = RobotStop{};
+  }
+  return ok && f.noOthers(refusal);
+}
+
+// ---- replies ----------------------------------------------------------------------------
+
+bool RobotHelloReply::operator==(const RobotHelloReply& o) const {
+  return version == o.version && server == o.server && plant == o.plant &&
+         controls == o.controls && observations == o.observations &&
+         antagonist_pairs == o.antagonist_pairs && unpaired == o.unpaired &&
+         deterministic == o.deterministic && clock == o.clock && watchdog_s == o.watchdog_s &&
+         max_hold_s == o.max_hold_s;
+}
+bool RobotSetReply::operator==(const RobotSetReply& o) const {
+  return t_s == o.t_s && speed_m_per_s == o.speed_m_per_s && ready == o.ready &&
+         sameVector(q_rad, o.q_rad);
+}
+bool RobotReadReply::operator==(const RobotReadReply& o) const {
+  return t_s == o.t_s && sameVector(x_m, o.x_m);
+}
+bool RobotStatusReply::operator==(const RobotStatusReply& o) const {
+  return t_s == o.t_s && sameVector(u, o.u) && speed_m_per_s == o.speed_m_per_s &&
+         ready == o.ready && stopped == o.stopped && watchdog_tripped == o.watchdog_tripped &&
+         controller == o.controller && watchdog_s == o.watchdog_s;
+}
+
+std::string encodeRobotReply(const RobotReply& reply, const QJsonValue& id) {
+  QJsonObject o = std::visit([](const auto& r) { return toJson(r); }, reply);
+  if (!id.isUndefined()) o.insert("id", id);
+  return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString();
+}
+
+bool decodeRobotReply(const std::string& line, const RobotRequest& request, RobotReply* reply,
+                      QJsonValue* id, std::string* error) {
+  *id = QJsonValue(QJsonValue::Undefined);
+  QJsonObject o;
+  std::string e;
+  if (!parseObject(line, &o, &e)) return ReplyFields::fail(e, error);
+  *id = o.value("id");
+  if (!o.value("ok").isBool()) return ReplyFields::fail("no 'ok' flag", error);
+  if (!o.value("ok").toBool()) {
+    RobotRefusal r;
+    const std::string code = o.value("error").toString().toStdString();
+    if (!parseRobotError(code, &r.error))
+      return ReplyFields::fail("unknown error code '" + code + "'", error);
+    r.message = o.value("message").toString().toStdString();
+    *reply = r;
+    return true;
+  }
+  // the reply type follows the request: the same alternative index
+  bool ok = false;
+  switch (request.index()) {
+    case 0: { RobotHelloReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
+    case 1: { RobotResetReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
+    case 2: { RobotSetReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
+    case 3: { RobotReadReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
+    case 4: { RobotStatusReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
+    default: { RobotStopReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
+  }
+  return ok || ReplyFields::fail(e, error);
+}
+
+std::string firstDuplicateJsonKey(const std::string& json) { return DuplicateScan(json).run(); }
 
 }  // namespace eq

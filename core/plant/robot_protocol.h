@@ -1,89 +1,201 @@
-// Transport of the robot protocol (docs/robot-protocol.md): one JSON object per line over TCP.
-// POSIX sockets with a deadline on every operation, so nothing here can block for ever; JSON
-// through QtCore. Used by RemotePlant (client) and RobotServer (server) only.
+// The messages of the robot protocol (docs/robot-protocol.md): one codec per message, each
+// encoded and decoded in one place, used by RobotServer and RemotePlant alike; and the one list
+// of refusal codes and refusal texts. JSON through QtCore; the transport is robot_socket.h.
 #pragma once
 
-#include <QJsonObject>
-#include <chrono>
+#include <Eigen/Core>
+#include <QJsonValue>
+#include <cstdint>
 #include <string>
+#include <utility>
+#include <variant>
+#include <vector>
 
 namespace eq {
 
 /// Protocol version spoken by this build (the hello's "version").
 constexpr int kRobotProtocolVersion = 1;
-/// Longest accepted line (bytes, without the newline); longer input is malformed.
-constexpr std::size_t kRobotMaxLineBytes = 1 << 20;
+/// Watchdog a hello may ask for is clamped to [kRobotMinWatchdog_s, the server's maximum].
+constexpr double kRobotMinWatchdog_s = 0.05;
 
-/// Outcome of a socket operation.
-enum class IoStatus { Ok, Timeout, Closed, Error, TooLong, WouldBlock };
-const char* ioStatusName(IoStatus s);
+// ---- refusal codes ----------------------------------------------------------------------
 
-/// A deadline on the monotonic clock.
-using Deadline = std::chrono::steady_clock::time_point;
-Deadline deadlineIn(double seconds);
-
-/// A connected, non-blocking TCP socket that sends and receives newline-terminated lines.
-/// Move-only; closes its descriptor on destruction. Not thread-safe.
-class LineSocket {
- public:
-  LineSocket() = default;
-  /// Adopts a connected descriptor (made non-blocking, TCP_NODELAY).
-  explicit LineSocket(int fd);
-  ~LineSocket();
-  LineSocket(LineSocket&& o) noexcept;
-  LineSocket& operator=(LineSocket&& o) noexcept;
-  LineSocket(const LineSocket&) = delete;
-  LineSocket& operator=(const LineSocket&) = delete;
-
-  /// Connects to host:port within `timeout_s`. On failure returns an invalid socket and sets
-  /// `error` ("connection refused", "timed out after 5 s", "unknown host", ...).
-  static LineSocket connectTo(const std::string& host, int port, double timeout_s,
-                              std::string* error);
-
-  bool valid() const { return fd_ >= 0; }
-  int fd() const { return fd_; }
-  void close();
-
-  /// Writes `line` plus '\n' completely before `deadline`.
-  IoStatus writeLine(const std::string& line, Deadline deadline, std::string* error = nullptr);
-  /// Reads the next complete line (without '\n' or '\r') before `deadline`.
-  IoStatus readLine(std::string* line, Deadline deadline, std::string* error = nullptr);
-  /// One non-blocking receive into the buffer: Ok (data read), WouldBlock, Closed or Error.
-  IoStatus fill(std::string* error = nullptr);
-  /// Takes a complete buffered line if there is one.
-  bool takeLine(std::string* line);
-  /// True when the buffer holds more than kRobotMaxLineBytes without a newline.
-  bool overflowing() const;
-
- private:
-  int fd_{-1};
-  std::string buffer_;
+/// Why a request was refused: the "error" of a refusal. The table below is the one list.
+enum class RobotError {
+  Malformed, UnknownCommand, Version, BadRequest, OutOfRange, Busy, Stopped, Watchdog,
+  Diverged, SolverFailed
 };
 
-/// A listening TCP socket (SO_REUSEADDR). Port 0 picks a free port.
-class ListenSocket {
- public:
-  ListenSocket() = default;
-  ~ListenSocket();
-  ListenSocket(const ListenSocket&) = delete;
-  ListenSocket& operator=(const ListenSocket&) = delete;
-  /// Binds and listens; throws std::runtime_error naming host:port and the reason.
-  void listenOn(const std::string& host, int port);
-  /// The bound port (after listenOn).
-  int port() const { return port_; }
-  int fd() const { return fd_; }
-  /// Accepts one pending connection, or returns an invalid socket if none is pending.
-  LineSocket acceptOne();
-  void close();
+/// One row of the list of refusal codes (docs/robot-protocol.md, "Replies", is checked
+/// against it by tests/core/plant/test_robot_server.cpp).
+struct RobotErrorInfo {
+  RobotError error;
+  const char* code;     ///< the wire name, "out_of_range"
+  const char* meaning;  ///< what the server means by it
+};
+/// Every refusal code, in the document's order.
+const std::vector<RobotErrorInfo>& robotErrors();
+/// Wire name of a code ("bad_request").
+const char* robotErrorCode(RobotError error);
+/// Parses a wire name; false for an unknown one.
+bool parseRobotError(const std::string& code, RobotError* error);
 
- private:
-  int fd_{-1};
-  int port_{0};
+/// A refusal: {"ok": false, "error": code, "message": text}.
+struct RobotRefusal {
+  RobotError error{RobotError::BadRequest};
+  std::string message;
+  bool operator==(const RobotRefusal& o) const {
+    return error == o.error && message == o.message;
+  }
 };
 
-/// One protocol message as a line (compact JSON, no newline). Doubles round-trip exactly.
-std::string encodeMessage(const QJsonObject& message);
-/// Parses a line; false (with `error`) unless it is one JSON object.
-bool decodeMessage(const std::string& line, QJsonObject* message, std::string* error);
+/// The refusal texts, all in one place (robot_protocol.cpp). Numbers are written with up to
+/// 10 significant digits.
+namespace robot_refusal {
+RobotRefusal notJson(const std::string& parser_error);             // malformed
+RobotRefusal notAnObject();                                        // malformed
+RobotRefusal lineTooLong();                                        // malformed
+RobotRefusal duplicateKey(const std::string& key_path);            // bad_request
+RobotRefusal unknownCommand(const std::string& cmd);               // unknown_command
+RobotRefusal missingCommand();                                     // unknown_command
+RobotRefusal missingField(const char* cmd, const char* field, const char* type);
+RobotRefusal wrongType(const char* cmd, const std::string& field, const char* type);
+RobotRefusal unknownField(const char* cmd, const std::string& field);
+RobotRefusal badSeed();                                            // bad_request
+RobotRefusal helloFirst();                                         // bad_request
+RobotRefusal helloTwice();                                         // bad_request
+RobotRefusal versionNotServed(long long asked);                    // version
+RobotRefusal wrongControlCount(int expected, int got);             // bad_request
+RobotRefusal controlOutOfRange(int index, const std::string& name, double value, double min,
+                               double max);                        // out_of_range
+RobotRefusal holdOutOfRange(double hold_s, double max_hold_s);     // out_of_range
+RobotRefusal busy();                                               // busy
+RobotRefusal stopped();                                            // stopped
+RobotRefusal watchdogTripped(double watchdog_s);                   // watchdog
+}  // namespace robot_refusal
+
+// ---- requests ---------------------------------------------------------------------------
+
+/// {"cmd": "hello", "version": 1, "client": "...", "watchdog_s": 1.0}
+struct RobotHello {
+  long long version{kRobotProtocolVersion};
+  std::string client;       ///< optional, "" = not sent
+  double watchdog_s{-1.0};  ///< optional, < 0 = not sent (the server's default)
+  bool operator==(const RobotHello& o) const {
+    return version == o.version && client == o.client && watchdog_s == o.watchdog_s;
+  }
+};
+/// {"cmd": "reset", "seed": "1"}; the seed is sent as a decimal string (64 bits).
+struct RobotReset {
+  std::uint64_t seed{1};  ///< optional on the wire (default 1)
+  bool operator==(const RobotReset& o) const { return seed == o.seed; }
+};
+/// {"cmd": "set", "u": [...], "hold_s": 0.005}
+struct RobotSet {
+  Eigen::VectorXd u;  ///< one entry per control (the length is checked by the server)
+  double hold_s{0.0};
+  bool operator==(const RobotSet& o) const;
+};
+/// {"cmd": "read"}
+struct RobotRead {
+  bool operator==(const RobotRead&) const { return true; }
+};
+/// {"cmd": "status"}
+struct RobotStatus {
+  bool operator==(const RobotStatus&) const { return true; }
+};
+/// {"cmd": "stop"}
+struct RobotStop {
+  bool operator==(const RobotStop&) const { return true; }
+};
+using RobotRequest = std::variant<RobotHello, RobotReset, RobotSet, RobotRead, RobotStatus,
+                                  RobotStop>;
+/// The "cmd" of a request ("hello", ...).
+const char* robotCommandName(const RobotRequest& request);
+
+/// One request line (compact JSON, no newline). `id` is any JSON value; undefined = none.
+std::string encodeRobotRequest(const RobotRequest& request, const QJsonValue& id = {});
+/// Decodes a request line. On failure returns false with the refusal; `id` is then the
+/// request's id when the line was a JSON object with exactly one "id", undefined otherwise.
+/// Refused: not JSON or not an object (malformed), a duplicate key anywhere (bad_request), no
+/// or an unknown "cmd" (unknown_command), a missing field, a field of the wrong type or an
+/// unknown field (bad_request), a seed that is not a decimal string or an integer below 2^53
+/// (bad_request). Values are not range-checked here (the server knows its limits).
+bool decodeRobotRequest(const std::string& line, RobotRequest* request, QJsonValue* id,
+                        RobotRefusal* refusal);
+
+// ---- replies ----------------------------------------------------------------------------
+
+/// A named quantity with its range: a control with its limits, an observation with the range
+/// a correct reading can have.
+struct RobotChannel {
+  std::string name;
+  double min{0.0}, max{1.0};
+  bool operator==(const RobotChannel& o) const {
+    return name == o.name && min == o.min && max == o.max;
+  }
+};
+struct RobotHelloReply {
+  long long version{kRobotProtocolVersion};
+  std::string server;  ///< "equilibria robot-server 0.1.0"
+  std::string plant;   ///< the served plant kind, "pneumatic_arm"
+  std::vector<RobotChannel> controls, observations;
+  std::vector<std::pair<int, int>> antagonist_pairs;
+  std::vector<int> unpaired;
+  bool deterministic{false};
+  std::string clock{"simulated"};  ///< "simulated" or "real"
+  double watchdog_s{1.0};
+  double max_hold_s{10.0};
+  bool operator==(const RobotHelloReply& o) const;
+};
+struct RobotResetReply {
+  double t_s{0.0};
+  bool operator==(const RobotResetReply& o) const { return t_s == o.t_s; }
+};
+struct RobotSetReply {
+  double t_s{0.0};
+  double speed_m_per_s{0.0};
+  bool ready{true};
+  Eigen::VectorXd q_rad;  ///< optional joint angles; empty = not sent
+  bool operator==(const RobotSetReply& o) const;
+};
+struct RobotReadReply {
+  double t_s{0.0};
+  Eigen::VectorXd x_m;
+  bool operator==(const RobotReadReply& o) const;
+};
+struct RobotStatusReply {
+  double t_s{0.0};
+  Eigen::VectorXd u;
+  double speed_m_per_s{0.0};
+  bool ready{true};
+  bool stopped{false};
+  bool watchdog_tripped{false};
+  bool controller{false};
+  double watchdog_s{1.0};
+  bool operator==(const RobotStatusReply& o) const;
+};
+struct RobotStopReply {
+  bool stopped{true};
+  bool operator==(const RobotStopReply& o) const { return stopped == o.stopped; }
+};
+using RobotReply = std::variant<RobotHelloReply, RobotResetReply, RobotSetReply,
+                                RobotReadReply, RobotStatusReply, RobotStopReply, RobotRefusal>;
+
+/// One reply line (compact JSON, no newline); `id` is echoed when defined. Doubles are written
+/// in shortest round-trip form, so they read back exactly.
+std::string encodeRobotReply(const RobotReply& reply, const QJsonValue& id = {});
+/// Decodes the reply to a request of kind `request` (its alternative index picks the reply
+/// type: a hello gets a RobotHelloReply or a RobotRefusal, ...). Unknown fields are ignored (a
+/// bridge may add its own). False with `error` ("no 'ok' flag", "'t' is not a number", ...)
+/// if the line is not such a reply; `id` receives the reply's id (undefined if none).
+bool decodeRobotReply(const std::string& line, const RobotRequest& request, RobotReply* reply,
+                      QJsonValue* id, std::string* error);
+
+// ---- a check the codec needs, usable by any JSON reader ---------------------------------
+
+/// The first key that appears twice in one object of the JSON text `json` (which must already
+/// have parsed as JSON), as a path: "cmd", "controls[2].name"; empty if every key is unique.
+std::string firstDuplicateJsonKey(const std::string& json);
 
 }  // namespace eq

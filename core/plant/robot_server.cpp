@@ -1,17 +1,25 @@
 #include "core/plant/robot_server.h"
 
-#include <QJsonArray>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <poll.h>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+
+#ifndef EQ_VERSION
+#define EQ_VERSION "unknown"
+#endif
 
 namespace eq {
 namespace {
 
-constexpr int kPollMs = 20;
+constexpr int kPollMs = 20;               // longest sleep of the loop (stop flag, timeouts)
+constexpr int kLinesPerTurn = 16;         // lines answered per client and turn of the loop ...
+constexpr std::size_t kBytesPerTurn = 64 * 1024;  // ... and bytes of them
+constexpr int kAcceptsPerTurn = 16;
+constexpr double kClosingGrace_s = 1.0;   // how long a refused client may take to read why
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -20,34 +28,14 @@ std::string fmt(double v) {
   return s.str();
 }
 
-QJsonArray toArray(const Eigen::VectorXd& v) {
-  QJsonArray a;
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.append(v[i]);
-  return a;
-}
-
-QJsonObject refuse(const char* code, const std::string& message) {
-  return {{"ok", false}, {"error", code}, {"message", QString::fromStdString(message)}};
-}
-
-// seed as a decimal string (64-bit) or a number below 2^53; false if neither
-bool parseSeed(const QJsonValue& v, std::uint64_t* seed) {
-  if (v.isUndefined()) {
-    *seed = 1;
-    return true;
-  }
-  if (v.isString()) {
-    bool ok = false;
-    *seed = v.toString().toULongLong(&ok);
-    return ok;
-  }
-  const double d = v.toDouble(-1.0);
-  if (!v.isDouble() || d < 0 || d > 9007199254740992.0 || d != std::floor(d)) return false;
-  *seed = static_cast<std::uint64_t>(d);
-  return true;
+double secondsBetween(std::chrono::steady_clock::time_point a,
+                      std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
 }
 
 }  // namespace
+
+std::string robotServerName() { return std::string("equilibria robot-server ") + EQ_VERSION; }
 
 RobotFault parseRobotFault(const std::string& text) {
   const std::size_t at = text.find('@');
@@ -79,7 +67,7 @@ RobotServer::RobotServer(Plant& plant, RobotServerOptions options)
   if (info_.controlCount() < 1) throw std::invalid_argument("robot server: plant has no controls");
   u_ = info_.control_min;
   watchdog_s_ = options_.default_watchdog_s;
-  last_message_ = std::chrono::steady_clock::now();
+  last_message_ = Clock::now();
 }
 
 RobotServer::~RobotServer() = default;
@@ -105,10 +93,116 @@ void RobotServer::dropClient(std::size_t index, const std::string& why) {
   Client& c = clients_[index];
   if (isController(c)) {
     controller_seq_ = -1;
+    controller_left_ = true;
     zeroStimulation("controlling client left (" + why + ")");
   }
   log("client " + std::to_string(c.accepted_seq) + " disconnected (" + why + ")");
   clients_.erase(clients_.begin() + static_cast<long>(index));
+}
+
+void RobotServer::acceptNew() {
+  for (int k = 0; k < kAcceptsPerTurn; ++k) {
+    int error_number = 0;
+    LineSocket s = listener_.acceptOne(&error_number);
+    if (!s.valid()) {
+      // out of descriptors the pending connection stays pending and the listener readable:
+      // stop polling it for a while instead of spinning
+      if (error_number == EMFILE || error_number == ENFILE || error_number == ENOBUFS ||
+          error_number == ENOMEM) {
+        accept_paused_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(
+                                                      options_.accept_backoff_s));
+        log(std::string("cannot accept (") + std::strerror(error_number) +
+            "): not accepting for " + fmt(options_.accept_backoff_s) + " s");
+      }
+      return;
+    }
+    if (static_cast<int>(clients_.size()) >= options_.max_clients) {
+      log("connection closed at once: " + std::to_string(clients_.size()) +
+          " clients already (max_clients)");
+      continue;  // `s` closes here
+    }
+    Client c;
+    c.socket = std::move(s);
+    c.accepted_seq = ++accept_seq_;
+    c.connected_at = Clock::now();
+    c.watchdog_s = options_.default_watchdog_s;
+    log("client " + std::to_string(c.accepted_seq) + " connected");
+    clients_.push_back(std::move(c));
+  }
+}
+
+bool RobotServer::readsFrom(const Client& c) const {
+  // back-pressure: a client that does not read its replies is not read from either
+  return !c.closing && c.socket.pendingOutputBytes() <= options_.max_pending_output_bytes;
+}
+
+int RobotServer::pollTimeout_ms() const {
+  for (const Client& c : clients_)
+    if (c.more_lines && readsFrom(c)) return 0;  // lines left over from the last turn
+  // wake up in time for the watchdog
+  double ms = kPollMs;
+  if (controller_seq_ >= 0 && !watchdog_tripped_)
+    ms = std::min(ms, 1000.0 * (watchdog_s_ - secondsBetween(last_message_, Clock::now())));
+  return std::max(0, static_cast<int>(std::ceil(ms)));
+}
+
+void RobotServer::serveClient(Client& c, short revents, bool* die) {
+  std::string error;
+  // send what is queued; a client that does not read keeps its replies here (bounded)
+  if (c.socket.pendingOutputBytes() > 0) {
+    const IoStatus st = c.socket.flush(&error);
+    if (st == IoStatus::Closed || st == IoStatus::Error) {
+      c.drop_reason = error;
+      return;
+    }
+  }
+  if (c.closing) {
+    if (c.socket.pendingOutputBytes() == 0 ||
+        secondsBetween(c.closing_since, Clock::now()) > kClosingGrace_s)
+      c.drop_reason = "line too long";
+    return;
+  }
+  if (!readsFrom(c)) return;
+  // read one chunk: the line limit is enforced while reading, chunk by chunk
+  if (!c.peer_closed && (revents & (POLLIN | POLLHUP | POLLERR))) {
+    const IoStatus st = c.socket.fill(&error);
+    if (st == IoStatus::Closed || st == IoStatus::Error) {
+      c.peer_closed = true;  // answer what it sent before closing, then drop it
+      c.peer_closed_reason = error.empty() ? "closed" : error;
+    }
+  }
+  // answer complete lines, a bounded number per turn
+  c.more_lines = false;
+  std::size_t bytes = 0;
+  std::string line;
+  for (int lines = 0;; ++lines) {
+    if (lines >= kLinesPerTurn || bytes >= kBytesPerTurn ||
+        c.socket.pendingOutputBytes() > options_.max_pending_output_bytes) {
+      c.more_lines = true;
+      break;
+    }
+    const IoStatus t = c.socket.takeLine(&line);
+    if (t == IoStatus::WouldBlock) break;
+    if (t == IoStatus::TooLong) {
+      c.socket.queueLine(encodeRobotReply(robot_refusal::lineTooLong()));
+      c.closing = true;
+      c.closing_since = Clock::now();
+      break;
+    }
+    bytes += line.size() + 1;
+    if (isController(c)) last_message_ = Clock::now();
+    const std::string reply = handle(c, line, die);
+    if (*die) return;
+    if (!reply.empty()) c.socket.queueLine(reply);
+  }
+  if (c.socket.pendingOutputBytes() > 0) {
+    const IoStatus st = c.socket.flush(&error);
+    if (st == IoStatus::Closed || st == IoStatus::Error) c.drop_reason = error;
+  }
+  // a closed peer is dropped once every complete line it sent has been answered
+  if (c.peer_closed && !c.more_lines && c.drop_reason.empty())
+    c.drop_reason = c.peer_closed_reason;
 }
 
 bool RobotServer::serve(const std::atomic<bool>& stop) {
@@ -123,60 +217,47 @@ bool RobotServer::serve(const std::atomic<bool>& stop) {
   };
   for (;;) {
     if (stop.load()) return finish(true);
-    if (options_.once && had_controller_ && controller_seq_ < 0) {
+    if (options_.once && controller_left_) {
       log("the controlling client has left; --once: exiting");
       return finish(true);
     }
-    // wait for a connection or data (or the next watchdog check)
+    // wait for a connection, data, room to send, or the next timeout
+    const bool accepting = Clock::now() >= accept_paused_until_;
     std::vector<pollfd> fds;
-    fds.push_back({listener_.fd(), POLLIN, 0});
-    for (const Client& c : clients_) fds.push_back({c.socket.fd(), POLLIN, 0});
-    ::poll(fds.data(), fds.size(), kPollMs);
-    if (fds[0].revents & POLLIN) {
-      for (LineSocket s = listener_.acceptOne(); s.valid(); s = listener_.acceptOne()) {
-        Client c;
-        c.socket = std::move(s);
-        c.accepted_seq = ++accept_seq_;
-        log("client " + std::to_string(c.accepted_seq) + " connected");
-        clients_.push_back(std::move(c));
+    fds.push_back({accepting ? listener_.fd() : -1, POLLIN, 0});
+    for (const Client& c : clients_) {
+      short events = readsFrom(c) && !c.peer_closed ? POLLIN : 0;
+      if (c.socket.pendingOutputBytes() > 0) events |= POLLOUT;
+      fds.push_back({c.socket.fd(), events, 0});
+    }
+    ::poll(fds.data(), fds.size(), pollTimeout_ms());
+    // the controlling client first, then the others in the order they connected
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < clients_.size(); ++i)
+      if (isController(clients_[i])) order.insert(order.begin(), i);
+      else order.push_back(i);
+    for (std::size_t i : order) {
+      bool die = false;
+      serveClient(clients_[i], fds[i + 1].revents, &die);
+      if (die) {
+        log("injected fault: die at request " + std::to_string(requests_));
+        return finish(false);
       }
     }
-    // read and answer every complete line; then handle closed connections
-    for (std::size_t i = 0; i < clients_.size();) {
+    if (fds[0].revents & POLLIN) acceptNew();
+    // drop closed connections and those that never said hello
+    const Clock::time_point now = Clock::now();
+    for (std::size_t i = clients_.size(); i-- > 0;) {
       Client& c = clients_[i];
-      std::string error;
-      IoStatus st = IoStatus::Ok;
-      while (st == IoStatus::Ok) st = c.socket.fill(&error);
-      std::string line;
-      bool die = false, drop = false;
-      while (!drop && c.socket.takeLine(&line)) {
-        if (isController(c)) last_message_ = std::chrono::steady_clock::now();
-        const std::string reply = handle(c, line, &die);
-        if (die) {
-          log("injected fault: die at request " + std::to_string(requests_));
-          return finish(false);
-        }
-        if (!reply.empty() &&
-            c.socket.writeLine(reply, deadlineIn(1.0), &error) != IoStatus::Ok)
-          drop = true;
-      }
-      if (c.socket.overflowing()) {
-        c.socket.writeLine(encodeMessage(refuse("malformed", "line longer than 1 MiB")),
-                           deadlineIn(0.1));
-        drop = true;
-        error = "line too long";
-      }
-      if (drop || st == IoStatus::Closed || st == IoStatus::Error) {
-        dropClient(i, error.empty() ? "closed" : error);
-        continue;
-      }
-      ++i;
+      if (!c.said_hello && c.drop_reason.empty() &&
+          secondsBetween(c.connected_at, now) > options_.hello_timeout_s)
+        c.drop_reason = "no hello within " + fmt(options_.hello_timeout_s) + " s";
+      if (!c.drop_reason.empty()) dropClient(i, c.drop_reason);
     }
     // watchdog: a controller that went quiet while the body is stimulated
     if (controller_seq_ >= 0 && !watchdog_tripped_ &&
         (u_ - info_.control_min).cwiseAbs().maxCoeff() > 0.0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_message_).count() >
-            watchdog_s_) {
+        secondsBetween(last_message_, Clock::now()) > watchdog_s_) {
       watchdog_tripped_ = true;
       zeroStimulation("watchdog: no message from the controlling client for " +
                       fmt(watchdog_s_) + " s");
@@ -198,166 +279,144 @@ std::string RobotServer::handle(Client& client, const std::string& line, bool* d
     log("injected fault: garbled reply to request " + std::to_string(requests_));
     return "\x01{garbled \"ok\": tru";
   }
-  QJsonObject request, reply;
-  std::string error;
-  if (!decodeMessage(line, &request, &error)) {
-    reply = refuse("malformed", error);
-  } else {
-    reply = dispatch(client, request);
-    if (request.contains("id")) reply.insert("id", request.value("id"));
-  }
+  RobotRequest request;
+  QJsonValue id;
+  RobotRefusal refusal;
+  RobotReply reply = decodeRobotRequest(line, &request, &id, &refusal)
+                         ? dispatch(client, request)
+                         : RobotReply(refusal);
   // out-of-range: the first read at or after request N reports the hand 1000 m away
-  if (fault_now && f.kind == RobotFault::Kind::OutOfRange && reply.contains("x")) {
-    if (!fault_done_) {
-      fault_done_ = true;
-      log("injected fault: out-of-range reading at request " + std::to_string(requests_));
-      QJsonArray x;
-      for (std::size_t i = 0; i < info_.observation_names.size(); ++i) x.append(1000.0);
-      reply.insert("x", x);
-    }
+  auto* reading = std::get_if<RobotReadReply>(&reply);
+  if (fault_now && f.kind == RobotFault::Kind::OutOfRange && reading && !fault_done_) {
+    fault_done_ = true;
+    log("injected fault: out-of-range reading at request " + std::to_string(requests_));
+    reading->x_m.setConstant(1000.0);
   }
-  return encodeMessage(reply);
+  return encodeRobotReply(reply, id);
 }
 
-QJsonObject RobotServer::dispatch(Client& client, const QJsonObject& request) {
-  const QString cmd = request.value("cmd").toString();
-  if (cmd == "hello") return helloReply(client, request);
-  if (!client.said_hello) return refuse("bad_request", "say hello first");
-  if (cmd == "status") {
-    return {{"ok", true},
-            {"t", plant_.time_s()},
-            {"u", toArray(u_)},
-            {"speed", plant_.handSpeed_m_per_s()},
-            {"ready", plant_.settleReady()},
-            {"stopped", stopped_ || client.stopped},
-            {"watchdog_tripped", watchdog_tripped_},
-            {"controller", isController(client)},
-            {"watchdog_s", watchdog_s_}};
+RobotReply RobotServer::dispatch(Client& client, const RobotRequest& request) {
+  if (const auto* hello = std::get_if<RobotHello>(&request)) return helloReply(client, *hello);
+  if (!client.said_hello) return robot_refusal::helloFirst();
+  if (std::holds_alternative<RobotStatus>(request)) {
+    RobotStatusReply r;
+    r.t_s = plant_.time_s();
+    r.u = u_;
+    r.speed_m_per_s = plant_.handSpeed_m_per_s();
+    r.ready = plant_.settleReady();
+    r.stopped = stopped_ || client.stopped;
+    r.watchdog_tripped = watchdog_tripped_;
+    r.controller = isController(client);
+    r.watchdog_s = client.watchdog_s;
+    return r;
   }
-  if (cmd == "read") {
-    const Eigen::VectorXd x = plant_.observe();
-    return {{"ok", true}, {"t", plant_.time_s()}, {"x", toArray(x)}};
+  if (std::holds_alternative<RobotRead>(request)) {
+    RobotReadReply r;
+    r.x_m = plant_.observe();
+    r.t_s = plant_.time_s();
+    return r;
   }
-  if (cmd == "stop") {
-    stopped_ = true;
-    for (Client& c : clients_) c.stopped = true;
-    zeroStimulation("emergency stop from client " + std::to_string(client.accepted_seq));
-    log("EMERGENCY STOP (client " + std::to_string(client.accepted_seq) + ")");
-    return {{"ok", true}, {"stopped", true}};
-  }
-  if (cmd == "reset") {
-    QJsonObject refusal;
-    if (!takeControl(client, &refusal)) return refusal;
-    std::uint64_t seed = 1;
-    if (!parseSeed(request.value("seed"), &seed))
-      return refuse("bad_request", "seed must be a decimal string or an integer below 2^53");
-    plant_.reset(seed);
-    u_ = info_.control_min;
-    watchdog_tripped_ = false;
-    return {{"ok", true}, {"t", plant_.time_s()}};
-  }
-  if (cmd == "set") return setReply(client, request);
-  return refuse("unknown_command",
-                "'" + cmd.toStdString() + "' (known: hello, reset, set, read, status, stop)");
+  if (std::holds_alternative<RobotStop>(request)) return stopReply(client);
+  if (const auto* reset = std::get_if<RobotReset>(&request)) return resetReply(client, *reset);
+  return setReply(client, std::get<RobotSet>(request));
 }
 
-QJsonObject RobotServer::helloReply(Client& client, const QJsonObject& request) {
-  const int version = request.value("version").toInt(-1);
-  if (version != kRobotProtocolVersion)
-    return refuse("version", "this server speaks version " + std::to_string(kRobotProtocolVersion) +
-                                 ", the client asked for " + std::to_string(version));
+RobotReply RobotServer::helloReply(Client& client, const RobotHello& hello) {
+  if (client.said_hello) return robot_refusal::helloTwice();
+  if (hello.version != kRobotProtocolVersion) return robot_refusal::versionNotServed(hello.version);
   client.said_hello = true;
-  const double asked = request.value("watchdog_s").toDouble(options_.default_watchdog_s);
-  if (controller_seq_ < 0 || isController(client))
-    watchdog_s_ = std::clamp(std::isfinite(asked) ? asked : options_.default_watchdog_s, 0.05,
-                             options_.max_watchdog_s);
-  QJsonArray controls, observations, pairs, unpaired;
+  // this connection's watchdog, in force while it controls the robot
+  client.watchdog_s = std::clamp(hello.watchdog_s < 0.0 ? options_.default_watchdog_s
+                                                        : hello.watchdog_s,
+                                 kRobotMinWatchdog_s, options_.max_watchdog_s);
+  RobotHelloReply r;
+  r.server = robotServerName();
+  r.plant = info_.kind;
   for (int i = 0; i < info_.controlCount(); ++i)
-    controls.append(QJsonObject{{"name", QString::fromStdString(info_.control_names[i])},
-                                {"min", info_.control_min[i]},
-                                {"max", info_.control_max[i]}});
+    r.controls.push_back({info_.control_names[i], info_.control_min[i], info_.control_max[i]});
   for (const std::string& name : info_.observation_names)
-    observations.append(QJsonObject{{"name", QString::fromStdString(name)},
-                                    {"min", -options_.observation_limit_m},
-                                    {"max", options_.observation_limit_m}});
-  for (const auto& [a, b] : info_.antagonist_pairs) pairs.append(QJsonArray{a, b});
-  for (int k : info_.unpaired_controls) unpaired.append(k);
-  return {{"ok", true},
-          {"version", kRobotProtocolVersion},
-          {"server", "equilibria robot-server"},
-          {"plant", QString::fromStdString(info_.kind)},
-          {"controls", controls},
-          {"observations", observations},
-          {"antagonist_pairs", pairs},
-          {"unpaired", unpaired},
-          {"deterministic", info_.is_deterministic},
-          {"clock", "simulated"},
-          {"watchdog_s", watchdog_s_},
-          {"max_hold_s", options_.max_hold_s}};
+    r.observations.push_back({name, -options_.observation_limit_m, options_.observation_limit_m});
+  r.antagonist_pairs = info_.antagonist_pairs;
+  r.unpaired = info_.unpaired_controls;
+  r.deterministic = info_.is_deterministic;
+  r.clock = "simulated";
+  r.watchdog_s = client.watchdog_s;
+  r.max_hold_s = options_.max_hold_s;
+  return r;
 }
 
-bool RobotServer::takeControl(Client& client, QJsonObject* refusal) {
+RobotReply RobotServer::stopReply(Client& client) {
+  stopped_ = true;
+  for (Client& c : clients_) c.stopped = true;
+  // the stopped controller can no longer move the robot, so it no longer controls it: a new
+  // session may take control (and so release the stop)
+  controller_seq_ = -1;
+  zeroStimulation("emergency stop from client " + std::to_string(client.accepted_seq));
+  log("EMERGENCY STOP (client " + std::to_string(client.accepted_seq) + ")");
+  return RobotStopReply{true};
+}
+
+RobotReply RobotServer::resetReply(Client& client, const RobotReset& reset) {
+  RobotRefusal refusal;
+  if (!takeControl(client, &refusal)) return refusal;
+  plant_.reset(reset.seed);
+  u_ = info_.control_min;
+  watchdog_tripped_ = false;
+  return RobotResetReply{plant_.time_s()};
+}
+
+bool RobotServer::takeControl(Client& client, RobotRefusal* refusal) {
   if (client.stopped) {
-    *refusal = refuse("stopped", "emergency stop is latched (zero stimulation)");
+    *refusal = robot_refusal::stopped();
     return false;
   }
+  if (controller_seq_ >= 0 && !isController(client)) {
+    *refusal = robot_refusal::busy();
+    return false;
+  }
+  if (isController(client)) return true;
   // a connection opened after an emergency stop that takes control is a deliberate restart
   if (stopped_) {
     stopped_ = false;
     log("emergency stop released by a new session (client " +
         std::to_string(client.accepted_seq) + ")");
   }
-  if (controller_seq_ >= 0 && !isController(client)) {
-    *refusal = refuse("busy", "another client controls the robot");
-    return false;
-  }
-  if (!isController(client)) {
-    controller_seq_ = client.accepted_seq;
-    had_controller_ = true;
-    last_message_ = std::chrono::steady_clock::now();
-    log("client " + std::to_string(client.accepted_seq) + " controls the plant (watchdog " +
-        fmt(watchdog_s_) + " s)");
-  }
+  controller_seq_ = client.accepted_seq;
+  watchdog_s_ = client.watchdog_s;
+  last_message_ = Clock::now();
+  log("client " + std::to_string(client.accepted_seq) + " controls the plant (watchdog " +
+      fmt(watchdog_s_) + " s)");
   return true;
 }
 
-QJsonObject RobotServer::setReply(Client& client, const QJsonObject& request) {
-  QJsonObject refusal;
+RobotReply RobotServer::setReply(Client& client, const RobotSet& set) {
+  RobotRefusal refusal;
   if (!takeControl(client, &refusal)) return refusal;
-  if (watchdog_tripped_)
-    return refuse("watchdog", "no message for " + fmt(watchdog_s_) +
-                                  " s: stimulation was set to zero; reset first");
-  // u: one finite entry per control, inside the limits (refused, never clamped)
-  const QJsonArray a = request.value("u").toArray();
+  if (watchdog_tripped_) return robot_refusal::watchdogTripped(watchdog_s_);
+  // u: one entry per control, inside the limits (refused, never clamped)
   const int m = info_.controlCount();
-  if (!request.value("u").isArray() || a.size() != m)
-    return refuse("bad_request", "u must be an array of " + std::to_string(m) + " numbers");
-  Eigen::VectorXd u(m);
-  for (int i = 0; i < m; ++i) {
-    if (!a[i].isDouble()) return refuse("bad_request", "u[" + std::to_string(i) + "] is not a number");
-    u[i] = a[i].toDouble();
-    if (!std::isfinite(u[i]) || u[i] < info_.control_min[i] || u[i] > info_.control_max[i])
-      return refuse("out_of_range", "u[" + std::to_string(i) + "] (" + info_.control_names[i] +
-                                        ") = " + fmt(u[i]) + " is outside [" +
-                                        fmt(info_.control_min[i]) + ", " +
-                                        fmt(info_.control_max[i]) + "]");
+  if (set.u.size() != m) return robot_refusal::wrongControlCount(m, static_cast<int>(set.u.size()));
+  for (int i = 0; i < m; ++i)
+    if (!(set.u[i] >= info_.control_min[i] && set.u[i] <= info_.control_max[i]))
+      return robot_refusal::controlOutOfRange(i, info_.control_names[i], set.u[i],
+                                              info_.control_min[i], info_.control_max[i]);
+  if (!(set.hold_s >= 0.0 && set.hold_s <= options_.max_hold_s))
+    return robot_refusal::holdOutOfRange(set.hold_s, options_.max_hold_s);
+  u_ = set.u;
+  if (set.hold_s > 0.0) {  // a zero hold only records the set point (time passes only in holds)
+    const StepResult r = plant_.advance(set.u, set.hold_s);
+    if (!r.ok()) {
+      return RobotRefusal{r.status == StepStatus::Diverged ? RobotError::Diverged
+                                                           : RobotError::SolverFailed,
+                          r.message};
+    }
   }
-  const QJsonValue hv = request.value("hold_s");
-  const double hold = hv.isUndefined() ? 0.0 : hv.toDouble(std::nan(""));
-  if (!std::isfinite(hold) || hold < 0.0 || hold > options_.max_hold_s)
-    return refuse("out_of_range", "hold_s = " + fmt(hold) + " is outside [0, " +
-                                      fmt(options_.max_hold_s) + "]");
-  u_ = u;
-  if (hold > 0.0) {  // a zero hold only records the set point (time passes only in holds)
-    const StepResult r = plant_.advance(u, hold);
-    if (!r.ok()) return refuse(stepStatusName(r.status), r.message);
-  }
-  QJsonObject reply{{"ok", true},
-                    {"t", plant_.time_s()},
-                    {"speed", plant_.handSpeed_m_per_s()},
-                    {"ready", plant_.settleReady()}};
+  RobotSetReply reply;
+  reply.t_s = plant_.time_s();
+  reply.speed_m_per_s = plant_.handSpeed_m_per_s();
+  reply.ready = plant_.settleReady();
   const PlantSnapshot snap = plant_.snapshot();
-  if (snap.joint_angles_rad.size() > 0) reply.insert("q", toArray(snap.joint_angles_rad));
+  if (snap.joint_angles_rad.size() > 0) reply.q_rad = snap.joint_angles_rad;
   return reply;
 }
 

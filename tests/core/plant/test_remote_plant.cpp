@@ -2,6 +2,9 @@
 // loopback runs against an in-process RobotServer give exactly the in-process results; client
 // safety (clamp, rate limit, zero on exit, emergency stop) and server safety (watchdog, limits);
 // and every failure (refused, stalled, killed, garbled, out of range) becomes a clear fault.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QtTest>
 #include <atomic>
 #include <chrono>
@@ -69,17 +72,23 @@ RobotServerOptions withFault(RobotFault::Kind kind, int at) {
 
 Project fastRobot() { return loadProject(EQ_PROJECTS_DIR "/pneumatic-robot-fast.json"); }
 
+// raw JSON lines, so that tests can also send what the codec would never encode
+std::string jsonLine(const QJsonObject& o) {
+  return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString();
+}
+QJsonObject parseLine(const std::string& line) {
+  return QJsonDocument::fromJson(QByteArray::fromStdString(line)).object();
+}
+
 // one status request on a fresh connection
 QJsonObject status(int port) {
   std::string error, line;
   LineSocket s = LineSocket::connectTo("127.0.0.1", port, 1.0, &error);
-  s.writeLine(encodeMessage({{"cmd", "hello"}, {"version", 1}}), deadlineIn(1.0));
+  s.writeLine(jsonLine({{"cmd", "hello"}, {"version", 1}}), deadlineIn(1.0));
   s.readLine(&line, deadlineIn(1.0));
-  s.writeLine(encodeMessage({{"cmd", "status"}}), deadlineIn(1.0));
+  s.writeLine(jsonLine({{"cmd", "status"}}), deadlineIn(1.0));
   s.readLine(&line, deadlineIn(1.0));
-  QJsonObject reply;
-  decodeMessage(line, &reply, &error);
-  return reply;
+  return parseLine(line);
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -383,11 +392,9 @@ class TestRemotePlant : public QObject {
     std::string error, line;
     LineSocket s = LineSocket::connectTo("127.0.0.1", server.port(), 1.0, &error);
     auto ask = [&](const QJsonObject& m) {
-      s.writeLine(encodeMessage(m), deadlineIn(1.0));
+      s.writeLine(jsonLine(m), deadlineIn(1.0));
       s.readLine(&line, deadlineIn(1.0));
-      QJsonObject reply;
-      decodeMessage(line, &reply, &error);
-      return reply;
+      return parseLine(line);
     };
     QCOMPARE(ask({{"cmd", "status"}}).value("error").toString(), QString("bad_request"));
     QCOMPARE(ask({{"cmd", "hello"}, {"version", 2}}).value("error").toString(), QString("version"));
