@@ -123,10 +123,12 @@ bool parseSeed(const QJsonValue& v, std::uint64_t* seed) {
   return true;
 }
 
-bool decodeHello(RequestFields& f, RobotHello* h, RobotRefusal* r) {
-  double version = 0.0;
-  if (!f.requiredNumber("version", &version, r)) return false;
-  if (version != std::floor(version) || std::abs(version) >= kTwoTo53)
+bool decodeHello(const QJsonObject& o, RequestFields& f, RobotHello* h, RobotRefusal* r) {
+  if (!f.has("version"))
+    return RequestFields::fail(robot_refusal::missingField("hello", "version", "an integer"), r);
+  const double version = o.value("version").toDouble(0.5);
+  if (!o.value("version").isDouble() || version != std::floor(version) ||
+      std::abs(version) >= kTwoTo53)
     return RequestFields::fail(robot_refusal::wrongType("hello", "version", "an integer"), r);
   h->version = static_cast<long long>(version);
   if (f.has("client") && !f.string("client", &h->client, r)) return false;
@@ -581,7 +583,7 @@ bool decodeRobotRequest(const std::string& line, RobotRequest* request, QJsonVal
   bool ok = true;
   if (cmd == "hello") {
     RobotHello h;
-    ok = decodeHello(f, &h, refusal);
+    ok = decodeHello(o, f, &h, refusal);
     *request = h;
   } else if (cmd == "reset") {
     RobotReset r;

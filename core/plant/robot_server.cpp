@@ -194,6 +194,8 @@ void RobotServer::serveClient(Client& c, short revents, bool* die) {
     if (isController(c)) last_message_ = Clock::now();
     const std::string reply = handle(c, line, die);
     if (*die) return;
+    // the watchdog counts from the reply: a long hold is not silence
+    if (isController(c)) last_message_ = Clock::now();
     if (!reply.empty()) c.socket.queueLine(reply);
   }
   if (c.socket.pendingOutputBytes() > 0) {

@@ -11,7 +11,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "core/plant/robot_protocol.h"
+#include "core/plant/robot_socket.h"
 #include "core/project/project.h"
 #include "tests/support/run_equilibria.h"
 

@@ -18,6 +18,7 @@
 #include "core/plant/settle.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
+#include "tests/support/robot_server_thread.h"
 
 using namespace eq;
 
@@ -30,37 +31,18 @@ Eigen::VectorXd u0() {
 }
 
 // a RobotServer on its own thread, serving its own pneumatic arm, on a free port
-class ServerThread {
+class ServerThread : public eq_test::RobotServerThread {
  public:
   explicit ServerThread(RobotServerOptions options = {}, PneumaticArmParams params = {})
-      : plant_(params) {
-    options.port = 0;
-    server_ = std::make_unique<RobotServer>(plant_, options);
-    port_ = server_->listen();
-    thread_ = std::thread([this] { alive_ = server_->serve(stop_); });
-  }
-  ~ServerThread() { shutdown(); }
-  void shutdown() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-  }
-  int port() const { return port_; }
+      : RobotServerThread(std::make_unique<PneumaticArmPlant>(params), options) {}
   RobotConnection connection() const {
     RobotConnection c;
-    c.port = port_;
+    c.port = port();
     c.connect_timeout_s = 2.0;
     c.reply_timeout_s = 2.0;
     c.max_rate_per_s = 0.0;
     return c;
   }
-
- private:
-  PneumaticArmPlant plant_;
-  std::unique_ptr<RobotServer> server_;
-  std::atomic<bool> stop_{false};
-  bool alive_{true};
-  int port_{0};
-  std::thread thread_;
 };
 
 RobotServerOptions withFault(RobotFault::Kind kind, int at) {
