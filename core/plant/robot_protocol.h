@@ -114,7 +114,8 @@ using RobotRequest = std::variant<RobotHello, RobotReset, RobotSet, RobotRead, R
 const char* robotCommandName(const RobotRequest& request);
 
 /// One request line (compact JSON, no newline). `id` is any JSON value; undefined = none.
-std::string encodeRobotRequest(const RobotRequest& request, const QJsonValue& id = {});
+std::string encodeRobotRequest(const RobotRequest& request,
+                               const QJsonValue& id = QJsonValue(QJsonValue::Undefined));
 /// Decodes a request line. On failure returns false with the refusal; `id` is then the
 /// request's id when the line was a JSON object with exactly one "id", undefined otherwise.
 /// Refused: not JSON or not an object (malformed), a duplicate key anywhere (bad_request), no
@@ -184,7 +185,8 @@ using RobotReply = std::variant<RobotHelloReply, RobotResetReply, RobotSetReply,
 
 /// One reply line (compact JSON, no newline); `id` is echoed when defined. Doubles are written
 /// in shortest round-trip form, so they read back exactly.
-std::string encodeRobotReply(const RobotReply& reply, const QJsonValue& id = {});
+std::string encodeRobotReply(const RobotReply& reply,
+                             const QJsonValue& id = QJsonValue(QJsonValue::Undefined));
 /// Decodes the reply to a request of kind `request` (its alternative index picks the reply
 /// type: a hello gets a RobotHelloReply or a RobotRefusal, ...). Unknown fields are ignored (a
 /// bridge may add its own). False with `error` ("no 'ok' flag", "'t' is not a number", ...)

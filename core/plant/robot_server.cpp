@@ -164,8 +164,9 @@ void RobotServer::serveClient(Client& c, short revents, bool* die) {
     return;
   }
   if (!readsFrom(c)) return;
-  // read one chunk: the line limit is enforced while reading, chunk by chunk
-  if (!c.peer_closed && (revents & (POLLIN | POLLHUP | POLLERR))) {
+  // read one chunk, unless complete lines are still waiting: the input buffer then holds at
+  // most one line under the limit plus one chunk
+  if (!c.peer_closed && !c.more_lines && (revents & (POLLIN | POLLHUP | POLLERR))) {
     const IoStatus st = c.socket.fill(&error);
     if (st == IoStatus::Closed || st == IoStatus::Error) {
       c.peer_closed = true;  // answer what it sent before closing, then drop it

@@ -244,6 +244,8 @@ class TestRobotServer : public QObject {
     const Exchange exchange = documentExchanges()[static_cast<std::size_t>(index)];
     auto server = documentServer();
     std::map<QString, LineSocket> connections;
+    const bool print_replies = qEnvironmentVariableIsSet("EQ_PRINT_REPLIES");
+    QString mismatches;
     for (const Step& step : exchange.steps) {
       const QString where = QString("robot-protocol.md:%1").arg(step.line_number);
       if (step.kind == Step::Wait) {
@@ -270,10 +272,16 @@ class TestRobotServer : public QObject {
                  qPrintable(where + ": the expected reply is not JSON: " + parse.errorString()));
         const QJsonDocument actual = QJsonDocument::fromJson(QByteArray::fromStdString(line));
         const QString m = mismatch(expected.object(), actual.object(), "reply");
-        QVERIFY2(m.isEmpty(), qPrintable(where + ": " + m + "\n  got: " +
-                                         QString::fromStdString(line)));
+        // EQ_PRINT_REPLIES=1 prints every reply (to write an example) and goes on past a
+        // mismatch, failing at the end
+        if (print_replies) qInfo("%s: %s", qPrintable(where), line.c_str());
+        if (!m.isEmpty()) {
+          mismatches += where + ": " + m + "\n  got: " + QString::fromStdString(line) + "\n";
+          if (!print_replies) break;
+        }
       }
     }
+    QVERIFY2(mismatches.isEmpty(), qPrintable(mismatches));
   }
 
   void documentedErrorTableIsTheServersList() {
@@ -474,8 +482,8 @@ class TestRobotServer : public QObject {
       if (!std::fgets(load, sizeof load, f)) load[0] = 0;
       std::fclose(f);
     }
-    qInfo("flood: %.0f MB streamed without a newline, %lld pipelined requests read, %lld sent "
-          "unread", streamed / 1e6, static_cast<long long>(piped),
+    qInfo("flood: %.0f MB streamed without a newline, %lld pipelined requests (replies read), %lld "
+          "(replies unread)", streamed / 1e6, static_cast<long long>(piped),
           static_cast<long long>(unread));
     qInfo("controller set (1 ms hold) round trip: median %.2f ms, p99 %.2f ms, max %.2f ms "
           "(mean %.2f ms, %zu requests)", 1e3 * p50, 1e3 * p99, 1e3 * max,
