@@ -35,6 +35,25 @@ void checkOrdered(const std::string& lo_field, double lo, const std::string& hi_
   throw std::invalid_argument(msg.str());
 }
 
+// the links of the arm as the two-link model of arm2_dynamics sees them (spec §4). Its joint
+// limit and damping terms are not used: the stops and the friction are the robot's own (§5).
+Arm2Params twoLinkParams(const PneumaticArmParams& p) {
+  Arm2Params a;
+  a.upper_arm_length_m = p.upper_arm_length_m;
+  a.forearm_length_m = p.forearm_length_m;
+  a.upper_arm_mass_kg = p.upper_arm_mass_kg;
+  a.forearm_mass_kg = p.forearm_mass_kg;
+  a.upper_arm_com_m = p.upper_arm_com_m;
+  a.forearm_com_m = p.forearm_com_m;
+  a.upper_arm_inertia_kg_m2 = p.upper_arm_inertia_kg_m2;  // both about the segment's COM
+  a.forearm_inertia_kg_m2 = p.forearm_inertia_kg_m2;
+  a.gravity_m_per_s2 = p.gravity_m_per_s2;
+  a.joint_min_rad << p.shoulder_min_rad, p.elbow_min_rad;
+  a.joint_max_rad << p.shoulder_max_rad, p.elbow_max_rad;
+  a.joint_damping_Nms_per_rad = 0.0;
+  return a;
+}
+
 }  // namespace
 
 void validatePneumaticArmParams(const PneumaticArmParams& p) {
@@ -106,7 +125,8 @@ void validatePneumaticArmParams(const PneumaticArmParams& p) {
   checkRange("settle_timeout_s", p.settle_timeout_s, 0.0, 3600.0, true);
 }
 
-PneumaticArmPlant::PneumaticArmPlant(const PneumaticArmParams& params) : params_(params) {
+PneumaticArmPlant::PneumaticArmPlant(const PneumaticArmParams& params)
+    : params_(params), arm_(twoLinkParams(params)) {
   validatePneumaticArmParams(params_);
   // per-unit constants: moment arms (spec §6), hysteresis stiffness (§9), damper b_m (§8)
   for (int i = 0; i < 5; ++i) {
@@ -257,20 +277,7 @@ void PneumaticArmPlant::step(double h) {
   }
   tau += handJacobian().transpose() * external_force_N_;
   // 4. rigid 2-link arm: M q̈ = τ − h − G (spec §4), then q̇ += q̈·dt, q += q̇·dt
-  const double l1 = P.upper_arm_length_m, m1 = P.upper_arm_mass_kg, lc1 = P.upper_arm_com_m;
-  const double m2 = P.forearm_mass_kg, lc2 = P.forearm_com_m, g = P.gravity_m_per_s2;
-  const double c2 = std::cos(x_.q_rad[1]), s2 = std::sin(x_.q_rad[1]);
-  const double s1 = std::sin(x_.q_rad[0]), s12 = std::sin(x_.q_rad[0] + x_.q_rad[1]);
-  const double I2m = P.forearm_inertia_kg_m2 + m2 * lc2 * lc2;
-  const double M11 =
-      P.upper_arm_inertia_kg_m2 + m1 * lc1 * lc1 + I2m + m2 * l1 * l1 + 2.0 * m2 * l1 * lc2 * c2;
-  const double M12 = I2m + m2 * l1 * lc2 * c2, M22 = I2m;
-  const double hc = m2 * l1 * lc2 * s2;
-  const double r1 = tau[0] + hc * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) -
-                    g * ((m1 * lc1 + m2 * l1) * s1 + m2 * lc2 * s12);
-  const double r2 = tau[1] - hc * qd[0] * qd[0] - g * m2 * lc2 * s12;
-  const double det = M11 * M22 - M12 * M12;
-  const Eigen::Vector2d qdd((M22 * r1 - M12 * r2) / det, (M11 * r2 - M12 * r1) / det);
+  const Eigen::Vector2d qdd = arm2Acceleration_rad_per_s2(arm_, x_.q_rad, qd, tau);
   x_.qdot_rad_per_s += h * qdd;
   x_.q_rad += h * x_.qdot_rad_per_s;
   time_s_ += h;
@@ -280,19 +287,11 @@ void PneumaticArmPlant::step(double h) {
 }
 
 Eigen::Matrix2d PneumaticArmPlant::handJacobian() const {
-  // x = l1 sin q1 + l2 sin(q1+q2), y = −l1 cos q1 − l2 cos(q1+q2) (spec §3)
-  const double l1 = params_.upper_arm_length_m, l2 = params_.forearm_length_m;
-  const double q1 = x_.q_rad[0], q12 = x_.q_rad[0] + x_.q_rad[1];
-  Eigen::Matrix2d J;
-  J << l1 * std::cos(q1) + l2 * std::cos(q12), l2 * std::cos(q12),
-      l1 * std::sin(q1) + l2 * std::sin(q12), l2 * std::sin(q12);
-  return J;
+  return arm2HandJacobian(arm_, x_.q_rad);  // spec §3
 }
 
 Eigen::Vector2d PneumaticArmPlant::trueHand_m() const {
-  const double l1 = params_.upper_arm_length_m, l2 = params_.forearm_length_m;
-  const double q1 = x_.q_rad[0], q12 = x_.q_rad[0] + x_.q_rad[1];
-  return {l1 * std::sin(q1) + l2 * std::sin(q12), -l1 * std::cos(q1) - l2 * std::cos(q12)};
+  return arm2HandPosition_m(arm_, x_.q_rad);
 }
 
 double PneumaticArmPlant::handSpeed_m_per_s() const {
@@ -342,7 +341,7 @@ PlantSnapshot PneumaticArmPlant::snapshot() const {
   const Eigen::Vector2d a1(std::sin(q1), -std::cos(q1)), a2(std::sin(q12), -std::cos(q12));
   const Eigen::Vector2d n1(std::cos(q1), std::sin(q1)), n2(std::cos(q12), std::sin(q12));
   const Eigen::Vector2d shoulder = Eigen::Vector2d::Zero();
-  const Eigen::Vector2d elbow = params_.upper_arm_length_m * a1;
+  const Eigen::Vector2d elbow = arm2ElbowPosition_m(arm_, x_.q_rad);
   snap.hand_m = trueHand_m();
   snap.skeleton_points_m = {shoulder, elbow, snap.hand_m};
   snap.hand_velocity_m_per_s = handJacobian() * x_.qdot_rad_per_s;

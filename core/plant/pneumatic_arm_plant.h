@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <random>
 
+#include "core/plant/arm2_dynamics.h"
 #include "core/plant/plant.h"
 #include "core/plant/pneumatic_arm_params.h"
 
@@ -115,6 +116,7 @@ class PneumaticArmPlant final : public Plant {
   Eigen::Vector2d nextStandardNormals() const;  // Box-Muller pair
 
   PneumaticArmParams params_;
+  Arm2Params arm_;  // the rigid two-link part of params_, for core/plant/arm2_dynamics
   PneumaticArmState x_;
   PneumaticArmState rest_;
   double rest_quiet_s_{0.0};

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/plant/arm2_dynamics.h"
 #include "core/plant/pam_force.h"
 #include "core/plant/pneumatic_arm_plant.h"
 #include "core/plant/settle.h"
@@ -280,6 +281,49 @@ class TestPneumaticArmPlant : public QObject {
     }
     qInfo("drift sd 0.003: u0 scatter %.2f mm rms (spec 0.97)", std::sqrt(ss) * 1e3);
     QVERIFY(std::sqrt(ss) > 0.4e-3 && std::sqrt(ss) < 2.0e-3);
+  }
+  void bareLinksConserveEnergy() {  // §4: the rigid two-link part alone is conservative
+    // no units on the joints (zero moment arms), no friction, stops out of the way: a free
+    // double pendulum, whose energy (kinetic + potential) the integrator must keep
+    PneumaticArmParams p;
+    for (eq::PneumaticMsuParams& m : p.msus) m.shoulder_moment_arm_m = m.elbow_moment_arm_m = 0;
+    p.shoulder_viscous_Nm_s_per_rad = p.elbow_viscous_Nm_s_per_rad = 0;
+    p.shoulder_coulomb_Nm = p.elbow_coulomb_Nm = 0;
+    p.stop_damping_Nm_s_per_rad = 0;
+    p.shoulder_min_rad = p.elbow_min_rad = -3.1;
+    p.shoulder_max_rad = p.elbow_max_rad = 3.1;
+    p.settle_timeout_s = 0.01;
+    PneumaticArmPlant plant(p);
+    VectorXd s = plant.saveState();
+    s.segment<4>(0) << 0.6, 0.4, 0.0, 0.0;  // q, qdot: released from rest
+    plant.restoreState(s);
+    eq::Arm2Params links;
+    links.upper_arm_length_m = p.upper_arm_length_m;
+    links.forearm_length_m = p.forearm_length_m;
+    links.upper_arm_mass_kg = p.upper_arm_mass_kg;
+    links.forearm_mass_kg = p.forearm_mass_kg;
+    links.upper_arm_com_m = p.upper_arm_com_m;
+    links.forearm_com_m = p.forearm_com_m;
+    links.upper_arm_inertia_kg_m2 = p.upper_arm_inertia_kg_m2;
+    links.forearm_inertia_kg_m2 = p.forearm_inertia_kg_m2;
+    links.gravity_m_per_s2 = p.gravity_m_per_s2;
+    auto energy = [&] {
+      const eq::PneumaticArmState& x = plant.state();
+      return eq::arm2MechanicalEnergy_J(links, x.q_rad, x.qdot_rad_per_s);
+    };
+    const double e0 = energy();
+    double worst = 0.0, kinetic_max = 0.0;
+    for (int k = 0; k < 400; ++k) {  // 2 s
+      plant.advance(VectorXd::Zero(5), 0.005);
+      const eq::PneumaticArmState& x = plant.state();
+      kinetic_max = std::max(kinetic_max, energy() - eq::arm2MechanicalEnergy_J(
+                                                         links, x.q_rad, Vector2d::Zero()));
+      worst = std::max(worst, std::abs(energy() - e0));
+    }
+    qInfo("free links over 2 s: energy drift at most %.2e J of %.3f J kinetic", worst,
+          kinetic_max);
+    QVERIFY(kinetic_max > 0.05);      // it really swings
+    QVERIFY(worst < 0.01 * kinetic_max);
   }
   void saveRestoreGivesIdenticalContinuation() {
     PneumaticArmPlant plant;
