@@ -93,9 +93,10 @@ void RobotServer::dropClient(std::size_t index, const std::string& why) {
   Client& c = clients_[index];
   if (isController(c)) {
     controller_seq_ = -1;
-    controller_left_ = true;
     zeroStimulation("controlling client left (" + why + ")");
   }
+  // --once ends with the first controller's connection, also when a stop took its control
+  if (c.accepted_seq == first_controller_seq_) controller_left_ = true;
   log("client " + std::to_string(c.accepted_seq) + " disconnected (" + why + ")");
   clients_.erase(clients_.begin() + static_cast<long>(index));
 }
@@ -385,6 +386,7 @@ bool RobotServer::takeControl(Client& client, RobotRefusal* refusal) {
         std::to_string(client.accepted_seq) + ")");
   }
   controller_seq_ = client.accepted_seq;
+  if (first_controller_seq_ < 0) first_controller_seq_ = client.accepted_seq;
   watchdog_s_ = client.watchdog_s;
   last_message_ = Clock::now();
   log("client " + std::to_string(client.accepted_seq) + " controls the plant (watchdog " +

@@ -116,7 +116,8 @@ class RobotServer {
   bool watchdog_tripped_{false};
   double watchdog_s_{1.0};
   long long controller_seq_{-1};   // accepted_seq of the controlling client, -1 = none
-  bool controller_left_{false};    // a client that once controlled has disconnected (--once)
+  long long first_controller_seq_{-1};  // the first client that took control
+  bool controller_left_{false};    // that client has disconnected (--once)
   long long requests_{0};
   bool fault_done_{false};         // the one-shot out-of-range fault has fired
   Eigen::VectorXd u_;

@@ -482,8 +482,8 @@ class TestRobotServer : public QObject {
       if (!std::fgets(load, sizeof load, f)) load[0] = 0;
       std::fclose(f);
     }
-    qInfo("flood: %.0f MB streamed without a newline, %lld pipelined requests (replies read), %lld "
-          "(replies unread)", streamed / 1e6, static_cast<long long>(piped),
+    qInfo("flood: %.0f MB streamed without a newline, %lld pipelined requests (replies "
+          "read), %lld (replies unread)", streamed / 1e6, static_cast<long long>(piped),
           static_cast<long long>(unread));
     qInfo("controller set (1 ms hold) round trip: median %.2f ms, p99 %.2f ms, max %.2f ms "
           "(mean %.2f ms, %zu requests)", 1e3 * p50, 1e3 * p99, 1e3 * max,
@@ -528,6 +528,26 @@ class TestRobotServer : public QObject {
     std::string line;
     QCOMPARE(other.writeLine(kHello, deadlineIn(2.0)), IoStatus::Ok);
     QCOMPARE(other.readLine(&line, deadlineIn(2.0)), IoStatus::Ok);
+  }
+
+  void onceEndsWhenTheFirstControllerLeavesEvenAfterAStop() {
+    RobotServerOptions o;
+    o.once = true;
+    auto server = documentServer(o);
+    LineSocket c = connectTo(server->port()), e = connectTo(server->port());
+    std::string line;
+    for (const char* request : {R"({"cmd":"hello","version":1})", R"({"cmd":"reset"})"}) {
+      QCOMPARE(c.writeLine(request, deadlineIn(2.0)), IoStatus::Ok);
+      QCOMPARE(c.readLine(&line, deadlineIn(2.0)), IoStatus::Ok);
+    }
+    for (const char* request : {R"({"cmd":"hello","version":1})", R"({"cmd":"stop"})"}) {
+      QCOMPARE(e.writeLine(request, deadlineIn(2.0)), IoStatus::Ok);
+      QCOMPARE(e.readLine(&line, deadlineIn(2.0)), IoStatus::Ok);
+    }
+    QVERIFY2(QString::fromStdString(line).contains("\"stopped\":true"), line.c_str());
+    c.close();  // the stopped learner leaves: the server ends, and closes the estop's connection
+    std::string error;
+    QCOMPARE(e.readLine(&line, deadlineIn(3.0), &error), IoStatus::Closed);
   }
 
   // ---- zero stimulation on every stop path ----
