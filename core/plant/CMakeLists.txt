@@ -13,7 +13,8 @@ target_link_libraries(eq_plant PUBLIC eq::muscle Eigen3::Eigen PRIVATE SUNDIALS:
 # the robot bridge (docs/robot-protocol.md): RemotePlant, the reference RobotServer and their
 # line-delimited JSON transport; POSIX sockets, JSON through QtCore, kept out of eq_plant
 add_library(eq_remote STATIC robot_connection.h robot_socket.h robot_socket.cpp
-  robot_protocol.h robot_protocol.cpp remote_plant.h remote_plant.cpp
+  robot_protocol.h robot_protocol.cpp json_duplicate_keys.h json_duplicate_keys.cpp
+  remote_plant.h remote_plant.cpp
   robot_server.h robot_server.cpp)
 add_library(eq::remote ALIAS eq_remote)
 target_include_directories(eq_remote PUBLIC ${PROJECT_SOURCE_DIR})

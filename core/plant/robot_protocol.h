@@ -194,10 +194,4 @@ std::string encodeRobotReply(const RobotReply& reply,
 bool decodeRobotReply(const std::string& line, const RobotRequest& request, RobotReply* reply,
                       QJsonValue* id, std::string* error);
 
-// ---- a check the codec needs, usable by any JSON reader ---------------------------------
-
-/// The first key that appears twice in one object of the JSON text `json` (which must already
-/// have parsed as JSON), as a path: "cmd", "controls[2].name"; empty if every key is unique.
-std::string firstDuplicateJsonKey(const std::string& json);
-
 }  // namespace eq

@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <thread>
 
+#include "core/plant/json_duplicate_keys.h"
 #include "core/plant/robot_protocol.h"
 #include "core/plant/robot_socket.h"
 

@@ -224,6 +224,14 @@ bool sendSome(int fd, const std::string& data) {
 
 const std::string kHello = R"({"cmd":"hello","version":1})";
 
+// AddressSanitizer keeps freed memory in quarantine (256 MB by default): RSS then grows with
+// the bytes streamed, not with what the server holds
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kRssGrowthBound_MB = 400.0;
+#else
+constexpr double kRssGrowthBound_MB = 100.0;
+#endif
+
 }  // namespace
 
 class TestRobotServer : public QObject {
@@ -496,7 +504,7 @@ class TestRobotServer : public QObject {
     QVERIFY2(p99 < 0.2, qPrintable(QString("p99 %1 s").arg(p99)));
     QVERIFY2(watchdog_delay_s > 0.45 && watchdog_delay_s < 1.0,
              qPrintable(QString("watchdog after %1 s").arg(watchdog_delay_s)));
-    QVERIFY2(rss_after_MB - rss_before_MB < 100.0,
+    QVERIFY2(rss_after_MB - rss_before_MB < kRssGrowthBound_MB,
              qPrintable(QString("RSS grew by %1 MB").arg(rss_after_MB - rss_before_MB)));
   }
 
