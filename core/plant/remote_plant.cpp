@@ -4,21 +4,15 @@
 #include <QJsonObject>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace eq {
 namespace {
 
+constexpr auto fmt = &robotNumberText;  // the robot texts' number format
+
 constexpr double kRampChunk_s = 0.01;    // longest hold while a set point is still ramping
 constexpr double kFarewell_s = 0.2;      // deadline of the best-effort zero on failure/exit
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 std::string excerpt(const std::string& line) {
   std::string out;

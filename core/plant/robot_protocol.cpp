@@ -13,6 +13,8 @@
 namespace eq {
 namespace {
 
+constexpr auto fmt = &robotNumberText;  // the robot texts' number format
+
 // the commands, in the order of RobotRequest's alternatives
 constexpr const char* kCommandNames[] = {"hello", "reset", "set", "read", "status", "stop"};
 
@@ -22,13 +24,6 @@ std::string knownCommands() {
   return list;
 }
 constexpr double kTwoTo53 = 9007199254740992.0;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 bool sameVector(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() && (a.size() == 0 || a == b);
@@ -353,6 +348,13 @@ bool parseObject(const std::string& line, QJsonObject* out, std::string* error) 
 }  // namespace
 
 // ---- refusal codes and texts ------------------------------------------------------------
+
+std::string robotNumberText(double value) {
+  std::ostringstream s;
+  s.precision(10);
+  s << value;
+  return s.str();
+}
 
 const std::vector<RobotErrorInfo>& robotErrors() {
   static const std::vector<RobotErrorInfo> kErrors{

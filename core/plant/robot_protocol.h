@@ -49,8 +49,11 @@ struct RobotRefusal {
   }
 };
 
-/// The refusal texts, all in one place (robot_protocol.cpp). Numbers are written with up to
-/// 10 significant digits.
+/// A number as the robot's texts (refusals, client messages, logs) write it: up to 10
+/// significant digits ("1.5", "0.2").
+std::string robotNumberText(double value);
+
+/// The refusal texts, all in one place (robot_protocol.cpp). Numbers as robotNumberText().
 namespace robot_refusal {
 RobotRefusal notJson(const std::string& parser_error);             // malformed
 RobotRefusal notAnObject();                                        // malformed

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <poll.h>
-#include <sstream>
 #include <stdexcept>
 
 #ifndef EQ_VERSION
@@ -15,18 +14,13 @@
 namespace eq {
 namespace {
 
+constexpr auto fmt = &robotNumberText;  // the robot texts' number format
+
 constexpr int kPollMs = 20;               // longest sleep of the loop (stop flag, timeouts)
 constexpr int kLinesPerTurn = 16;         // lines answered per client and turn of the loop ...
 constexpr std::size_t kBytesPerTurn = 64 * 1024;  // ... and bytes of them
 constexpr int kAcceptsPerTurn = 16;
 constexpr double kClosingGrace_s = 1.0;   // how long a refused client may take to read why
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 double secondsBetween(std::chrono::steady_clock::time_point a,
                       std::chrono::steady_clock::time_point b) {
