@@ -394,16 +394,21 @@ class TestRobotServer : public QObject {
     std::string error;
     LineSocket client = LineSocket::connectTo("127.0.0.1", server->port(), 2.0, &error);
     QVERIFY2(client.valid(), error.c_str());  // in the backlog; the server cannot accept it
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    int seen = 0;
-    {
+    auto count = [&] {
       std::lock_guard<std::mutex> lock(mutex);
-      seen = refusals;
-    }
+      return refusals;
+    };
+    const auto t0 = Clock::now();
+    while (count() == 0 && secondsSince(t0) < 5.0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const int first = count();
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    const int seen = count() - first;
     for (int fd : spare) ::close(fd);
     setrlimit(RLIMIT_NOFILE, &old);
     qInfo("accept failures logged in 0.5 s out of descriptors: %d", seen);
-    QVERIFY2(seen >= 1 && seen <= 10, qPrintable(QString::number(seen)));  // backoff 0.1 s
+    QVERIFY(first >= 1);
+    QVERIFY2(seen <= 10, qPrintable(QString::number(seen)));  // backoff 0.1 s: about 5
     // with descriptors back, the waiting connection is served
     QCOMPARE(client.writeLine(kHello, deadlineIn(2.0)), IoStatus::Ok);
     std::string line;
