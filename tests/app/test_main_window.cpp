@@ -1,21 +1,91 @@
 // End-to-end tests of the workbench (app/main_window + the session worker thread): babble, click
-// a target and watch the reach end on it, close mid-run cleanly; project files; undo.
+// a target and watch the reach end on it, close mid-run cleanly; project files; undo; what a new
+// user sees (issue 12): every target in view, menu actions in step with their buttons, the title,
+// an untrained reach, no stale text after a switch, one unit for the progress.
 #include <QtTest>
 
+#include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
+#include <QMenu>
+#include <QMenuBar>
+#include <QProgressBar>
+#include <QPushButton>
 #include <QSettings>
 #include <QTemporaryDir>
 #include <QUndoStack>
 
 #include "app/main_window.h"
 #include "widgets/arm_view.h"
+#include "widgets/cocontraction_panel.h"
 #include "widgets/parameter_panel.h"
 #include "widgets/reach_panel.h"
+#include "widgets/run_controls.h"
+#include "widgets/stiffness_ellipse_plot.h"
+#include "widgets/workspace_plot.h"
 
 using namespace eq;
 
 namespace {
 const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
+const QString kRobotFast = EQ_PROJECTS_DIR "/pneumatic-robot-fast.json";
+
+// all text a panel shows: its labels and list rows (what a user reads)
+QString shownText(const QWidget* panel) {
+  QStringList parts;
+  for (const QLabel* l : panel->findChildren<QLabel*>())
+    if (l->isVisibleTo(panel->window())) parts << l->text();
+  for (const QListWidget* list : panel->findChildren<QListWidget*>())
+    for (int i = 0; i < list->count(); ++i) parts << list->item(i)->text();
+  return parts.join('\n');
+}
+
+// the Run menu's action whose text starts with `prefix` (menu texts carry '&' mnemonics)
+QAction* runAction(MainWindow& w, const QString& prefix) {
+  for (QAction* top : w.menuBar()->actions())
+    if (top->menu() && top->text().remove('&') == "Run")
+      for (QAction* a : top->menu()->actions())
+        if (a->text().remove('&').startsWith(prefix)) return a;
+  return nullptr;
+}
+
+QPushButton* button(MainWindow& w, const QString& text) {
+  for (QPushButton* b : w.runControls()->findChildren<QPushButton*>())
+    if (b->text() == text) return b;
+  return nullptr;
+}
+
+// every Run-menu action against its button: "" when they agree, else what differs
+QString menuButtonMismatch(MainWindow& w) {
+  const std::pair<const char*, QPushButton*> pairs[] = {
+      {"Step", w.runControls()->stepButton()},
+      {"Run N", w.runControls()->runButton()},
+      {"Run to budget", button(w, "Run to budget")},
+      {"Pause", w.runControls()->pauseButton()},
+      {"Cancel", button(w, "Cancel")},
+      {"Reset learner", button(w, "Reset learner")}};
+  QStringList out;
+  for (const auto& [prefix, b] : pairs) {
+    QAction* a = runAction(w, prefix);
+    if (!a || !b) {
+      out << QString("%1: no action or button").arg(prefix);
+      continue;
+    }
+    if (a->isEnabled() != b->isEnabled())
+      out << QString("%1: menu %2, button %3").arg(prefix).arg(a->isEnabled()).arg(b->isEnabled());
+  }
+  return out.join("; ");
+}
+
+// "kind,index,x_m,y_m,..." rows of the workspace plot's CSV whose kind is `kind`
+std::vector<QPointF> csvPoints(const QString& csv, const QString& kind) {
+  std::vector<QPointF> points;
+  for (const QString& line : csv.split('\n')) {
+    const QStringList f = line.split(',');
+    if (f.size() >= 4 && f[0] == kind) points.emplace_back(f[2].toDouble(), f[3].toDouble());
+  }
+  return points;
+}
 
 // the worker's status on the test thread
 class StatusLog : public QObject {
@@ -167,6 +237,184 @@ class TestMainWindow : public QObject {
     QVERIFY(ready.wait(60000));
     QVERIFY(w.projectPath().isEmpty());
     QVERIFY(w.isDirty());
+  }
+
+  // issue 12, item 1: all of the training star and the grid are in view after startup
+  void theWorkspacePlotShowsEveryTargetAtStartup() {
+    MainWindow w;
+    w.setPromptOnClose(false);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(openFast(w));
+    auto* plot = w.findChild<WorkspacePlot*>();
+    QVERIFY(plot);
+    QTest::qWait(300);  // the coalesced replot
+    std::vector<QPointF> targets = csvPoints(plot->csv(), "training_target");
+    const std::vector<QPointF> grid = csvPoints(plot->csv(), "grid_target");
+    QVERIFY(targets.size() > 10 && !grid.empty());
+    targets.insert(targets.end(), grid.begin(), grid.end());
+    const QCPRange x = plot->xAxis->range(), y = plot->yAxis->range();
+    int outside = 0;
+    for (const QPointF& t : targets)
+      if (!x.contains(t.x()) || !y.contains(t.y())) ++outside;
+    QVERIFY2(outside == 0, qPrintable(QString("%1 of %2 targets outside x [%3, %4] y [%5, %6]")
+                                          .arg(outside).arg(targets.size()).arg(x.lower)
+                                          .arg(x.upper).arg(y.lower).arg(y.upper)));
+    // and the view stays undistorted: one metre is as long on both axes
+    const double px_per_m_x = plot->axisRect()->width() / x.size();
+    const double px_per_m_y = plot->axisRect()->height() / y.size();
+    QVERIFY2(std::abs(px_per_m_x / px_per_m_y - 1.0) < 0.02,
+             qPrintable(QString("%1 vs %2 px/m").arg(px_per_m_x).arg(px_per_m_y)));
+  }
+
+  // item 2: a Run-menu action is enabled exactly when its button is, idle, running and paused
+  void runMenuActionsAreEnabledExactlyWhenTheirButtonsAre() {
+    MainWindow w;
+    w.setPromptOnClose(false);
+    w.show();
+    QVERIFY(openFast(w));
+    QTest::qWait(50);
+    QCOMPARE(menuButtonMismatch(w), QString());
+    QStringList mismatches;
+    int babbling = 0, paused = 0;
+    // connected after MainWindow's own handler: it sees the window as the user does
+    connect(w.session()->worker(), &SessionWorker::statusChanged, this, [&](const RunStatus& s) {
+      if (s.activity == RunStatus::Activity::Babbling) ++babbling;
+      if (s.activity == RunStatus::Activity::Paused) ++paused;
+      const QString m = menuButtonMismatch(w);
+      if (!m.isEmpty()) mismatches << s.text + ": " + m;
+    });
+    w.session()->runSteps(40);
+    QVERIFY(QTest::qWaitFor([&] { return babbling > 0; }, 30000));
+    w.session()->pause();
+    QVERIFY(QTest::qWaitFor([&] { return paused > 0; }, 30000));
+    QVERIFY(!runAction(w, "Step")->isEnabled() || w.runControls()->stepButton()->isEnabled());
+    w.session()->cancel();
+    QVERIFY(QTest::qWaitFor([&] { return w.runStatus().activity == RunStatus::Activity::Idle; }, 30000));
+    QTest::qWait(50);
+    QVERIFY2(mismatches.isEmpty(), qPrintable(mismatches.join('\n')));
+    QCOMPARE(menuButtonMismatch(w), QString());
+  }
+
+  // item 3: the title is the file name, with the modified mark while there are unsaved changes
+  void theTitleFollowsOpenSaveAndModify() {
+    QTemporaryDir dir;
+    const QString b = dir.filePath("b.json");
+    MainWindow w;
+    w.setPromptOnClose(false);
+    w.show();
+    QVERIFY(openFast(w));
+    QVERIFY2(w.windowTitle().contains("human-arm-fast.json"), qPrintable(w.windowTitle()));
+    QVERIFY(!w.windowTitle().contains("untitled"));
+    QVERIFY(!w.isWindowModified());
+    StatusLog log(w.session()->worker());
+    w.session()->step();
+    QVERIFY(QTest::qWaitFor([&] { return log.steps == 1 && log.last.activity == RunStatus::Activity::Idle; }, 30000));
+    QVERIFY(w.isWindowModified());
+    QSignalSpy saved(&w, &MainWindow::projectSaved);
+    w.saveProjectAs(b);
+    QVERIFY(saved.wait(10000));
+    QVERIFY2(w.windowTitle().contains("b.json"), qPrintable(w.windowTitle()));
+    QVERIFY(!w.isWindowModified());
+    QSignalSpy ready(&w, &MainWindow::sessionReady);
+    w.openProject(kFast);
+    QVERIFY(ready.wait(60000));
+    QVERIFY2(w.windowTitle().contains("human-arm-fast.json"), qPrintable(w.windowTitle()));
+    QVERIFY(!w.isWindowModified());
+  }
+
+  // item 4: a reach before babbling says what state the model is in and shows no stiffness
+  void anUntrainedReachShowsTheHintAndNoStiffness() {
+    MainWindow w;
+    w.setPromptOnClose(false);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(openFast(w));
+    int done = 0;
+    connect(w.session()->worker(), &SessionWorker::nullspaceChanged, this,
+            [&](const NullspaceState& s) { done += s.done ? 1 : 0; });
+    const Eigen::Vector2d x0 = w.armView()->snapshot().hand_m;
+    QSignalSpy shown(&w, &MainWindow::reachShown);
+    emit w.armView()->targetClicked(QPointF(x0.x() + 0.05, x0.y() + 0.04));
+    QVERIFY(shown.wait(60000));
+    QVERIFY(QTest::qWaitFor([&] { return done > 0; }, 60000));
+    QTest::qWait(100);
+    const QString reach = shownText(w.reachPanel());
+    QVERIFY2(reach.contains("babble first"), qPrintable(reach));
+    auto* stiffness = w.findChild<StiffnessEllipsePlot*>();
+    QVERIFY(stiffness);
+    QVERIFY(!stiffness->hasCurrent());
+    const QString cc = shownText(w.cocontractionPanel());
+    QVERIFY2(!cc.contains("N/m"), qPrintable(cc));
+  }
+
+  // item 5: a reach, then another project: no reach log, drift or stiffness of the previous one
+  void switchingProjectClearsReachAndStiffnessText() {
+    MainWindow w;
+    w.setPromptOnClose(false);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(openFast(w));
+    StatusLog log(w.session()->worker());
+    w.session()->runSteps(60);
+    QVERIFY(QTest::qWaitFor([&] { return log.steps == 60 && log.last.activity == RunStatus::Activity::Idle; }, 120000));
+    int done = 0;
+    connect(w.session()->worker(), &SessionWorker::nullspaceChanged, this,
+            [&](const NullspaceState& s) { done += s.done ? 1 : 0; });
+    const Eigen::Vector2d x0 = w.armView()->snapshot().hand_m;
+    QSignalSpy shown(&w, &MainWindow::reachShown);
+    emit w.armView()->targetClicked(QPointF(x0.x() + 0.02, x0.y() + 0.015));
+    QVERIFY(shown.wait(60000));
+    QVERIFY(QTest::qWaitFor([&] { return done > 0; }, 60000));
+    QTest::qWait(100);
+    QVERIFY2(shownText(w.reachPanel()).contains("policy"), qPrintable(shownText(w.reachPanel())));
+    QVERIFY(shownText(w.cocontractionPanel()).contains("drift"));
+
+    QSignalSpy ready(&w, &MainWindow::sessionReady);
+    w.openProject(kRobotFast);
+    QVERIFY(ready.wait(60000));
+    QTest::qWait(100);
+    const QString reach = shownText(w.reachPanel());
+    QVERIFY2(!reach.contains("policy") && !reach.contains(" mm"), qPrintable(reach));
+    const QString cc = shownText(w.cocontractionPanel());
+    QVERIFY2(!cc.contains("N/m") && !cc.contains("drift") && !cc.contains("projections"),
+             qPrintable(cc));
+    auto* stiffness = w.findChild<StiffnessEllipsePlot*>();
+    QVERIFY(!stiffness->hasCurrent());
+    QCOMPARE(stiffness->csv().trimmed().count('\n'), 0);  // the header only
+  }
+
+  // item 8: the progress bar and the panel count the same thing, samples
+  void theProgressBarCountsSamplesLikeThePanel() {
+    MainWindow w;
+    w.setPromptOnClose(false);
+    w.show();
+    QVERIFY(openFast(w));
+    auto* bar = w.runControls()->findChild<QProgressBar*>();
+    QVERIFY(bar);
+    int samples = 0, budget = 0, checked = 0;
+    QStringList wrong;
+    connect(w.session()->worker(), &SessionWorker::stepDone, this, [&](const StepSnapshot& s) {
+      samples = s.samples;
+      budget = s.budget;
+    });
+    connect(w.session()->worker(), &SessionWorker::statusChanged, this, [&](const RunStatus& s) {
+      if (s.activity != RunStatus::Activity::Babbling || samples == 0) return;
+      ++checked;
+      const QString expected = QString("%1 / %2 samples").arg(samples).arg(budget);
+      if (bar->text() != expected) wrong << bar->text() + " (expected " + expected + ")";
+    });
+    w.session()->runSteps(30);
+    QVERIFY(QTest::qWaitFor([&] { return samples > 0 && w.runStatus().activity == RunStatus::Activity::Idle; }, 120000));
+    QTest::qWait(100);
+    QVERIFY(checked > 0);
+    QVERIFY2(wrong.isEmpty(), qPrintable(wrong.join('\n')));
+    const QString panel = shownText(w.runControls());
+    QVERIFY2(panel.contains(QString("%1 of %2 samples").arg(samples).arg(budget)), qPrintable(panel));
+    QCOMPARE(bar->text(), QString("%1 / %2 samples").arg(samples).arg(budget));
   }
 };
 
