@@ -30,7 +30,9 @@ void printUsage() {
       "  gui [PROJECT] [--screenshot FILE [--steps N] [--size WxH] [--panels DIR] [--hold S]]\n"
       "                                    the desktop workbench (default: projects/human-arm.json);\n"
       "                                    --screenshot runs a short tour and saves a PNG, no display\n"
-      "                                    needed. With a display, 'equilibria' alone opens it.\n"
+      "                                    needed; --shots DIR [--shot-prefix P] also saves each\n"
+      "                                    stage (startup, babbling, reach, circle, stiffness).\n"
+      "                                    With a display, 'equilibria' alone opens it.\n"
       "  help                              this text\n\n"
       "Exit codes: 0 ok, 1 run failed, 2 bad input.\n");
 }

@@ -9,8 +9,10 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QGuiApplication>
+#include <QScreen>
 #include <QSettings>
 #include <QTemporaryDir>
+#include <algorithm>
 #include <memory>
 
 #include "app/gui_screenshot.h"
@@ -34,7 +36,7 @@ bool guiAvailable() { return true; }
 
 int guiCommand(const std::vector<std::string>& args) {
   const std::vector<std::string> value_options{"--screenshot", "--steps", "--size", "--hold",
-                                               "--panels"};
+                                               "--panels", "--shots", "--shot-prefix"};
   std::string file = positional(args, value_options);
   const std::string screenshot = optionValue(args, "--screenshot");
   const std::string steps_text = optionValue(args, "--steps");
@@ -62,6 +64,12 @@ int guiCommand(const std::vector<std::string>& args) {
     height = wh[1].toInt();
   }
   eq::MainWindow window;
+  if (size_text.empty()) {
+    // the default fits the screen, status bar included (1366 x 768 laptops)
+    const QRect screen = QGuiApplication::primaryScreen()->availableGeometry();
+    width = std::min(width, screen.width());
+    height = std::min(height, screen.height() - 40);  // the window frame and title bar
+  }
   if (!screenshot.empty() || !QSettings().contains("window/geometry")) window.resize(width, height);
   std::unique_ptr<eq::ScreenshotTour> tour;
   if (!screenshot.empty()) {
@@ -71,7 +79,10 @@ int guiCommand(const std::vector<std::string>& args) {
     tour = std::make_unique<eq::ScreenshotTour>(&window, QString::fromStdString(screenshot), steps,
                                                 hold.empty() ? 0.0 : std::stod(hold));
     tour->setPanelsDir(QString::fromStdString(optionValue(args, "--panels")));
+    tour->setShotsDir(QString::fromStdString(optionValue(args, "--shots")),
+                      QString::fromStdString(optionValue(args, "--shot-prefix")));
   }
+  if (!screenshot.empty()) window.move(0, 0);  // a screen capture shows the whole window
   window.show();
   window.openProject(path);
   return QApplication::exec();

@@ -1,7 +1,9 @@
 // MainWindow project files: new from a template, open, save, save as, recent files, the prompt on
-// closing with unsaved changes, the About box.
+// closing with unsaved changes, the manual and the About box.
 #include <QCloseEvent>
 #include <QCoreApplication>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -9,6 +11,8 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTextBrowser>
+#include <QVBoxLayout>
 
 #include "app/main_window.h"
 
@@ -91,9 +95,9 @@ void MainWindow::setDirty(bool dirty) {
 }
 
 void MainWindow::updateTitle() {
+  // as Qt applications do: the file name, "*" while modified, the application
   const QString file = path_.isEmpty() ? tr("untitled") : QFileInfo(path_).fileName();
-  const QString name = project_name_.isEmpty() ? QString() : project_name_ + " — ";
-  setWindowTitle(QString("%1%2[*] — Equilibria").arg(name, file));
+  setWindowTitle(QString("%1[*] — Equilibria").arg(file));
   setWindowModified(dirty_);
 }
 
@@ -118,6 +122,27 @@ void MainWindow::about() {
          "through the muscle Jacobian and stiffness control in its nullspace.</p>"
          "<p>GPL-3.0-or-later. Plots: QCustomPlot. Solvers: SUNDIALS CVODE, NLopt SLSQP.</p>")
           .arg(QCoreApplication::applicationVersion()));
+}
+
+void MainWindow::showManual() {
+  // resources/manual.html, non-modal: it can stay open beside the workbench
+  auto* dialog = findChild<QDialog*>("manual");
+  if (!dialog) {
+    dialog = new QDialog(this);
+    dialog->setObjectName("manual");
+    dialog->setWindowTitle(tr("Equilibria manual"));
+    auto* layout = new QVBoxLayout(dialog);
+    auto* text = new QTextBrowser(dialog);
+    text->setSource(QUrl("qrc:/equilibria/manual.html"));
+    text->setOpenExternalLinks(true);
+    layout->addWidget(text);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
+    connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::hide);
+    layout->addWidget(buttons);
+    dialog->resize(620, std::min(760, height() - 40));
+  }
+  dialog->show();
+  dialog->raise();
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

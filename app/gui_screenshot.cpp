@@ -3,13 +3,17 @@
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
+#include <QGuiApplication>
 #include <QPixmap>
+#include <QProcess>
 #include <QSlider>
+#include <QStandardPaths>
 #include <cstdio>
 
 #include "app/main_window.h"
 #include "widgets/arm_view.h"
 #include "widgets/cocontraction_panel.h"
+#include "widgets/stiffness_ellipse_plot.h"
 
 namespace eq {
 
@@ -20,9 +24,20 @@ ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, 
   connect(window, &MainWindow::sessionReady, this, [this] {
     if (stage_ != Stage::Loading) return;
     stage_ = Stage::Babbling;
-    // a target inside the explored star, about 4 cm from x0 (the hand at u0 after loading)
-    target_ = window_->armView()->snapshot().hand_m + Eigen::Vector2d(0.03, 0.025);
+    // a target inside the explored star, about 4 cm from x0 (the hand at u0 after loading);
+    // the robot's star is 2 cm across: a quarter of the distance
+    const bool small = window_->plantKind() != "human_arm";
+    target_ = window_->armView()->snapshot().hand_m +
+              (small ? Eigen::Vector2d(0.006, 0.004) : Eigen::Vector2d(0.03, 0.025));
+    shootStage("startup");
     window_->session()->runSteps(steps_);
+  });
+  connect(w, &SessionWorker::stepDone, this, [this](const StepSnapshot&) {
+    // mid-babbling: half of the run done, the plots half filled
+    if (stage_ == Stage::Babbling && ++steps_seen_ == std::max(1, steps_ / 2) && !babbling_shot_) {
+      babbling_shot_ = true;
+      QTimer::singleShot(100, this, [this] { shootStage("babbling"); });
+    }
   });
   connect(window, &MainWindow::loadFailed, this, [this](const QString& message) {
     std::fprintf(stderr, "screenshot: %s\n", message.toLocal8Bit().constData());
@@ -43,21 +58,82 @@ ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, 
   });
   connect(window, &MainWindow::reachShown, this, [this] {
     if (stage_ != Stage::Reaching) return;
-    stage_ = Stage::Cocontraction;
-    window_->cocontractionPanel()->levelSlider()->setValue(60);
+    QTimer::singleShot(600, this, [this] {
+      shootStage("reach");
+      stage_ = Stage::Cocontraction;
+      window_->cocontractionPanel()->levelSlider()->setValue(60);
+    });
   });
   connect(w, &SessionWorker::nullspaceChanged, this, [this](const NullspaceState& s) {
     if (stage_ != Stage::Cocontraction || !s.done || s.requested == 0) return;
-    stage_ = Stage::Done;
-    QTimer::singleShot(600, this, &ScreenshotTour::shoot);  // let the plots redraw
+    QTimer::singleShot(600, this, &ScreenshotTour::afterCocontraction);  // let the plots redraw
   });
+  // the evaluations a user can watch: the circle drawn by the hand, the ellipses batch by batch
+  connect(w, &SessionWorker::evaluationDone, this, [this](const EvaluationSnapshot& e) {
+    if (stage_ == Stage::Circle && e.kind == EvaluationSnapshot::Kind::Circle)
+      QTimer::singleShot(2500, this, [this] {  // half of the 5 s circle played
+        shootStage("circle");
+        startStiffness();
+      });
+  });
+  connect(w, &SessionWorker::failed, this, [this](const QString& message) {
+    if (stage_ != Stage::Circle && stage_ != Stage::Stiffness) return;
+    std::fprintf(stderr, "screenshot: %s\n", message.toLocal8Bit().constData());
+    if (stage_ == Stage::Circle) startStiffness();
+    else shoot();
+  });
+  if (auto* plot = window->findChild<StiffnessEllipsePlot*>())
+    connect(plot, &StiffnessEllipsePlot::referencesPlayed, this, [this] {
+      if (stage_ != Stage::Stiffness) return;
+      shootStage("stiffness");
+      stage_ = Stage::Done;
+      shoot();
+    });
   watchdog_.setSingleShot(true);
-  watchdog_.setInterval(180000);
+  watchdog_.setInterval(600000);
   connect(&watchdog_, &QTimer::timeout, this, [this] {
     std::fprintf(stderr, "screenshot: the tour timed out; saving what is shown\n");
     shoot();
   });
   watchdog_.start();
+}
+
+void ScreenshotTour::afterCocontraction() {
+  // the evaluations only when stage shots are asked for and the project has them on
+  const Project& p = window_->currentSettings();
+  if (shots_dir_.isEmpty()) {
+    stage_ = Stage::Done;
+    return shoot();
+  }
+  if (p.evaluation.circle_enabled) {
+    stage_ = Stage::Circle;
+    window_->session()->evaluateCircle();
+  } else {
+    startStiffness();
+  }
+}
+
+void ScreenshotTour::startStiffness() {
+  if (!window_->currentSettings().evaluation.stiffness_enabled) {
+    stage_ = Stage::Done;
+    return shoot();
+  }
+  stage_ = Stage::Stiffness;
+  window_->session()->evaluateStiffness();
+}
+
+void ScreenshotTour::shootStage(const QString& name) {
+  if (shots_dir_.isEmpty()) return;
+  QDir().mkpath(shots_dir_);
+  const QString file = shots_dir_ + "/" + shots_prefix_ + name + ".png";
+  // on X11 the screen as a user sees it (menus, dialogs, frames); else the window's own pixels
+  const bool x11 = QGuiApplication::platformName() == "xcb";
+  const QString import = QStandardPaths::findExecutable("import");
+  bool ok = false;
+  if (x11 && !import.isEmpty()) ok = QProcess::execute(import, {"-window", "root", file}) == 0;
+  if (!ok) ok = window_->grab().save(file);
+  std::printf("%s: %s\n", ok ? "shot" : "shot failed", file.toLocal8Bit().constData());
+  std::fflush(stdout);
 }
 
 void ScreenshotTour::shoot() {

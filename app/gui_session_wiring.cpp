@@ -1,6 +1,7 @@
 // MainWindow wiring: worker signals -> views, view signals -> session requests.
 #include <QFileDialog>
 #include <QLabel>
+#include <QMessageBox>
 #include <QStatusBar>
 #include <QUndoStack>
 
@@ -31,13 +32,16 @@ void MainWindow::connectSession() {
   connect(w, &SessionWorker::reachPhase, player_, &ReachPlayer::enqueue);
   connect(w, &SessionWorker::reachPhase, this, [this](const ReachPhase& p) {
     if (p.index == 0) arm_->setTarget(p.x_ref_m, p.reachable);
+    last_reach_settled_ = p.settled;  // the stiffness that follows is measured where this ended
   });
   connect(w, &SessionWorker::nullspaceChanged, this, &MainWindow::showNullspace);
   connect(w, &SessionWorker::evaluationDone, this, &MainWindow::showEvaluation);
   connect(w, &SessionWorker::settingsChanged, this, [this](const Project& settings) {
     params_->setSettings(settings);
+    settings_ = settings;
     budget_ = settings.babbling.samples;
     run_->setSamples(samples_, budget_);
+    updateEvaluationActions(settings);
   });
   connect(w, &SessionWorker::historyAppended, this, [this](const HistoryEntry& e) {
     error_->appendEntry(e);
@@ -60,7 +64,8 @@ void MainWindow::connectSession() {
   });
   connect(w, &SessionWorker::saved, this, [this](const QString& path) {
     path_ = path;
-    setDirty(false);
+    dirty_ = false;
+    updateTitle();  // the new file name even when nothing was modified
     addRecent(path);
     statusBar()->showMessage(tr("saved %1").arg(path), 5000);
     emit projectSaved(path);
@@ -101,8 +106,8 @@ void MainWindow::connectViews() {
   connect(run_, &RunControls::runToBudgetRequested, this, [this] { host_->runToBudget(); });
   connect(run_, &RunControls::pauseRequested, this, [this] { host_->pause(); });
   connect(run_, &RunControls::resumeRequested, this, [this] { host_->resume(); });
-  connect(run_, &RunControls::cancelRequested, this, [this] { host_->cancel(); });
-  connect(run_, &RunControls::resetRequested, this, [this] { host_->resetLearner(); });
+  connect(run_, &RunControls::cancelRequested, this, &MainWindow::cancelWithMessage);
+  connect(run_, &RunControls::resetRequested, this, &MainWindow::confirmReset);
   // every plot exports from its context menu
   for (EqPlot* p : std::initializer_list<EqPlot*>{workspace_, error_, histogram_, bars_, scatter_,
                                                   stiffness_, comparison_})
@@ -111,6 +116,7 @@ void MainWindow::connectViews() {
 
 void MainWindow::reachTo(const Eigen::Vector2d& x, bool clear) {
   if (clear) player_->clear();
+  arm_->clearPath();
   reach_->startTarget(x);
   arm_->setTarget(x, true);
   host_->reach(reach_->makeRequest(x));
@@ -127,11 +133,19 @@ void MainWindow::showSession(const SessionSnapshot& s) {
     if (!path_.isEmpty()) addRecent(path_);
   }
   project_name_ = QString::fromStdString(s.settings.name);
+  settings_ = s.settings;
+  plant_kind_ = QString::fromStdString(s.info.kind);
   const std::vector<std::string>& names = s.info.control_names;
   std::vector<Eigen::Vector2d> reached;
   for (const Sample& smp : s.samples)
     if (smp.x.size() >= 2) reached.emplace_back(smp.x[0], smp.x[1]);
   player_->clear();
+  clearMeasurements();
+  stiffness_->setReferences({});
+  run_->clearStep();
+  last_reach_settled_ = true;
+  // the human arm has neither sensor noise nor hysteresis; the pneumatic arm and robots may
+  history_dependent_plant_ = s.info.kind != "human_arm";
   arm_->setReferencePostures(s.rest, s.u0_posture);
   arm_->setTrainingTargets(s.training_targets);
   arm_->setGridTargets(s.grid_targets);
@@ -154,14 +168,21 @@ void MainWindow::showSession(const SessionSnapshot& s) {
   const StiffnessModulationConfig& st = s.settings.evaluation.stiffness;
   cocontraction_->setMuscleNames(names);
   cocontraction_->setDefaults(st.delta_a, st.feedback_gain, st.nullspace_step);
-  stiffness_->setCurrent({}, QString());
-  stiffness_->setReferences({});
   run_->setMuscleNames(names);
   samples_ = static_cast<int>(s.samples.size());
   budget_ = s.settings.babbling.samples;
   run_->setSamples(samples_, budget_);
+  reach_->setModelState(samples_, history_dependent_plant_);
+  updateEvaluationActions(s.settings);
   if (!s.after_reset) undo_->clear();  // a reset keeps the edits undoable
-  setDirty(s.after_reset);
+  dirty_ = s.after_reset;
+  updateTitle();  // the file's name, also when the modified flag did not change
+  // a first-time user: what to do first
+  const QString hint = samples_ < ReachPanel::kFewSamples
+                           ? tr("Step (F10) or Run (F5) to babble; then click in the arm view to "
+                                "reach. Help > Manual (F1).")
+                           : tr("Click in the arm view to reach; drag for a sequence.");
+  arm_->setHint(hint);
   statusBar()->showMessage(tr("%1: %2 samples, x0 = (%3, %4) m").arg(project_name_).arg(samples_)
                                .arg(s.x0_m.x(), 0, 'f', 3).arg(s.x0_m.y(), 0, 'f', 3), 8000);
   emit sessionReady();
@@ -175,6 +196,7 @@ void MainWindow::showStep(const StepSnapshot& s) {
   if (s.sample.x.size() >= 2) arm_->appendEquilibrium({s.sample.x[0], s.sample.x[1]});
   samples_ = s.samples;
   budget_ = s.budget;
+  run_->setSamples(samples_, budget_);  // at once: the progress bar counts these samples
   pending_step_ = s;
   has_pending_step_ = true;
   if (!step_timer_.isActive()) step_timer_.start();
@@ -191,6 +213,8 @@ void MainWindow::flushStep() {
   }
   bars_->setStimulation(s.report.u_policy, s.report.u, tr("applied u (with noise)"));
   run_->setStep(s);
+  reach_->setModelState(s.samples, history_dependent_plant_);
+  if (s.samples >= ReachPanel::kFewSamples) arm_->setHint(QString());
 }
 
 void MainWindow::showStatus(const RunStatus& s) {
@@ -203,18 +227,95 @@ void MainWindow::showStatus(const RunStatus& s) {
 }
 
 void MainWindow::showNullspace(const NullspaceState& s) {
-  cocontraction_->setState(s);
+  const QString caveat = s.hasStiffness() ? stiffnessCaveat(*s.stiffness) : QString();
+  if (caveat.isEmpty()) {
+    cocontraction_->setState(s);
+  } else {
+    // measured, but not the arm's own stiffness: say why instead of showing the number
+    NullspaceState shown = s;
+    shown.stiffness.reset();
+    cocontraction_->setState(shown);
+    cocontraction_->setStiffnessNote(caveat);
+    stiffness_->setCurrent({}, caveat);
+  }
   if (!player_->playing()) {
     arm_->setSnapshot(s.plant);
     bars_->setStimulation({}, s.u, tr("u after %1 projections").arg(s.projections));
   }
-  if (s.hasStiffness())
+  if (s.hasStiffness() && caveat.isEmpty())
     stiffness_->setCurrent(*s.stiffness, s.projections == 0 ? tr("at the reached posture")
                                                            : tr("after %1 projections").arg(s.projections));
 }
 
+QString MainWindow::stiffnessCaveat(const StiffnessResult& k) const {
+  // the arm's stiffness ellipses are within a factor of about 10 (paper Fig. 7a; 229 / 24 N/m
+  // here); a factor of 100 means something else holds the hand, e.g. a joint limit
+  constexpr double kMaxEigenvalueRatio = 100.0;
+  if (reach_->modelUntrained())
+    return tr("No stiffness shown: the model is untrained (babble first).");
+  if (!last_reach_settled_)
+    return tr("No stiffness shown: the arm did not settle at this target.");
+  const double soft = k.eigenvalues_N_per_m[0], stiff = k.eigenvalues_N_per_m[1];
+  if (soft <= 0) return tr("No stiffness shown: this posture is not a stable equilibrium.");
+  if (stiff > kMaxEigenvalueRatio * soft)
+    return tr("No stiffness shown: one direction is %1 times stiffer than the other; the arm is "
+              "probably held by a joint limit.").arg(stiff / soft, 0, 'f', 0);
+  return {};
+}
+
+void MainWindow::clearMeasurements() {
+  arm_->clearPath();
+  reach_->clear();
+  cocontraction_->clear();
+  stiffness_->setCurrent({}, QString());
+  arm_->clearTarget();
+}
+
+void MainWindow::confirmReset() {
+  if (prompt_on_close_) {
+    const QString paused =
+        status_.activity == RunStatus::Activity::Paused ? tr(", the paused run") : QString();
+    const auto answer = QMessageBox::question(
+        this, tr("Reset the learner"),
+        tr("Drop the dataset (%1 samples)%2 and the network, and start again from u0?\n\n"
+           "This cannot be undone; save first to keep them.").arg(samples_).arg(paused),
+        QMessageBox::Reset | QMessageBox::Cancel, QMessageBox::Cancel);
+    if (answer != QMessageBox::Reset) return;
+  }
+  host_->resetLearner();
+}
+
+void MainWindow::cancelWithMessage() {
+  // Esc says what it stopped
+  QString what;
+  switch (status_.activity) {
+    case RunStatus::Activity::Babbling:
+    case RunStatus::Activity::Paused: what = tr("babbling cancelled at %1 samples").arg(samples_); break;
+    case RunStatus::Activity::Evaluating: what = tr("evaluation cancelled"); break;
+    case RunStatus::Activity::Reaching: what = tr("reach cancelled"); break;
+    case RunStatus::Activity::Nullspace: what = tr("co-contraction cancelled"); break;
+    default: what = tr("cancelled"); break;
+  }
+  host_->cancel();
+  statusBar()->showMessage(what, 8000);
+}
+
+void MainWindow::updateEvaluationActions(const Project& settings) {
+  // a project can switch an evaluation off (the pneumatic robot: both, its description says why)
+  const EvaluationConfig& e = settings.evaluation;
+  circle_action_->setEnabled(e.circle_enabled);
+  stiffness_action_->setEnabled(e.stiffness_enabled);
+  circle_action_->setStatusTip(e.circle_enabled ? tr("Follow a circle around x0 (paper Fig. 4b)")
+                                                : tr("Off in this project (evaluation.circle_enabled)"));
+  stiffness_action_->setStatusTip(e.stiffness_enabled
+                                      ? tr("Nullspace projections with and without feedback (Fig. 7)")
+                                      : tr("Off in this project (evaluation.stiffness_enabled)"));
+}
+
 void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
   setDirty(true);
+  // an evaluation moves the arm: the last reach's log, drift and stiffness are no longer shown
+  if (!e.during_babbling) clearMeasurements();
   switch (e.kind) {
     case EvaluationSnapshot::Kind::Grid: {
       workspace_->setGridResult(e.grid);
@@ -226,6 +327,8 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
     }
     case EvaluationSnapshot::Kind::Circle:
       workspace_->setCircleResult(e.circle);
+      // the hand's path over the circle, at the reach playback speed
+      arm_->playPath(e.circle.time_s, e.circle.hand_m, e.circle.targets, reach_->playbackSpeed());
       statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: 8 mm)")
                                    .arg(e.circle.mean_path_error_mm, 0, 'f', 2), 10000);
       break;
@@ -242,7 +345,8 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
     case EvaluationSnapshot::Kind::Stiffness: {
       std::vector<std::pair<QString, StiffnessResult>> refs;
       for (const auto& [k, r] : e.with_feedback.ellipses) refs.emplace_back(tr("%1 projections").arg(k), r);
-      stiffness_->setReferences(refs);
+      stiffness_->setCurrent({}, tr("stiffness modulation with feedback (paper Fig. 7a)"));
+      stiffness_->playReferences(refs);  // one batch of projections after the other
       statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: 1-2 vs 8-20)")
                                    .arg(e.with_feedback.max_drift_mm, 0, 'f', 2)
                                    .arg(e.without_feedback.max_drift_mm, 0, 'f', 2), 15000);

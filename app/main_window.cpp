@@ -14,6 +14,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QUndoStack>
+#include <QWhatsThis>
 
 #include "widgets/antagonist_scatter.h"
 #include "widgets/arm_view.h"
@@ -164,7 +165,9 @@ void MainWindow::createActions() {
   file->addAction(tr("&Open…"), this, &MainWindow::openDialog, QKeySequence::Open);
   recent_menu_ = file->addMenu(tr("Open &recent"));
   file->addAction(tr("&Save"), this, &MainWindow::save, QKeySequence::Save);
-  file->addAction(tr("Save &as…"), this, &MainWindow::saveAsDialog, QKeySequence::SaveAs);
+  // explicit: QKeySequence::SaveAs is empty on some platforms
+  file->addAction(tr("Save &as…"), this, &MainWindow::saveAsDialog,
+                  QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
   file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
 
@@ -176,22 +179,21 @@ void MainWindow::createActions() {
   edit->addAction(undo);
   edit->addAction(redo);
 
+  // the panel's own actions: one enabled state for the menu, the shortcut and the button
   QMenu* run = menuBar()->addMenu(tr("&Run"));
-  run->addAction(tr("&Step one sample"), this, [this] { host_->step(); }, Qt::Key_F10);
-  run->addAction(tr("Run &N samples"), this, [this] { host_->runSteps(run_->runLength()); }, Qt::Key_F5);
-  run->addAction(tr("Run to &budget"), this, [this] { host_->runToBudget(); }, Qt::SHIFT | Qt::Key_F5);
-  pause_action_ = run->addAction(tr("&Pause / resume"), this, [this] {
-    if (status_.activity == RunStatus::Activity::Paused) host_->resume();
-    else host_->pause();
-  }, Qt::Key_F6);
-  run->addAction(tr("&Cancel"), this, [this] { host_->cancel(); }, Qt::Key_Escape);
-  run->addSeparator();
-  run->addAction(tr("&Reset learner"), this, [this] { host_->resetLearner(); }, Qt::CTRL | Qt::Key_R);
+  const QList<QAction*> run_actions = run_->runActions();
+  for (QAction* a : run_actions) {
+    if (a == run_actions.last()) run->addSeparator();
+    run->addAction(a);
+  }
 
   QMenu* evaluate = menuBar()->addMenu(tr("E&valuate"));
   evaluate->addAction(tr("&Grid reaching"), this, [this] { host_->evaluateGrid(); }, Qt::CTRL | Qt::Key_G);
-  evaluate->addAction(tr("&Circle following"), this, [this] { host_->evaluateCircle(); }, Qt::CTRL | Qt::Key_L);
-  evaluate->addAction(tr("&Stiffness modulation"), this, [this] { host_->evaluateStiffness(); }, Qt::CTRL | Qt::Key_K);
+  circle_action_ = evaluate->addAction(tr("&Circle following"), this,
+                                       [this] { host_->evaluateCircle(); }, Qt::CTRL | Qt::Key_L);
+  stiffness_action_ = evaluate->addAction(tr("&Stiffness modulation"), this,
+                                          [this] { host_->evaluateStiffness(); },
+                                          Qt::CTRL | Qt::Key_K);
   evaluate->addSeparator();
   QAction* compare = evaluate->addAction(tr("Compare &methods (Fig. 6)"), this,
                                          [this] { host_->compareMethods(); }, Qt::CTRL | Qt::Key_M);
@@ -213,7 +215,10 @@ void MainWindow::createActions() {
   view_menu_->addAction(tr("Reset &layout"), this, [this] { restoreState(default_layout_); });
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(tr("&About Equilibria"), this, &MainWindow::about, QKeySequence::HelpContents);
+  help->addAction(tr("&Manual"), this, &MainWindow::showManual, Qt::Key_F1);
+  help->addAction(QWhatsThis::createAction(this));
+  help->addSeparator();
+  help->addAction(tr("&About Equilibria"), this, &MainWindow::about);
   help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
 }
 

@@ -49,7 +49,8 @@ class MainWindow : public QMainWindow {
   void newFromTemplate(const QString& template_path);
   /// Saves to `path` (asynchronous; saved or a message follows).
   void saveProjectAs(const QString& path);
-  /// false: closing never asks about unsaved changes (tests, scripted screenshots).
+  /// false: closing never asks about unsaved changes, and a learner reset asks for no
+  /// confirmation (tests, scripted screenshots).
   void setPromptOnClose(bool prompt) { prompt_on_close_ = prompt; }
   /// Folder of the bundled projects (templates).
   static QString projectsDir();
@@ -65,6 +66,9 @@ class MainWindow : public QMainWindow {
   bool isDirty() const { return dirty_; }
   QString lastError() const { return last_error_; }
   const RunStatus& runStatus() const { return status_; }
+  /// The open project's settings (no dataset, no network) and its plant's kind ("human_arm").
+  const Project& currentSettings() const { return settings_; }
+  QString plantKind() const { return plant_kind_; }
   QUndoStack* undoStack() const { return undo_; }
 
  signals:
@@ -94,6 +98,14 @@ class MainWindow : public QMainWindow {
   void showEvaluation(const EvaluationSnapshot& e);
   void showNullspace(const NullspaceState& s);
   void showStatus(const RunStatus& s);
+  /// Clears what was measured at the previous posture or project: reach log, drift, stiffness.
+  void clearMeasurements();
+  /// Why a measured stiffness is not the arm's (untrained model, unsettled arm, a joint limit);
+  /// empty when it can be shown.
+  QString stiffnessCaveat(const StiffnessResult& stiffness) const;
+  void confirmReset();
+  void cancelWithMessage();
+  void updateEvaluationActions(const Project& settings);
   void reachTo(const Eigen::Vector2d& x_ref_m, bool clear);
   void exportPlot(EqPlot* plot, const QString& format);
   // project files (gui_project_actions.cpp)
@@ -106,6 +118,7 @@ class MainWindow : public QMainWindow {
   void updateTitle();
   void setDirty(bool dirty);
   void about();
+  void showManual();
   void showError(const QString& title, const QString& message);
 
   SessionHost* host_{nullptr};
@@ -128,11 +141,14 @@ class MainWindow : public QMainWindow {
   QLabel* activity_{nullptr};
   QMenu* recent_menu_{nullptr};
   QMenu* view_menu_{nullptr};
-  QAction* pause_action_{nullptr};
+  QAction* circle_action_{nullptr};
+  QAction* stiffness_action_{nullptr};
   QByteArray default_layout_;
 
   QString path_;               ///< file of the open project (empty: untitled)
   QString project_name_;
+  Project settings_;
+  QString plant_kind_;
   bool pending_template_{false};
   bool dirty_{false};
   bool prompt_on_close_{true};
@@ -141,6 +157,8 @@ class MainWindow : public QMainWindow {
   QString last_error_;
   RunStatus status_;
   int samples_{0}, budget_{0};
+  bool last_reach_settled_{true};  ///< the last phase of the last reach settled
+  bool history_dependent_plant_{false};  ///< hysteresis or sensor noise (not the human arm)
   StepSnapshot pending_step_;
   bool has_pending_step_{false};
   QTimer step_timer_;

@@ -1,34 +1,39 @@
 #!/usr/bin/env bash
-# Renders the workbench to PNG after a short run: open the project, babble STEPS samples, run the
-# grid evaluation, reach a target with feedback and raise co-contraction, then save the window.
-#   1. workbench.png: the window renders itself (QWidget::grab), offscreen, no display needed;
-#      panels/*.png: each dock panel, its tab raised;
-#   2. workbench-xvfb.png: under Xvfb, the whole X screen captured with ImageMagick's `import`,
-#      as a user would see it (when xvfb-run and import are installed).
-# usage: scripts/screenshot.sh [OUT_DIR] [PROJECT] [STEPS]
+# Screenshots of the workbench as a new user meets it, at 1600x900 and 1366x768 (issue 12):
+# startup, mid-babbling, a reach, the circle evaluation playing, the stiffness ellipses (human arm)
+# and the robot project (pneumatic robot, after a reach). Under Xvfb each shot is the whole X screen
+# (ImageMagick's `import -window root`, taken by the scripted tour at each stage); without
+# xvfb-run the window renders itself offscreen (QWidget::grab).
+#   OUT_DIR/<W>x<H>/{startup,babbling,reach,circle,stiffness}.png
+#   OUT_DIR/<W>x<H>/robot-{startup,babbling,reach}.png
+#   OUT_DIR/workbench.png and OUT_DIR/panels/*.png: the window and each dock panel (offscreen)
+# usage: scripts/screenshot.sh [OUT_DIR] [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/screenshots}
-project=${2:-projects/human-arm-fast.json}
-steps=${3:-150}
+steps=${2:-150}
 bin=${EQ_BIN:-build/app/equilibria}
 [ -x "$bin" ] || bash scripts/build.sh
 mkdir -p "$out"
 
-QT_QPA_PLATFORM=offscreen "$bin" gui "$project" --screenshot "$out/workbench.png" \
-  --steps "$steps" --size 1600x1000 --panels "$out/panels"
+QT_QPA_PLATFORM=offscreen "$bin" gui projects/human-arm-fast.json --screenshot "$out/workbench.png" \
+  --steps "$steps" --size 1600x900 --panels "$out/panels"
 
-if command -v xvfb-run >/dev/null && command -v import >/dev/null; then
-  rm -f "$out/.grabbed.png"
-  xvfb-run -a -s "-screen 0 1600x1000x24" bash -c '
-    set -e
-    "$0" gui "$1" --screenshot "$2/.grabbed.png" --steps "$3" --size 1600x1000 --hold 3 &
-    app=$!
-    for _ in $(seq 600); do [ -s "$2/.grabbed.png" ] && break; sleep 0.2; done
-    sleep 1
-    import -window root "$2/workbench-xvfb.png"
-    wait $app
-  ' "$bin" "$project" "$out" "$steps"
-  rm -f "$out/.grabbed.png"
-  echo "screenshot: $out/workbench-xvfb.png (Xvfb screen)"
-fi
+# one tour per project and screen size; the tour exits when its last shot is saved
+tour() {  # SIZE PROJECT PREFIX STEPS
+  local size=$1 project=$2 prefix=$3 n=$4 dir="$out/$1"
+  mkdir -p "$dir"
+  if command -v xvfb-run >/dev/null && command -v import >/dev/null; then
+    xvfb-run -a -s "-screen 0 ${size}x24" env -u QT_QPA_PLATFORM "$bin" gui "$project" \
+      --screenshot "$dir/${prefix}final.png" --steps "$n" --size "$size" \
+      --shots "$dir" --shot-prefix "$prefix"
+  else
+    QT_QPA_PLATFORM=offscreen "$bin" gui "$project" --screenshot "$dir/${prefix}final.png" \
+      --steps "$n" --size "$size" --shots "$dir" --shot-prefix "$prefix"
+  fi
+}
+for size in 1600x900 1366x768; do
+  tour "$size" projects/human-arm-fast.json "" "$steps"
+  tour "$size" projects/pneumatic-robot-fast.json robot- 60
+done
+echo "screenshots: $out"

@@ -25,6 +25,48 @@ ArmView::ArmView(QWidget* parent) : QWidget(parent) {
   setCursor(Qt::CrossCursor);
   setToolTip(tr("Click to reach a target; drag to reach a sequence of targets."));
   setAttribute(Qt::WA_OpaquePaintEvent);
+  path_timer_.setInterval(33);  // 30 frames per second
+  connect(&path_timer_, &QTimer::timeout, this, &ArmView::advancePath);
+}
+
+void ArmView::playPath(const std::vector<double>& time_s, const std::vector<Eigen::Vector2d>& hand_m,
+                       const std::vector<Eigen::Vector2d>& reference_m, double speed) {
+  path_t_s_ = time_s;
+  path_m_ = hand_m;
+  path_t_s_.resize(std::min(time_s.size(), hand_m.size()));
+  path_m_.resize(path_t_s_.size());
+  reference_m_ = reference_m;
+  path_speed_ = speed;
+  path_shown_ = 0;
+  path_clock_.start();
+  if (speed <= 0 || path_m_.empty()) {
+    path_shown_ = static_cast<int>(path_m_.size());
+    update();
+    emit pathPlayed();
+    return;
+  }
+  path_timer_.start();
+  update();
+}
+
+void ArmView::advancePath() {
+  // every point whose time has come (the path's times start near 0)
+  const double t = path_speed_ * path_clock_.elapsed() / 1000.0 + (path_t_s_.empty() ? 0 : path_t_s_[0]);
+  while (path_shown_ < int(path_t_s_.size()) && path_t_s_[path_shown_] <= t) ++path_shown_;
+  update();
+  if (path_shown_ >= int(path_t_s_.size())) {
+    path_timer_.stop();
+    emit pathPlayed();
+  }
+}
+
+void ArmView::clearPath() {
+  path_timer_.stop();
+  path_t_s_.clear();
+  path_m_.clear();
+  reference_m_.clear();
+  path_shown_ = 0;
+  update();
 }
 
 void ArmView::setSnapshot(const PlantSnapshot& snapshot) {
@@ -81,6 +123,11 @@ void ArmView::setTarget(const Eigen::Vector2d& x_ref_m, bool reachable) {
 
 void ArmView::clearTarget() {
   has_target_ = false;
+  update();
+}
+
+void ArmView::setHint(const QString& hint) {
+  hint_ = hint;
   update();
 }
 
@@ -180,11 +227,44 @@ void ArmView::paintEvent(QPaintEvent*) {
   QFont small = font();
   small.setPointSizeF(std::max(6.0, small.pointSizeF() - 1.5));
   p.setFont(small);
+  // muscles that share a path would print their names on top of each other: move a label
+  // down until it overlaps none placed before
+  std::vector<QRectF> placed;
   for (const MusclePathSnapshot& m : body_.muscles)
     if (m.points_m.size() >= 2) {
       const Eigen::Vector2d mid = 0.5 * (m.points_m[0] + m.points_m[1]);
-      p.drawText(toScreen(mid) + QPointF(4, -4), QString::fromStdString(m.name));
+      const QString name = QString::fromStdString(m.name);
+      QPointF at = toScreen(mid) + QPointF(4, -4);
+      QRectF box = QRectF(p.fontMetrics().boundingRect(name)).translated(at);
+      for (int tries = 0; tries < 6; ++tries) {
+        const bool overlaps = std::any_of(placed.begin(), placed.end(),
+                                          [&](const QRectF& r) { return r.intersects(box); });
+        if (!overlaps) break;
+        at.ry() += box.height();
+        box.translate(0, box.height());
+      }
+      placed.push_back(box);
+      p.drawText(at, name);
     }
+
+  // a played path: the reference loop, the hand's trail so far and the hand on it
+  if (!reference_m_.empty()) {
+    QPainterPath loop(toScreen(reference_m_.front()));
+    for (const Eigen::Vector2d& r : reference_m_) loop.lineTo(toScreen(r));
+    loop.closeSubpath();
+    p.setPen(QPen(QColor(20, 150, 60), 1.5, Qt::DashLine));
+    p.setBrush(Qt::NoBrush);
+    p.drawPath(loop);
+  }
+  if (path_shown_ > 1) {
+    QPainterPath trail(toScreen(path_m_.front()));
+    for (int i = 1; i < path_shown_; ++i) trail.lineTo(toScreen(path_m_[i]));
+    p.setPen(QPen(QColor(200, 40, 30), 2.0));
+    p.setBrush(Qt::NoBrush);
+    p.drawPath(trail);
+    p.setBrush(QColor(200, 40, 30));
+    p.drawEllipse(toScreen(path_m_[path_shown_ - 1]), 4.0, 4.0);
+  }
 
   // the target: a crosshair, red and labelled when the model cannot reach it
   if (has_target_) {
@@ -220,6 +300,16 @@ void ArmView::paintEvent(QPaintEvent*) {
                                     .arg(body_.hand_m.y(), 0, 'f', 3));
   else
     p.drawText(QPointF(10, 20), tr("no plant yet: open or create a project"));
+  if (!hint_.isEmpty()) {
+    // on a pale plate, wrapped to the view's width
+    const QRectF area(10, 30, std::max(100, width() - 20), 60);
+    const QRectF box = p.boundingRect(area, Qt::TextWordWrap, hint_).adjusted(-5, -3, 5, 3);
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(255, 244, 214, 235));
+    p.drawRoundedRect(box, 4, 4);
+    p.setPen(QColor(90, 60, 10));
+    p.drawText(area, Qt::TextWordWrap, hint_);
+  }
   const struct { QColor color; QString text; } legend[] = {
       {QColor(90, 150, 230), tr("training targets")},
       {QColor(240, 140, 40), tr("sampled equilibria")},

@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 #include <QPointF>
+#include <QElapsedTimer>
 #include <QRectF>
+#include <QTimer>
 #include <QWidget>
 #include <vector>
 
@@ -32,6 +34,18 @@ class ArmView : public QWidget {
   /// The target being reached; `reachable` false draws it as unreachable.
   void setTarget(const Eigen::Vector2d& x_ref_m, bool reachable = true);
   void clearTarget();
+  /// Plays a hand path over a reference path (the circle evaluation): the hand's trail grows
+  /// at `speed` times real time (<= 0: at once) along `time_s`; pathPlayed() follows. The
+  /// reference is drawn as a closed loop of targets. Stays drawn until clearPath().
+  void playPath(const std::vector<double>& time_s, const std::vector<Eigen::Vector2d>& hand_m,
+                const std::vector<Eigen::Vector2d>& reference_m, double speed = 1.0);
+  void clearPath();
+  bool playingPath() const { return path_timer_.isActive(); }
+  /// Points of the hand path drawn so far.
+  int pathPointsShown() const { return path_shown_; }
+  /// A line of guidance under the header (a first-run hint); empty hides it.
+  void setHint(const QString& hint);
+  QString hint() const { return hint_; }
   /// World rectangle shown [m] (y up); the aspect ratio is kept.
   void setViewBox(const QRectF& box_m);
   QRectF viewBox() const { return box_; }
@@ -47,6 +61,8 @@ class ArmView : public QWidget {
   void targetClicked(QPointF x_ref_m);
   /// While dragging: one target every drag spacing along the path.
   void targetDragged(QPointF x_ref_m);
+  /// The whole path of playPath() is drawn.
+  void pathPlayed();
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -56,6 +72,7 @@ class ArmView : public QWidget {
 
  private:
   void fitView();
+  void advancePath();
   double scale() const;
 
   PlantSnapshot body_, rest_, u0_;
@@ -68,6 +85,13 @@ class ArmView : public QWidget {
   QPointF press_pixel_;
   Eigen::Vector2d last_drag_m_{Eigen::Vector2d::Zero()};
   double drag_spacing_m_{0.01};
+  QString hint_;
+  std::vector<double> path_t_s_;
+  std::vector<Eigen::Vector2d> path_m_, reference_m_;
+  int path_shown_{0};
+  double path_speed_{1.0};
+  QElapsedTimer path_clock_;
+  QTimer path_timer_;
 };
 
 }  // namespace eq

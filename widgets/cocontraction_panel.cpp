@@ -121,6 +121,18 @@ void CocontractionPanel::setState(const NullspaceState& s) {
     stiffness_->setText(tr("stiffness eigenvalues: %1 / %2 N/m")
                             .arg(s.stiffness->eigenvalues_N_per_m[0], 0, 'f', 1)
                             .arg(s.stiffness->eigenvalues_N_per_m[1], 0, 'f', 1));
+  else if (s.done)
+    stiffness_->clear();  // not the previous posture's
 }
+
+void CocontractionPanel::clear() {
+  quiet_ = true;
+  level_->setValue(0);
+  quiet_ = false;
+  updateLabels();
+  for (QLabel* l : {progress_, drift_, stiffness_}) l->clear();
+}
+
+void CocontractionPanel::setStiffnessNote(const QString& note) { stiffness_->setText(note); }
 
 }  // namespace eq

@@ -33,6 +33,11 @@ class CocontractionPanel : public QWidget {
   void setDefaults(const Eigen::VectorXd& delta_a, double feedback_gain, double nullspace_step);
   /// Shows the worker's progress; a fresh reach (0 projections requested) resets the level.
   void setState(const NullspaceState& state);
+  /// Nothing measured yet (a new project, a reset, an evaluation moved the arm): clears the
+  /// progress, drift and stiffness lines and sets the level back to 0 without a request.
+  void clear();
+  /// Says why no stiffness is shown (untrained model, unsettled arm, ...); empty clears it.
+  void setStiffnessNote(const QString& note);
   NullspaceRequest request() const;
   QSlider* deltaSlider(int muscle) const { return deltas_.at(muscle); }
   QSlider* levelSlider() const { return level_; }

@@ -3,6 +3,7 @@
 #include <QContextMenuEvent>
 #include <QMenu>
 #include <QMouseEvent>
+#include <QResizeEvent>
 #include <QWheelEvent>
 
 namespace eq {
@@ -57,9 +58,54 @@ void EqPlot::replotNow() {
   // a hidden plot (a tab in the back) is drawn when it is shown
   if (!isVisible()) return;
   if (auto_range_) autoRange();
+  QSize rect_px = axisRect()->size();
+  if (equal_aspect_) widenToEqualAspect(rect_px);
   beforeReplot();
   replot(QCustomPlot::rpQueuedRefresh);
+  // the replot laid the plot out anew (first show, wider tick labels): fit again for the new
+  // rect, a few times at most, since the new ranges can change the labels once more
+  for (int pass = 0; equal_aspect_ && pass < 3 && axisRect()->size() != rect_px; ++pass) {
+    rect_px = axisRect()->size();
+    if (auto_range_) autoRange();
+    widenToEqualAspect(rect_px);
+    replot(QCustomPlot::rpQueuedRefresh);
+  }
   ++replots_;
+}
+
+void EqPlot::widenToEqualAspect(const QSize& rect_px) {
+  if (rect_px.width() <= 0 || rect_px.height() <= 0) return;
+  const QCPRange x = xAxis->range(), y = yAxis->range();
+  const double x_per_px = x.size() / rect_px.width(), y_per_px = y.size() / rect_px.height();
+  if (x_per_px < y_per_px)
+    xAxis->setRange(x.center(), y_per_px * rect_px.width(), Qt::AlignCenter);
+  else
+    yAxis->setRange(y.center(), x_per_px * rect_px.height(), Qt::AlignCenter);
+}
+
+void EqPlot::prepareExport(const QSize& size_px) {
+  saved_x_ = xAxis->range();
+  saved_y_ = yAxis->range();
+  if (auto_range_) autoRange();
+  if (!equal_aspect_) return;
+  // the axis rect at the export size (updateLayout is what a replot does first)
+  const QRect screen = viewport();
+  setViewport(QRect(QPoint(0, 0), size_px));
+  updateLayout();
+  widenToEqualAspect(axisRect()->size());
+  setViewport(screen);
+  updateLayout();
+}
+
+void EqPlot::restoreAfterExport() {
+  xAxis->setRange(saved_x_);
+  yAxis->setRange(saved_y_);
+  scheduleReplot();
+}
+
+void EqPlot::resizeEvent(QResizeEvent* event) {
+  QCustomPlot::resizeEvent(event);
+  if (equal_aspect_) scheduleReplot();  // the aspect depends on the size
 }
 
 void EqPlot::showEvent(QShowEvent* event) {

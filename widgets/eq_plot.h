@@ -23,6 +23,13 @@ class EqPlot : public QCustomPlot {
   /// Number of replots done (tests check the coalescing).
   int replotCount() const { return replots_; }
   QSize sizeHint() const override { return {420, 300}; }
+  /// true: a unit is as long on x as on y (hand positions, stiffness ellipses), on screen and
+  /// in exports.
+  bool equalAspect() const { return equal_aspect_; }
+  /// Lays the plot out as an export of `size_px` would, fits the data (until the user pans or
+  /// zooms) and keeps the aspect for that size. exportPlot calls it; restoreAfterExport undoes it.
+  void prepareExport(const QSize& size_px);
+  void restoreAfterExport();
   QSize minimumSizeHint() const override { return {200, 150}; }
 
  signals:
@@ -32,6 +39,8 @@ class EqPlot : public QCustomPlot {
  protected:
   void contextMenuEvent(QContextMenuEvent* event) override;
   void showEvent(QShowEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void setEqualAspect(bool on) { equal_aspect_ = on; }
   /// Called just before each coalesced replot (e.g. to keep an aspect ratio).
   virtual void beforeReplot() {}
   /// Fits the axes to the data; called before a replot until the user pans or zooms.
@@ -45,10 +54,15 @@ class EqPlot : public QCustomPlot {
 
  private:
   void replotNow();
+  /// Widens the x or the y range about its centre until a unit is as long on both axes in an
+  /// axis rect of `rect_px`: ranges only grow, so nothing fitted leaves the view.
+  void widenToEqualAspect(const QSize& rect_px);
   QString title_;
   QTimer replot_timer_;
   int replots_{0};
   bool auto_range_{true};
+  bool equal_aspect_{false};
+  QCPRange saved_x_, saved_y_;
 };
 
 }  // namespace eq

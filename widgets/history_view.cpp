@@ -13,6 +13,10 @@ HistoryView::HistoryView(QWidget* parent) : QTreeWidget(parent) {
   header()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
   header()->setSectionResizeMode(2, QHeaderView::Stretch);
   header()->setStretchLastSection(true);
+  // long results wrap in their row instead of being cut at the panel's edge
+  setWordWrap(true);
+  setUniformRowHeights(false);
+  setTextElideMode(Qt::ElideNone);
   setToolTip(tr("Grid evaluations, parameter edits (with the sample count at which they applied) "
                 "and resets"));
 }
@@ -25,7 +29,7 @@ void HistoryView::setHistory(const std::vector<HistoryEntry>& history) {
 void HistoryView::appendEntry(const HistoryEntry& e) {
   QString text = QString::fromStdString(e.note);
   if (e.event == "evaluation")
-    text = tr("grid error %1 ± %2 mm, mean u %3").arg(e.grid_mean_error_mm, 0, 'f', 2)
+    text = tr("grid %1 ± %2 mm, mean u %3").arg(e.grid_mean_error_mm, 0, 'f', 2)
                .arg(e.grid_sd_error_mm, 0, 'f', 2).arg(e.grid_mean_stimulation, 0, 'f', 3) +
            (e.note.empty() ? QString() : "  (" + QString::fromStdString(e.note) + ")");
   auto* item = new QTreeWidgetItem(this, {QString::number(e.samples), QString::fromStdString(e.event), text});

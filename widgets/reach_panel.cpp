@@ -9,6 +9,11 @@
 #include <QVBoxLayout>
 
 namespace eq {
+namespace {
+QString samplesText(int n) {
+  return n == 1 ? QObject::tr("1 sample") : QObject::tr("%1 samples").arg(n);
+}
+}  // namespace
 
 ReachPanel::ReachPanel(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
@@ -37,6 +42,9 @@ ReachPanel::ReachPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("feedback gain"), gain_);
   form->addRow(tr("playback"), speed_);
   layout->addLayout(form);
+  model_ = new QLabel(this);
+  model_->setWordWrap(true);
+  layout->addWidget(model_);
   target_ = new QLabel(tr("no target yet"), this);
   target_->setWordWrap(true);
   layout->addWidget(target_);
@@ -59,6 +67,24 @@ double ReachPanel::playbackSpeed() const { return speed_->currentData().toDouble
 
 void ReachPanel::setFeedbackSteps(int steps) { steps_->setValue(steps); }
 
+void ReachPanel::clear() {
+  target_->setText(tr("no target yet"));
+  phases_->clear();
+}
+
+void ReachPanel::setModelState(int samples, bool noisy_plant) {
+  samples_ = samples;
+  noisy_plant_ = noisy_plant;
+  if (samples < kFewSamples) {
+    model_->setText(tr("The model has seen %1: babble first (Step or Run), or a reach is a "
+                       "guess.").arg(samplesText(samples)));
+    model_->setStyleSheet("color: #b05000;");
+  } else {
+    model_->setText(tr("The model has learnt from %1.").arg(samplesText(samples)));
+    model_->setStyleSheet(QString());
+  }
+}
+
 void ReachPanel::startTarget(const Eigen::Vector2d& x) {
   target_->setText(tr("target (%1, %2) m").arg(x.x(), 0, 'f', 4).arg(x.y(), 0, 'f', 4));
   phases_->clear();
@@ -70,8 +96,16 @@ void ReachPanel::addPhase(const ReachPhase& p) {
   if (p.index == 0 && !p.reachable)
     line += tr("  — unreachable on the model (closest %1 mm away)").arg(1e3 * p.model_gap_m, 0, 'f', 1);
   if (!p.settled) line += tr("  (did not settle)");
+  if (p.index == 0) policy_error_m_ = p.error_m;
   auto* item = new QListWidgetItem(line, phases_);
   if (p.index == 0 && !p.reachable) item->setForeground(QColor(190, 20, 20));
+  if (p.index == 0 && samples_ < kFewSamples)
+    new QListWidgetItem(tr("  untrained model (%1): babble first").arg(samplesText(samples_)), phases_);
+  // eq. 8 corrects with the measured hand: on a plant with sensor noise or hysteresis the
+  // correction can chase the noise, and each move starts from where the last one left the arm
+  if (p.last && p.index > 0 && noisy_plant_ && p.error_m > policy_error_m_)
+    new QListWidgetItem(tr("  feedback raised the error: this plant has sensor noise and "
+                           "hysteresis; try 0 or 1 feedback steps"), phases_);
   phases_->scrollToBottom();
 }
 

@@ -30,6 +30,14 @@ class ReachPanel : public QWidget {
   void addPhase(const ReachPhase& phase);
   /// A new target: clears the list.
   void startTarget(const Eigen::Vector2d& x_ref_m);
+  /// No target, no phases (a new project, a reset, an evaluation moved the arm).
+  void clear();
+  /// What the model has learnt from: below kFewSamples a reach is a guess, and the panel says
+  /// so ("1 sample: babble first"). `noisy_plant`: the plant has sensor noise or hysteresis, so
+  /// feedback steps can raise the error; the panel explains it when they do.
+  void setModelState(int samples, bool noisy_plant);
+  bool modelUntrained() const { return samples_ < kFewSamples; }
+  static constexpr int kFewSamples = 20;
 
  signals:
   void playbackSpeedChanged(double factor);
@@ -38,8 +46,11 @@ class ReachPanel : public QWidget {
   QSpinBox* steps_;
   QDoubleSpinBox* gain_;
   QComboBox* speed_;
-  QLabel* target_;
+  QLabel *model_, *target_;
   QListWidget* phases_;
+  int samples_{0};
+  bool noisy_plant_{false};
+  double policy_error_m_{0.0};
 };
 
 }  // namespace eq

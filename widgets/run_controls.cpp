@@ -1,5 +1,6 @@
 #include "widgets/run_controls.h"
 
+#include <QAction>
 #include <QGridLayout>
 #include <QHeaderView>
 #include <QTableWidget>
@@ -90,15 +91,41 @@ RunControls::RunControls(QWidget* parent) : QWidget(parent) {
   layout->addWidget(result_);
   layout->addStretch(1);
 
-  connect(step_, &QPushButton::clicked, this, &RunControls::stepRequested);
-  connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(steps_->value()); });
-  connect(to_budget_, &QPushButton::clicked, this, &RunControls::runToBudgetRequested);
-  connect(pause_, &QPushButton::clicked, this, [this] {
+  step_action_ = addCommand(step_, tr("&Step one sample"), Qt::Key_F10);
+  run_action_ = addCommand(run_, tr("Run &N samples"), Qt::Key_F5);
+  to_budget_action_ = addCommand(to_budget_, tr("Run to &budget"), Qt::SHIFT | Qt::Key_F5);
+  pause_action_ = addCommand(pause_, tr("&Pause / resume"), Qt::Key_F6);
+  cancel_action_ = addCommand(cancel_, tr("&Cancel"), Qt::Key_Escape);
+  reset_action_ = addCommand(reset_, tr("&Reset learner…"), Qt::CTRL | Qt::Key_R);
+  connect(step_action_, &QAction::triggered, this, &RunControls::stepRequested);
+  connect(run_action_, &QAction::triggered, this, [this] { emit runRequested(steps_->value()); });
+  connect(to_budget_action_, &QAction::triggered, this, &RunControls::runToBudgetRequested);
+  connect(pause_action_, &QAction::triggered, this, [this] {
     if (paused_) emit resumeRequested();
     else emit pauseRequested();
   });
-  connect(cancel_, &QPushButton::clicked, this, &RunControls::cancelRequested);
-  connect(reset_, &QPushButton::clicked, this, &RunControls::resetRequested);
+  connect(cancel_action_, &QAction::triggered, this, &RunControls::cancelRequested);
+  connect(reset_action_, &QAction::triggered, this, &RunControls::resetRequested);
+  // idle with no project yet: nothing to pause or cancel
+  pause_action_->setEnabled(false);
+  cancel_action_->setEnabled(false);
+}
+
+QAction* RunControls::addCommand(QPushButton* button, const QString& menu_text,
+                                 const QKeySequence& key) {
+  auto* action = new QAction(menu_text, this);
+  action->setShortcut(key);
+  action->setStatusTip(button->toolTip());
+  connect(button, &QPushButton::clicked, action, &QAction::trigger);
+  connect(action, &QAction::changed, button, [action, button] {
+    button->setEnabled(action->isEnabled());
+  });
+  return action;
+}
+
+QList<QAction*> RunControls::runActions() const {
+  return {step_action_, run_action_, to_budget_action_, pause_action_, cancel_action_,
+          reset_action_};
 }
 
 int RunControls::runLength() const { return steps_->value(); }
@@ -107,11 +134,17 @@ void RunControls::setStatus(const RunStatus& s) {
   paused_ = s.activity == RunStatus::Activity::Paused;
   pause_->setText(paused_ ? tr("Resume") : tr("Pause"));
   const bool babbling = s.activity == RunStatus::Activity::Babbling;
-  pause_->setEnabled(babbling || paused_);
-  cancel_->setEnabled(s.busy() || paused_);
-  for (QPushButton* b : {step_, run_, to_budget_, reset_}) b->setEnabled(!s.busy());
-  if (s.total > 0) {
-    progress_->setFormat(babbling || paused_ ? tr("%v / %m steps") : tr("%v / %m"));
+  // the enabled state lives in the actions; the buttons follow them. A paused run is resumed or
+  // cancelled: a new run (or a reset) would silently discard it.
+  pause_action_->setEnabled(babbling || paused_);
+  cancel_action_->setEnabled(s.busy() || paused_);
+  for (QAction* a : {step_action_, run_action_, to_budget_action_})
+    a->setEnabled(!s.busy() && !paused_);
+  reset_action_->setEnabled(!s.busy());
+  if (babbling || paused_) {
+    showDatasetProgress();  // one unit: samples in the dataset, as the label says
+  } else if (s.total > 0) {
+    progress_->setFormat(tr("%v / %m"));
     progress_->setRange(0, s.total);
     progress_->setValue(s.done);
   } else if (s.busy()) {
@@ -119,8 +152,11 @@ void RunControls::setStatus(const RunStatus& s) {
   } else {
     showDatasetProgress();
   }
-  eta_->setText(s.eta_s >= 0 && (babbling || paused_) ? tr("time left: about %1").arg(formatDuration(s.eta_s))
-                                                      : QString());
+  QString run;
+  if ((babbling || paused_) && s.total > 0)
+    run = tr("this run: %1 of %2 samples").arg(s.done).arg(s.total);
+  if (s.eta_s >= 0 && babbling) run += tr(", about %1 left").arg(formatDuration(s.eta_s));
+  eta_->setText(run);
 }
 
 void RunControls::setSamples(int samples, int budget) {
@@ -128,6 +164,15 @@ void RunControls::setSamples(int samples, int budget) {
   budget_ = budget;
   samples_label_->setText(tr("dataset: %1 of %2 samples").arg(samples).arg(budget));
   if (progress_->format().contains(tr("samples"))) showDatasetProgress();
+}
+
+void RunControls::clearStep() {
+  info_->setText(tr("No step yet: press Step or Run."));
+  result_->clear();
+  eta_->clear();
+  for (int r = 0; r < table_->rowCount(); ++r)
+    for (int c = 0; c < table_->columnCount(); ++c)
+      if (table_->item(r, c)) table_->item(r, c)->setText("–");
 }
 
 void RunControls::showDatasetProgress() {

@@ -9,6 +9,8 @@
 
 #include "core/session/session_types.h"
 
+class QAction;
+class QKeySequence;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -28,8 +30,13 @@ class RunControls : public QWidget {
   /// Samples in the dataset and the budget (after a load or reset).
   void setSamples(int samples, int budget);
   void setMuscleNames(const std::vector<std::string>& names);
+  /// Back to "no step yet" (a new project, a reset).
+  void clearStep();
   /// Everything the last step shows, as text (tests).
   QString stepText() const;
+  /// The run commands with their shortcuts, for the Run menu. Each button triggers its action
+  /// and follows its enabled state: menu and panel cannot disagree.
+  QList<QAction*> runActions() const;
   int runLength() const;
   QPushButton* stepButton() const { return step_; }
   QPushButton* runButton() const { return run_; }
@@ -45,7 +52,10 @@ class RunControls : public QWidget {
   void resetRequested();
 
  private:
+  QAction* addCommand(QPushButton* button, const QString& menu_text, const QKeySequence& key);
   QPushButton *step_, *run_, *to_budget_, *pause_, *cancel_, *reset_;
+  QAction *step_action_, *run_action_, *to_budget_action_, *pause_action_, *cancel_action_,
+      *reset_action_;
   QSpinBox* steps_;
   QProgressBar* progress_;
   QLabel *eta_, *samples_label_, *info_, *result_;

@@ -9,14 +9,39 @@ StiffnessEllipsePlot::StiffnessEllipsePlot(QWidget* parent)
     : EqPlot(tr("Stiffness ellipse"), parent) {
   xAxis->setLabel(tr("Fx (N/m)"));
   yAxis->setLabel(tr("Fy (N/m)"));
-  setToolTip(tr("Hand stiffness ellipse: the force F = K d [N/m] for unit hand displacements d, measured by probing the "
-                "settled arm with small hand forces. Right-click to export."));
+  setToolTip(tr("<p>Hand stiffness ellipse: the force F = K d for unit hand displacements d, "
+                "measured by pushing the settled hand with small forces.</p>"));
   legendBelow(2);
+  setEqualAspect(true);  // N/m on both axes: the ellipse's shape is the stiffness's
+  // few ticks: five-digit labels side by side would run into each other
+  for (QCPAxis* a : {xAxis, yAxis}) {
+    a->ticker()->setTickCount(4);
+    a->setNumberFormat("g");
+    a->setNumberPrecision(4);
+  }
   // the numbers in a line above the plot
   caption_ = new QCPTextElement(this, tr("no stiffness measured yet: reach a target"),
                                 QFont(font().family(), std::max(7, font().pointSize() - 2)));
   plotLayout()->insertRow(0);
   plotLayout()->addElement(0, 0, caption_);
+  connect(&play_timer_, &QTimer::timeout, this, [this] {
+    if (pending_.empty()) {
+      play_timer_.stop();
+      emit referencesPlayed();
+      return;
+    }
+    references_.push_back(pending_.front());
+    pending_.erase(pending_.begin());
+    rebuild();
+  });
+}
+
+void StiffnessEllipsePlot::playReferences(
+    const std::vector<std::pair<QString, StiffnessResult>>& r, int interval_ms) {
+  references_.clear();
+  pending_ = r;
+  rebuild();
+  play_timer_.start(std::max(1, interval_ms));
 }
 
 void StiffnessEllipsePlot::setCurrent(const StiffnessResult& stiffness, const QString& label) {
@@ -26,6 +51,8 @@ void StiffnessEllipsePlot::setCurrent(const StiffnessResult& stiffness, const QS
 }
 
 void StiffnessEllipsePlot::setReferences(const std::vector<std::pair<QString, StiffnessResult>>& r) {
+  play_timer_.stop();
+  pending_.clear();
   references_ = r;
   rebuild();
 }
@@ -52,10 +79,15 @@ void StiffnessEllipsePlot::rebuild() {
       ellipse(references_[i].second, references_[i].first, QPen(blues[std::min<size_t>(i, 3)], 1.8));
   if (current_.ok) {
     ellipse(current_, current_label_, QPen(QColor(210, 40, 30), 2.4));
-    caption_->setText(tr("eigenvalues %1 / %2 N/m, axis %3°")
+    // whole degrees as an integer: no "-0"
+    const int axis_deg = static_cast<int>(std::lround(current_.major_axis_angle_rad * 180 / M_PI));
+    caption_->setText(tr("eigenvalues %1 / %2 N/m, major axis at %3°")
                           .arg(current_.eigenvalues_N_per_m[0], 0, 'f', 0)
                           .arg(current_.eigenvalues_N_per_m[1], 0, 'f', 0)
-                          .arg(current_.major_axis_angle_rad * 180 / M_PI, 0, 'f', 0));
+                          .arg(axis_deg));
+  } else {
+    caption_->setText(current_label_.isEmpty() ? tr("no stiffness measured yet: reach a target")
+                                               : current_label_);
   }
   scheduleReplot();
 }
@@ -67,9 +99,9 @@ void StiffnessEllipsePlot::autoRange() {
   };
   grow(current_);
   for (const auto& ref : references_) grow(ref.second);
+  // the largest ellipse whole; EqPlot widens one axis for the 1:1 aspect
   yAxis->setRange(-1.15 * r, 1.15 * r);
   xAxis->setRange(-1.15 * r, 1.15 * r);
-  xAxis->setScaleRatio(yAxis, 1.0);
 }
 
 QString StiffnessEllipsePlot::csv() const {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <QString>
+#include <QTimer>
 #include <utility>
 #include <vector>
 
@@ -17,12 +18,21 @@ class StiffnessEllipsePlot : public EqPlot {
  public:
   explicit StiffnessEllipsePlot(QWidget* parent = nullptr);
 
-  /// The stiffness at the current posture; `ok` false clears it.
+  /// The stiffness at the current posture; `ok` false clears it and shows `label` (why there is
+  /// none) in its place.
   void setCurrent(const StiffnessResult& stiffness, const QString& label);
   /// Reference ellipses (replaces the previous ones).
   void setReferences(const std::vector<std::pair<QString, StiffnessResult>>& references);
+  /// The same, one ellipse every `interval_ms` (the stiffness growing batch by batch of
+  /// projections); referencesPlayed() follows the last.
+  void playReferences(const std::vector<std::pair<QString, StiffnessResult>>& references,
+                      int interval_ms = 700);
+  int referenceCount() const { return static_cast<int>(references_.size()); }
   bool hasCurrent() const { return current_.ok; }
   QString csv() const override;
+
+ signals:
+  void referencesPlayed();
 
  protected:
   void autoRange() override;
@@ -31,7 +41,8 @@ class StiffnessEllipsePlot : public EqPlot {
   void rebuild();
   StiffnessResult current_;
   QString current_label_;
-  std::vector<std::pair<QString, StiffnessResult>> references_;
+  std::vector<std::pair<QString, StiffnessResult>> references_, pending_;
+  QTimer play_timer_;
   std::vector<QCPCurve*> curves_;
   QCPTextElement* caption_;
 };

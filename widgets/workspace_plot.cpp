@@ -14,10 +14,12 @@ WorkspacePlot::WorkspacePlot(QWidget* parent) : EqPlot(tr("Workspace samples"), 
   circle_curve_ = new QCPCurve(xAxis, yAxis);
   circle_curve_->setPen(QPen(QColor(20, 150, 60), 1.5));
   circle_curve_->setName(tr("circle"));
-  setToolTip(tr("Workspace (paper Fig. 5a): training targets, sampled equilibria with and without "
-                "exploration noise, x0, the evaluation grid and where its reaches ended, the hand "
-                "path of the circle evaluation. Right-click to export."));
+  // rich text: Qt wraps it instead of drawing one screen-wide line
+  setToolTip(tr("<p>Workspace (paper Fig. 5a): training targets, sampled equilibria, x0, the "
+                "grid and where its reaches ended, the circle's hand path. Right-click to "
+                "export.</p>"));
   legendBelow(3);
+  setEqualAspect(true);  // metres on both axes
 }
 
 QCPGraph* WorkspacePlot::scatter(const QColor& color, QCPScatterStyle::ScatterShape shape,
@@ -41,7 +43,7 @@ void WorkspacePlot::setSession(const std::vector<Eigen::Vector2d>& training,
   auto fill = [](QCPGraph* g, const std::vector<Eigen::Vector2d>& pts) {
     QVector<double> x, y;
     for (const Eigen::Vector2d& p : pts) x << p.x(), y << p.y();
-    g->setData(x, y, true);
+    g->setData(x, y);  // not sorted by x: QCustomPlot sorts (a false "sorted" hid points)
   };
   fill(training_graph_, training_);
   fill(grid_graph_, grid_);
@@ -94,9 +96,11 @@ void WorkspacePlot::setCircleResult(const CircleEvaluation& circle) {
   scheduleReplot();
 }
 
-void WorkspacePlot::beforeReplot() {
-  // metres on both axes: keep the workspace undistorted
-  xAxis->setScaleRatio(yAxis, 1.0);
+void WorkspacePlot::autoRange() {
+  // every point with a margin, so that markers on the edge are drawn whole
+  rescaleAxes();
+  xAxis->scaleRange(1.1, xAxis->range().center());
+  yAxis->scaleRange(1.1, yAxis->range().center());
 }
 
 QString WorkspacePlot::csv() const {

@@ -29,7 +29,7 @@ class WorkspacePlot : public EqPlot {
   QString csv() const override;
 
  protected:
-  void beforeReplot() override;
+  void autoRange() override;
 
  private:
   QCPGraph* scatter(const QColor& color, QCPScatterStyle::ScatterShape shape, double size,

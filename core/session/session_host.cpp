@@ -46,7 +46,10 @@ void SessionHost::resume() {
   post([w = worker_] { w->resumeRun(); });
 }
 void SessionHost::cancel() {
-  if (worker_) worker_->requestCancel();
+  if (!worker_) return;
+  worker_->requestCancel();
+  // a paused run has no step left to notice the cancel: end it explicitly
+  post([w = worker_] { w->endPausedRun(); });
 }
 void SessionHost::resetLearner() {
   post([w = worker_] { w->resetLearner(); });

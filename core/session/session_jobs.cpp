@@ -239,6 +239,10 @@ void SessionWorker::evaluateCircle() {
   if (!session_ || shutdown_.load()) return;
   Session& s = *session_;
   const EvaluationConfig& e = s.project.evaluation;
+  if (!e.circle_enabled) {
+    emit failed("circle evaluation is off in this project (evaluation.circle_enabled)");
+    return;
+  }
   setStatus(RunStatus::Activity::Evaluating,
             QString("circle: %1 targets in %2 s").arg(e.circle_targets).arg(e.circle_duration_s));
   beginJob();
@@ -252,8 +256,15 @@ void SessionWorker::evaluateCircle() {
   ev.message = QString::fromStdString(ev.circle.message);
   endJob();
   s.nullspace_valid = false;
-  if (ev.ok) emit evaluationDone(ev);
-  else if (!shutdown_.load()) emit failed("circle evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  if (ev.ok) {
+    appendHistory({ev.samples, "circle", 0, 0, 0,
+                   QString("mean distance from the circle %1 mm (held to equilibrium %2 mm)")
+                       .arg(ev.circle.mean_path_error_mm, 0, 'f', 2)
+                       .arg(ev.circle.static_path_error_mm, 0, 'f', 2).toStdString()});
+    emit evaluationDone(ev);
+  } else if (!shutdown_.load()) {
+    emit failed("circle evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  }
   emit plantChanged(s.plant->snapshot());
   idle();
 }
@@ -262,6 +273,10 @@ void SessionWorker::evaluateStiffness() {
   if (!session_ || shutdown_.load()) return;
   Session& s = *session_;
   const StiffnessModulationConfig& c = s.project.evaluation.stiffness;
+  if (!s.project.evaluation.stiffness_enabled) {
+    emit failed("stiffness evaluation is off in this project (evaluation.stiffness_enabled)");
+    return;
+  }
   setStatus(RunStatus::Activity::Evaluating,
             QString("stiffness modulation: %1 projections with and without feedback")
                 .arg(c.projections), 0, 2);
@@ -281,8 +296,24 @@ void SessionWorker::evaluateStiffness() {
   ev.message = QString::fromStdString(ev.with_feedback.message + ev.without_feedback.message);
   endJob();
   s.nullspace_valid = false;
-  if (ev.ok) emit evaluationDone(ev);
-  else if (!shutdown_.load()) emit failed("stiffness evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  if (ev.ok) {
+    QString note = QString("hand drift %1 mm with feedback, %2 mm without")
+                       .arg(ev.with_feedback.max_drift_mm, 0, 'f', 2)
+                       .arg(ev.without_feedback.max_drift_mm, 0, 'f', 2);
+    const auto& ellipses = ev.with_feedback.ellipses;
+    if (ellipses.size() >= 2 && ellipses.front().second.ok && ellipses.back().second.ok)
+      note += QString("; stiffness %1 / %2 N/m at %3 projections, %4 / %5 at %6")
+                  .arg(ellipses.front().second.eigenvalues_N_per_m[0], 0, 'f', 0)
+                  .arg(ellipses.front().second.eigenvalues_N_per_m[1], 0, 'f', 0)
+                  .arg(ellipses.front().first)
+                  .arg(ellipses.back().second.eigenvalues_N_per_m[0], 0, 'f', 0)
+                  .arg(ellipses.back().second.eigenvalues_N_per_m[1], 0, 'f', 0)
+                  .arg(ellipses.back().first);
+    appendHistory({ev.samples, "stiffness", 0, 0, 0, note.toStdString()});
+    emit evaluationDone(ev);
+  } else if (!shutdown_.load()) {
+    emit failed("stiffness evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  }
   emit plantChanged(s.plant->snapshot());
   idle();
 }

@@ -231,6 +231,13 @@ void SessionWorker::resumeRun() {
   }
 }
 
+void SessionWorker::endPausedRun() {
+  if (!paused_) return;
+  paused_ = false;
+  run_total_ = run_done_;
+  idle();
+}
+
 void SessionWorker::babbleNext() {
   run_scheduled_ = false;
   if (!session_ || shutdown_.load()) return;

@@ -52,6 +52,8 @@ class SessionWorker : public QObject {
   void runSteps(int steps);
   void pauseRun();
   void resumeRun();
+  /// Ends a paused run (a cancel while paused): the status goes back to idle.
+  void endPausedRun();
   /// A new learner with the current settings (dataset and network dropped).
   void resetLearner();
   /// Applies one setting (dotted key, see setting_fields.h) from the next step on.

@@ -33,8 +33,7 @@ const QString kRobotFast = EQ_PROJECTS_DIR "/pneumatic-robot-fast.json";
 // all text a panel shows: its labels and list rows (what a user reads)
 QString shownText(const QWidget* panel) {
   QStringList parts;
-  for (const QLabel* l : panel->findChildren<QLabel*>())
-    if (l->isVisibleTo(panel->window())) parts << l->text();
+  for (const QLabel* l : panel->findChildren<QLabel*>()) parts << l->text();
   for (const QListWidget* list : panel->findChildren<QListWidget*>())
     for (int i = 0; i < list->count(); ++i) parts << list->item(i)->text();
   return parts.join('\n');

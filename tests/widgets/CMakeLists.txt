@@ -7,3 +7,4 @@ eq_add_test(test_parameter_panel SOURCES test_parameter_panel.cpp LIBS eq::widge
 eq_add_test(test_cocontraction_panel SOURCES test_cocontraction_panel.cpp LIBS eq::widgets)
 eq_add_test(test_run_controls SOURCES test_run_controls.cpp LIBS eq::widgets)
 eq_add_test(test_plots SOURCES test_plots.cpp LIBS eq::widgets)
+eq_add_test(test_reach_panel SOURCES test_reach_panel.cpp LIBS eq::widgets)

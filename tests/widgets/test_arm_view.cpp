@@ -103,7 +103,43 @@ class TestArmView : public QObject {
     const QColor c = image.pixelColor(mid.toPoint());
     QVERIFY2(c.red() > c.blue(), qPrintable(c.name()));
   }
+
+  // issue 12 item 9: the circle's hand path is played over the circle, then stays drawn
+  void aPlayedPathGrowsAndEnds() {
+    ArmView view;
+    view.resize(400, 300);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    std::vector<double> t;
+    std::vector<Eigen::Vector2d> hand, circle;
+    for (int i = 0; i < 50; ++i) {
+      const double a = 2 * M_PI * i / 50;
+      t.push_back(0.01 * (i + 1));  // half a second
+      hand.emplace_back(0.5 + 0.05 * std::cos(a), 0.05 * std::sin(a));
+      circle.push_back(hand.back());
+    }
+    QSignalSpy played(&view, &ArmView::pathPlayed);
+    view.playPath(t, hand, circle, 1.0);
+    QVERIFY(view.playingPath());
+    QVERIFY(view.pathPointsShown() < 50);
+    QVERIFY(played.wait(3000));
+    QCOMPARE(view.pathPointsShown(), 50);
+    view.playPath(t, hand, circle, 0.0);  // instant
+    QCOMPARE(played.count(), 2);
+    view.clearPath();
+    QCOMPARE(view.pathPointsShown(), 0);
+  }
+
+  void theHintIsShownUntilCleared() {
+    ArmView view;
+    view.setHint("Step or Run to babble; click to reach");
+    QCOMPARE(view.hint(), QString("Step or Run to babble; click to reach"));
+    QVERIFY(!view.grab().isNull());
+    view.setHint({});
+    QVERIFY(view.hint().isEmpty());
+  }
 };
+
 
 QTEST_MAIN(TestArmView)
 #include "test_arm_view.moc"

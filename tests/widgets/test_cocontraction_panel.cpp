@@ -2,6 +2,7 @@
 #include <QtTest>
 
 #include <QCheckBox>
+#include <QLabel>
 #include <QSlider>
 
 #include "widgets/cocontraction_panel.h"
@@ -55,7 +56,35 @@ class TestCocontractionPanel : public QObject {
     QCOMPARE(panel.levelSlider()->value(), 0);
     QCOMPARE(requested.count(), 0);
   }
+
+  // issue 12 item 5: a new project leaves no drift or stiffness of the previous one
+  void clearLeavesNoStaleText() {
+    CocontractionPanel panel;
+    NullspaceState s;
+    s.done = true;
+    s.requested = 20;
+    s.projections = 20;
+    s.drift_mm = 0.4;
+    auto k = std::make_shared<StiffnessResult>();
+    k->ok = true;
+    k->eigenvalues_N_per_m << 54, 5216738;
+    s.stiffness = k;
+    panel.setState(s);
+    auto shown = [&] {
+      QString all;
+      for (QLabel* l : panel.findChildren<QLabel*>()) all += l->text() + "\n";
+      return all;
+    };
+    QVERIFY(shown().contains("N/m"));
+    QSignalSpy requested(&panel, &CocontractionPanel::nullspaceRequested);
+    panel.clear();
+    QVERIFY2(!shown().contains("N/m") && !shown().contains("drift"), qPrintable(shown()));
+    QCOMPARE(requested.count(), 0);
+    panel.setStiffnessNote("No stiffness shown: the arm did not settle at this target.");
+    QVERIFY(shown().contains("did not settle"));
+  }
 };
+
 
 QTEST_MAIN(TestCocontractionPanel)
 #include "test_cocontraction_panel.moc"

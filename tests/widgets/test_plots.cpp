@@ -109,6 +109,100 @@ class TestPlots : public QObject {
     QVERIFY(error.contains("unknown format"));
   }
 
+  // issue 12 item 1: points given in any order are all in view (a false "sorted" hid some)
+  void theWorkspaceShowsEveryTargetAndKeepsOneToOne() {
+    WorkspacePlot plot;
+    plot.resize(500, 300);
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    // a star around x0, rays in turn: x goes up and down along the list
+    std::vector<Eigen::Vector2d> star;
+    const Eigen::Vector2d x0(0.45, -0.1);
+    for (int step = 1; step <= 3; ++step)
+      for (int ray = 0; ray < 8; ++ray) {
+        const double a = 2 * M_PI * ray / 8;
+        star.push_back(x0 + 0.03 * step * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+    plot.setSession(star, {x0 + Eigen::Vector2d(0.1, 0.12)}, x0, {});
+    QTest::qWait(200);
+    const QCPRange x = plot.xAxis->range(), y = plot.yAxis->range();
+    for (const Eigen::Vector2d& t : star)
+      QVERIFY2(x.contains(t.x()) && y.contains(t.y()), qPrintable(QString("%1, %2").arg(t.x()).arg(t.y())));
+    QVERIFY(x.contains(0.55) && y.contains(0.02));
+    const double ratio = (plot.axisRect()->width() / x.size()) / (plot.axisRect()->height() / y.size());
+    QVERIFY2(std::abs(ratio - 1) < 0.02, qPrintable(QString::number(ratio)));
+  }
+
+  // item 7: an export of another shape than the window keeps 1:1 (the circle stays a circle)
+  void anEqualAspectExportKeepsOneToOne() {
+    WorkspacePlot plot;
+    plot.resize(400, 400);
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    plot.setSession({{0.4, 0.0}, {0.5, 0.1}}, {}, {0.45, 0.05}, {});
+    QTest::qWait(200);
+    plot.prepareExport(QSize(1200, 500));
+    // the layout at the export's size, as savePng does it
+    plot.setViewport(QRect(0, 0, 1200, 500));
+    plot.plotLayout()->update(QCPLayoutElement::upPreparation);
+    plot.plotLayout()->update(QCPLayoutElement::upMargins);
+    plot.plotLayout()->update(QCPLayoutElement::upLayout);
+    const QCPRange x = plot.xAxis->range(), y = plot.yAxis->range();
+    const double ratio = (plot.axisRect()->width() / x.size()) / (plot.axisRect()->height() / y.size());
+    QVERIFY2(std::abs(ratio - 1) < 0.02, qPrintable(QString::number(ratio)));
+    plot.setViewport(plot.rect());
+    plot.restoreAfterExport();
+  }
+
+  // item 7: the ellipse whole, few tick labels, the axis angle without "-0"
+  void theStiffnessEllipseFitsAndItsAngleHasNoMinusZero() {
+    StiffnessEllipsePlot plot;
+    plot.resize(520, 260);
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    StiffnessResult k;
+    k.ok = true;
+    k.stiffness_N_per_m << 7000, 0, 0, 900;
+    k.eigenvalues_N_per_m << 900, 7000;
+    k.major_axis_angle_rad = -0.004;  // -0.2 degrees
+    plot.setCurrent(k, "now");
+    QTest::qWait(200);
+    QVERIFY(plot.xAxis->range().contains(7000) && plot.xAxis->range().contains(-7000));
+    QVERIFY(plot.yAxis->range().contains(900) && plot.yAxis->range().contains(-900));
+    const double ratio = (plot.axisRect()->width() / plot.xAxis->range().size()) /
+                         (plot.axisRect()->height() / plot.yAxis->range().size());
+    QVERIFY2(std::abs(ratio - 1) < 0.02, qPrintable(QString::number(ratio)));
+    QVERIFY(plot.xAxis->tickVectorLabels().size() <= 6);
+    const QString caption = plot.csv();
+    QVERIFY(!plot.grab().isNull());
+    QString shown;
+    for (int i = 0; i < plot.plotLayout()->elementCount(); ++i)
+      if (auto* t = qobject_cast<QCPTextElement*>(plot.plotLayout()->elementAt(i))) shown += t->text();
+    QVERIFY2(shown.contains("at 0°") && !shown.contains("-0"), qPrintable(shown));
+    // no stiffness: the reason in its place, not the old numbers
+    plot.setCurrent({}, "No stiffness shown: the arm did not settle at this target.");
+    QVERIFY(!plot.hasCurrent());
+    shown.clear();
+    for (int i = 0; i < plot.plotLayout()->elementCount(); ++i)
+      if (auto* t = qobject_cast<QCPTextElement*>(plot.plotLayout()->elementAt(i))) shown += t->text();
+    QVERIFY2(shown.contains("did not settle") && !shown.contains("N/m"), qPrintable(shown));
+  }
+
+  // item 9: the stiffness evaluation's ellipses appear one batch after the other
+  void referencesPlayOneAfterTheOther() {
+    StiffnessEllipsePlot plot;
+    StiffnessResult k;
+    k.ok = true;
+    k.stiffness_N_per_m << 300, 0, 0, 100;
+    k.eigenvalues_N_per_m << 100, 300;
+    QSignalSpy played(&plot, &StiffnessEllipsePlot::referencesPlayed);
+    plot.playReferences({{"0", k}, {"100", k}, {"200", k}}, 50);
+    QCOMPARE(plot.referenceCount(), 0);
+    QTRY_COMPARE(plot.referenceCount(), 1);
+    QTRY_COMPARE(plot.referenceCount(), 3);
+    QTRY_COMPARE(played.count(), 1);
+  }
+
   void errorCurveCsvHasTheEvaluations() {
     ErrorCurvePlot err;
     err.appendEntry({50, "evaluation", 12.5, 3.0, 0.12, ""});

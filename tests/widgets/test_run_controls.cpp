@@ -1,7 +1,9 @@
 // Tests for widgets/run_controls: buttons ask for steps and runs; status and steps are shown.
 #include <QtTest>
 
+#include <QAction>
 #include <QLabel>
+#include <QProgressBar>
 #include <QPushButton>
 
 #include "widgets/run_controls.h"
@@ -64,6 +66,63 @@ class TestRunControls : public QObject {
     QVERIFY(all.contains("0.200"));  // u before noise
     QVERIFY(all.contains("4.20 mm"));
     QVERIFY(all.contains("12 of 200"));
+  }
+
+  // issue 12 item 2: the menu's actions and the buttons share one enabled state
+  void actionsAndButtonsShareTheirEnabledState() {
+    RunControls c;
+    const QList<QAction*> actions = c.runActions();
+    QCOMPARE(actions.size(), 6);
+    auto buttonOf = [&](QAction* a) {
+      for (QPushButton* b : c.findChildren<QPushButton*>())
+        if (a->text().remove('&').startsWith(b->text()) ||
+            (b == c.pauseButton() && a->text().contains("Pause")))
+          return b;
+      return static_cast<QPushButton*>(nullptr);
+    };
+    for (const RunStatus::Activity activity :
+         {RunStatus::Activity::Idle, RunStatus::Activity::Babbling, RunStatus::Activity::Paused,
+          RunStatus::Activity::Evaluating, RunStatus::Activity::Reaching}) {
+      RunStatus s;
+      s.activity = activity;
+      s.total = 10;
+      c.setStatus(s);
+      for (QAction* a : actions) {
+        QPushButton* b = buttonOf(a);
+        QVERIFY2(b, qPrintable(a->text()));
+        QCOMPARE(a->isEnabled(), b->isEnabled());
+      }
+      // a run in progress or paused cannot be replaced by a new one, nor reset while busy
+      const bool running = activity != RunStatus::Activity::Idle;
+      QCOMPARE(c.stepButton()->isEnabled(), !running);
+    }
+    // a paused run is resumed or cancelled, not reset without a word: reset stays (it asks)
+    RunStatus paused;
+    paused.activity = RunStatus::Activity::Paused;
+    c.setStatus(paused);
+    QVERIFY(c.pauseButton()->isEnabled());
+    QVERIFY(actions.last()->isEnabled());
+    // the menu action triggers the same request as the button
+    QSignalSpy step(&c, &RunControls::stepRequested);
+    RunStatus idle;
+    c.setStatus(idle);
+    actions.first()->trigger();
+    QCOMPARE(step.count(), 1);
+  }
+
+  // item 8: the bar counts samples of the dataset while babbling, as the label does
+  void theProgressBarCountsSamples() {
+    RunControls c;
+    c.setSamples(56, 1200);
+    RunStatus s;
+    s.activity = RunStatus::Activity::Babbling;
+    s.done = 240;
+    s.total = 1144;
+    c.setSamples(296, 1200);
+    c.setStatus(s);
+    auto* bar = c.findChild<QProgressBar*>();
+    QCOMPARE(bar->text(), QString("296 / 1200 samples"));
+    QVERIFY(c.stepText().contains("296 of 1200 samples"));
   }
 
   void formatsDurations() {
