@@ -29,8 +29,11 @@ ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, 
     const bool small = window_->plantKind() != "human_arm";
     target_ = window_->armView()->snapshot().hand_m +
               (small ? Eigen::Vector2d(0.006, 0.004) : Eigen::Vector2d(0.03, 0.025));
-    shootStage("startup");
-    window_->session()->runSteps(steps_);
+    // once the views have drawn the new session and the worker is idle again
+    QTimer::singleShot(shots_dir_.isEmpty() ? 0 : 1000, this, [this] {
+      shootStage("startup");
+      window_->session()->runSteps(steps_);
+    });
   });
   connect(w, &SessionWorker::stepDone, this, [this](const StepSnapshot&) {
     // mid-babbling: half of the run done, the plots half filled

@@ -81,7 +81,7 @@ void StiffnessEllipsePlot::rebuild() {
     ellipse(current_, current_label_, QPen(QColor(210, 40, 30), 2.4));
     // whole degrees as an integer: no "-0"
     const int axis_deg = static_cast<int>(std::lround(current_.major_axis_angle_rad * 180 / M_PI));
-    caption_->setText(tr("eigenvalues %1 / %2 N/m, major axis at %3°")
+    caption_->setText(tr("%1 / %2 N/m, major axis %3°")
                           .arg(current_.eigenvalues_N_per_m[0], 0, 'f', 0)
                           .arg(current_.eigenvalues_N_per_m[1], 0, 'f', 0)
                           .arg(axis_deg));
@@ -102,6 +102,9 @@ void StiffnessEllipsePlot::autoRange() {
   // the largest ellipse whole; EqPlot widens one axis for the 1:1 aspect
   yAxis->setRange(-1.15 * r, 1.15 * r);
   xAxis->setRange(-1.15 * r, 1.15 * r);
+  // about one label per 70 pixels: "-1000" labels side by side must not touch
+  xAxis->ticker()->setTickCount(std::max(2, axisRect()->width() / 70));
+  yAxis->ticker()->setTickCount(std::max(2, axisRect()->height() / 50));
 }
 
 QString StiffnessEllipsePlot::csv() const {

@@ -172,13 +172,14 @@ class TestPlots : public QObject {
     const double ratio = (plot.axisRect()->width() / plot.xAxis->range().size()) /
                          (plot.axisRect()->height() / plot.yAxis->range().size());
     QVERIFY2(std::abs(ratio - 1) < 0.02, qPrintable(QString::number(ratio)));
-    QVERIFY(plot.xAxis->tickVectorLabels().size() <= 6);
-    const QString caption = plot.csv();
+    // room for five-digit labels: at least 45 pixels per tick
+    const int ticks = plot.xAxis->tickVectorLabels().size();
+    QVERIFY2(ticks >= 2 && ticks <= plot.axisRect()->width() / 45, qPrintable(QString::number(ticks)));
     QVERIFY(!plot.grab().isNull());
     QString shown;
     for (int i = 0; i < plot.plotLayout()->elementCount(); ++i)
       if (auto* t = qobject_cast<QCPTextElement*>(plot.plotLayout()->elementAt(i))) shown += t->text();
-    QVERIFY2(shown.contains("at 0°") && !shown.contains("-0"), qPrintable(shown));
+    QVERIFY2(shown.contains("axis 0°") && !shown.contains("-0"), qPrintable(shown));
     // no stiffness: the reason in its place, not the old numbers
     plot.setCurrent({}, "No stiffness shown: the arm did not settle at this target.");
     QVERIFY(!plot.hasCurrent());

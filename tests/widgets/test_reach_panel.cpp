@@ -43,7 +43,8 @@ class TestReachPanel : public QObject {
     QVERIFY(shown(panel).contains("untrained model"));
     panel.setModelState(300, false);
     QVERIFY(!panel.modelUntrained());
-    QVERIFY(!shown(panel).contains("babble first"));
+    panel.startTarget({0.5, 0.1});  // the next reach: the old log goes
+    QVERIFY2(!shown(panel).contains("babble first"), qPrintable(shown(panel)));
   }
 
   // item 6: on a plant with hysteresis, feedback that raised the error is explained
