@@ -130,6 +130,17 @@ void MainWindow::createDocks() {
   tabifyDockWidget(reach, cc);
   run->raise();
   reach->raise();
+  // Help > What's this: one or two sentences per panel (the manual has the rest)
+  arm_->setWhatsThis(tr("The arm at its current equilibrium, muscles coloured by activation. "
+                        "Click to reach a target; drag for a sequence."));
+  run_->setWhatsThis(tr("Goal-directed babbling: each sample reaches a training target with the "
+                        "policy plus exploration noise, stores (u, x) and retrains the model."));
+  reach_->setWhatsThis(tr("How a clicked target is reached: the policy (eq. 4), then feedback "
+                          "steps through the model's muscle Jacobian (eq. 8)."));
+  cocontraction_->setWhatsThis(tr("Stiffen the arm without moving the hand: steps in the "
+                                  "nullspace of the muscle Jacobian (eq. 14)."));
+  params_->setWhatsThis(tr("The project's settings; each field's tooltip gives its range."));
+  history_->setWhatsThis(tr("Evaluations, setting edits and resets, with the sample count."));
   QDockWidget* ws = addDock(workspace_, tr("Workspace"), "dock_workspace", Qt::RightDockWidgetArea);
   QDockWidget* err = addDock(error_, tr("Error curve"), "dock_error", Qt::RightDockWidgetArea);
   QDockWidget* sc = addDock(scatter_, tr("Flexor vs extensor"), "dock_scatter", Qt::RightDockWidgetArea);

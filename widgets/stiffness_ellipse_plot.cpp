@@ -4,6 +4,26 @@
 #include <cmath>
 
 namespace eq {
+namespace {
+
+// QCPTextElement does not wrap: a caption wider than a narrow plot would push the axes aside
+QString wrapToWidth(const QString& text, const QFontMetrics& metrics, int width_px) {
+  QStringList lines;
+  QString line;
+  for (const QString& word : text.split(' ', Qt::SkipEmptyParts)) {
+    const QString longer = line.isEmpty() ? word : line + ' ' + word;
+    if (!line.isEmpty() && metrics.horizontalAdvance(longer) > width_px) {
+      lines << line;
+      line = word;
+    } else {
+      line = longer;
+    }
+  }
+  if (!line.isEmpty()) lines << line;
+  return lines.join('\n');
+}
+
+}  // namespace
 
 StiffnessEllipsePlot::StiffnessEllipsePlot(QWidget* parent)
     : EqPlot(tr("Stiffness ellipse"), parent) {
@@ -102,8 +122,10 @@ void StiffnessEllipsePlot::autoRange() {
   // the largest ellipse whole; EqPlot widens one axis for the 1:1 aspect
   yAxis->setRange(-1.15 * r, 1.15 * r);
   xAxis->setRange(-1.15 * r, 1.15 * r);
-  // about one label per 70 pixels: "-1000" labels side by side must not touch
-  xAxis->ticker()->setTickCount(std::max(2, axisRect()->width() / 70));
+  caption_->setText(wrapToWidth(caption_->text().replace('\n', ' '),
+                                QFontMetrics(caption_->font()), std::max(80, width() - 16)));
+  // about one label per 60 pixels: "-1000" labels side by side must not touch
+  xAxis->ticker()->setTickCount(std::max(3, axisRect()->width() / 60));
   yAxis->ticker()->setTickCount(std::max(2, axisRect()->height() / 50));
 }
 

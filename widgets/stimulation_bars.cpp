@@ -51,6 +51,9 @@ void StimulationBars::setStimulation(const Eigen::VectorXd& u_policy, const Eige
 
 void StimulationBars::autoRange() {
   xAxis->setRange(-0.6, std::max<double>(1, names_.size()) - 0.4);
+  // muscle names upright when there is room for them, else turned (no "EEBiFBiE")
+  const bool crowded = axisRect()->width() < 42 * std::max<int>(1, names_.size());
+  xAxis->setTickLabelRotation(crowded ? 90 : 0);
   const double top = std::max({0.3, u_.size() ? u_.maxCoeff() : 0.0,
                                u_policy_.size() ? u_policy_.maxCoeff() : 0.0});
   yAxis->setRange(0, std::min(1.05, top * 1.25));

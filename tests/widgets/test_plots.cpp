@@ -198,10 +198,17 @@ class TestPlots : public QObject {
     k.eigenvalues_N_per_m << 100, 300;
     QSignalSpy played(&plot, &StiffnessEllipsePlot::referencesPlayed);
     plot.playReferences({{"0", k}, {"100", k}, {"200", k}}, 50);
-    QCOMPARE(plot.referenceCount(), 0);
-    QTRY_COMPARE(plot.referenceCount(), 1);
-    QTRY_COMPARE(plot.referenceCount(), 3);
-    QTRY_COMPARE(played.count(), 1);
+    QCOMPARE(plot.referenceCount(), 0);  // none at once
+    // they only ever grow, to all three (how many a poll sees in between depends on the load)
+    int last = 0;
+    bool shrank = false;
+    QVERIFY(QTest::qWaitFor([&] {
+      shrank = shrank || plot.referenceCount() < last;
+      last = plot.referenceCount();
+      return played.count() == 1;
+    }, 10000));
+    QVERIFY(!shrank);
+    QCOMPARE(plot.referenceCount(), 3);
   }
 
   void errorCurveCsvHasTheEvaluations() {
