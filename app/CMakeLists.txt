@@ -1,5 +1,5 @@
 add_executable(equilibria main.cpp cli.h application.cpp cli_common.cpp cli_settle.cpp cli_run.cpp
-  cli_robot.cpp)
+  cli_robot.cpp cli_stiffen.cpp beyond_report.h)
 # the method comparison and the paper's figures (QCustomPlot, exported offscreen)
 target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_report.cpp run_files.h run_files.cpp cli_figures.cpp
   figures/figures.h

@@ -22,6 +22,11 @@ struct UsageError : std::runtime_error {
 int settleCommand(const std::vector<std::string>& args);
 int runCommand(const std::vector<std::string>& args);
 int reachCommand(const std::vector<std::string>& args);
+/// `stiffen TRAINED_PROJECT [--target x,y] (--min-stiffness N | --scale S)`: stiffness on
+/// command by the drift-free nullspace walk; exit 1 when the request was not reached.
+int stiffenCommand(const std::vector<std::string>& args);
+/// `track TRAINED_PROJECT [--durations ...]`: circle error of the static and the tracking mode.
+int trackCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
 /// `equilibria gui [PROJECT] [--screenshot FILE] [--steps N] [--size WxH]`: the workbench.
 int guiCommand(const std::vector<std::string>& args);

@@ -10,8 +10,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/beyond_report.h"
 #include "app/cli.h"
 #include "core/eval/evaluation.h"
+#include "core/eval/paper_results.h"
 #include "core/eval/training_metrics.h"
 #include "core/learn/babbler.h"
 #include "core/project/plant_factory.h"
@@ -53,8 +55,12 @@ struct PaperGrid {
   const char* zero_components;
 };
 PaperGrid paperGrid(const Project& p) {
-  if (p.plant_kind == "human_arm") return {1.6, 1.1, "0 of 36"};
-  return {8.0, 4.0, "-"};  // the pneumatic robot (and a remote robot)
+  static const std::string zero_of_grid = std::to_string(paper::kGridZeroComponentSolutions) +
+                                          " of " + std::to_string(paper::kGridTargets);
+  if (p.plant_kind == "human_arm")
+    return {paper::kGridMeanErrorMm, paper::kGridSdErrorMm, zero_of_grid.c_str()};
+  // the pneumatic robot (and a remote robot)
+  return {paper::kRobotGridMeanErrorMm, paper::kRobotGridSdErrorMm, "-"};
 }
 
 double median(std::vector<double> v) {
@@ -188,6 +194,7 @@ int runCommand(const std::vector<std::string>& args) {
     without_fb = evaluateStiffnessModulation(plant, babbler.model(), project.babbling.policy,
                                              ev.stiffness, project.babbling.settle, false);
   }
+  const BeyondThePaper beyond = evaluateBeyondThePaper(plant, babbler.model(), project);
   const double total_s = elapsed();
   if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
 
@@ -244,6 +251,7 @@ int runCommand(const std::vector<std::string>& args) {
                 .arg(vecCsv(it.force_N)).arg(it.x_m.x(), 0, 'g', 10).arg(it.x_m.y(), 0, 'g', 10)
                 .arg(1e3 * it.drift_m.x()).arg(1e3 * it.drift_m.y());
   writeTextFile(dir + "stiffness.csv", sc);
+  writeBeyondFiles(beyond, dir);
 
   // the trained project
   project.dataset = babbler.dataset();
@@ -300,6 +308,8 @@ int runCommand(const std::vector<std::string>& args) {
                              {"static_target_error_mm", circle.static_target_error_mm}}},
       {"stiffness_with_feedback", stiffnessJson(with_fb)},
       {"stiffness_without_feedback", stiffnessJson(without_fb)},
+      {"stiffness_drift_free", stiffnessJson(beyond.drift_free)},
+      {"tracking", beyondJson(beyond, project)},
       {"timing", QJsonObject{{"total_s", total_s}, {"babbling_s", babbling_s},
                              {"simulation_s", tm.simulate_s}, {"training_s", tm.train_s},
                              {"policy_s", tm.policy_s}, {"evaluation_s", eval_s},
@@ -312,21 +322,25 @@ int runCommand(const std::vector<std::string>& args) {
                              {"training_threads", train_threads}}},
       {"paper", QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},
-                            {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
-                            {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
+                            {"circle_error_mm", paper::kCircleErrorMm},
+                            {"drift_with_feedback_mm", QJsonArray{paper::kDriftWithFeedbackMm[0],
+                                                                  paper::kDriftWithFeedbackMm[1]}},
+                            {"drift_without_feedback_mm",
+                             QJsonArray{paper::kDriftWithoutFeedbackMm[0],
+                                        paper::kDriftWithoutFeedbackMm[1]}}}}};
   writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
 
   const ReachSummary& g = final_grid.summary;
   std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,
               failed_samples, static_cast<unsigned long long>(project.seed));
   std::printf("%-44s %18s %18s\n", "measure", "ours", "paper");
-  const PaperGrid paper = paperGrid(project);
+  const PaperGrid paper_grid = paperGrid(project);
   std::printf("%-44s %8.2f +- %-7.2f %8.1f +- %-7.1f\n", "grid reaching error (mm)", g.mean_error_mm,
-              g.sd_error_mm, paper.mean_mm, paper.sd_mm);
+              g.sd_error_mm, paper_grid.mean_mm, paper_grid.sd_mm);
   std::printf("%-44s %18.2f %18s\n", "grid max error (mm)", g.max_error_mm, "-");
   std::printf("%-44s %18.3f %18s\n", "grid mean stimulation", g.mean_stimulation, "-");
   std::printf("%-44s %18d %18s\n", "grid solutions with a zero component", g.zero_component_count,
-              paper.zero_components);
+              paper_grid.zero_components);
   for (const BatchPrecision& b : batches)
     std::printf("  training precision, samples %3d-%3d (%3d noise-free): %6.2f +- %-6.2f mm\n", b.first,
                 b.last - 1, b.count, b.mean_error_mm, b.sd_error_mm);
@@ -337,15 +351,21 @@ int runCommand(const std::vector<std::string>& args) {
     std::printf("\n");
   }
   if (circle.ok) {
-    std::printf("%-44s %18.2f %18.1f\n", "circle: mean distance from the circle (mm)", circle.mean_path_error_mm, 8.0);
+    std::printf("%-44s %18.2f %18.1f\n", "circle: mean distance from the circle (mm)", circle.mean_path_error_mm,
+                paper::kCircleErrorMm);
     std::printf("%-44s %18.2f %18s\n", "circle: mean distance to active target (mm)", circle.mean_target_error_mm, "-");
     std::printf("%-44s %18.2f %18s\n", "circle: same targets held to equilibrium (mm)", circle.static_target_error_mm, "-");
   }
+  printBeyondThePaper(beyond, circle);
+  const std::string drift_fb = QString("%1, %2").arg(paper::kDriftWithFeedbackMm[0])
+                                   .arg(paper::kDriftWithFeedbackMm[1]).toStdString();
+  const std::string drift_no_fb = QString("%1, %2").arg(paper::kDriftWithoutFeedbackMm[0])
+                                      .arg(paper::kDriftWithoutFeedbackMm[1]).toStdString();
   for (const StiffnessRun* r : {&with_fb, &without_fb}) {
     if (!r->ok) continue;
     std::printf("%-44s %8.2f, %-8.2f %18s\n",
                 r->with_feedback ? "nullspace drift with feedback, x, y (mm)" : "nullspace drift without feedback (mm)",
-                r->final_drift_mm.x(), r->final_drift_mm.y(), r->with_feedback ? "1, 2" : "8, 20");
+                r->final_drift_mm.x(), r->final_drift_mm.y(), (r->with_feedback ? drift_fb : drift_no_fb).c_str());
     for (const auto& [k, e] : r->ellipses)
       std::printf("  stiffness eigenvalues after %3d projections: %7.1f %7.1f N/m (axis %.1f deg)\n", k,
                   e.eigenvalues_N_per_m[1], e.eigenvalues_N_per_m[0], e.major_axis_angle_rad * 180 / M_PI);

@@ -10,24 +10,36 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/eval/paper_results.h"
+
 namespace eq::cli {
 namespace {
 
 /// The paper's numbers for a method (Sec. V-A, Fig. 6), as text for the table.
 struct PaperValues {
-  const char* error_mm;
-  const char* stimulation;
-  const char* zero_solutions;
-  const char* dataset_zero;
+  QString error_mm;
+  QString stimulation;
+  QString zero_solutions;
+  QString dataset_zero;
 };
+QString ofGrid(int n) { return QString("%1 of %2").arg(n).arg(paper::kGridTargets); }
+QString ofBudget(int n) { return QString("%1 of %2").arg(n).arg(paper::kBudgetSamples); }
 PaperValues paperValues(Method m) {
   switch (m) {
-    case Method::Ours: return {"1.6 +- 1.1", "1x (reference)", "0 of 36", "133 of 1200"};
+    case Method::Ours:
+      return {QString("%1 +- %2").arg(paper::kGridMeanErrorMm).arg(paper::kGridSdErrorMm),
+              "1x (reference)", ofGrid(paper::kGridZeroComponentSolutions),
+              ofBudget(paper::kOursDatasetZeroSamples)};
     case Method::DistalTeacher: return {"> ours (Fig. 6)", "~4x ours", "-", "-"};
     case Method::DistalReachedOnly: return {"-", "-", "-", "-"};
     case Method::WeightedInverse: return {"~6x ours", "~2x ours", "-", "-"};
-    case Method::UniformBabbling: return {"87.8 +- 48.3", "-", "-", "-"};
-    case Method::Lambda0: return {"12", "lowest", "30 of 36", "910 of 1200"};
+    case Method::UniformBabbling:
+      return {QString("%1 +- %2").arg(paper::kUniformMeanErrorMm).arg(paper::kUniformSdErrorMm),
+              "-", "-", "-"};
+    case Method::Lambda0:
+      return {QString::number(paper::kLambda0MeanErrorMm), "lowest",
+              ofGrid(paper::kLambda0ZeroComponentSolutions),
+              ofBudget(paper::kLambda0DatasetZeroSamples)};
     case Method::NoNoise: return {"-", "-", "-", "-"};
   }
   return {"-", "-", "-", "-"};
@@ -191,14 +203,18 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
                               .arg(s->stim_mean() / u, 0, 'f', 2).arg(paperValues(m).stimulation)});
     if (const MethodSummary* s = find(Method::UniformBabbling))
       checks.push_back({"uniform babbling is far worse (> 10x ours)", s->error_mean() > 10 * e,
-                        QString("%1 mm vs %2 mm (paper 87.8 vs 1.6)").arg(s->error_mean(), 0, 'f', 1).arg(e, 0, 'f', 2)});
+                        QString("%1 mm vs %2 mm (paper %3 vs %4)").arg(s->error_mean(), 0, 'f', 1).arg(e, 0, 'f', 2)
+                            .arg(paper::kUniformMeanErrorMm).arg(paper::kGridMeanErrorMm)});
     if (const MethodSummary* s = find(Method::Lambda0)) {
       checks.push_back({"lambda = 0 is clearly worse than lambda = 1 (> 2x the error)", s->error_mean() > 2 * e,
-                        QString("%1 mm vs %2 mm (paper 12 vs 1.6)").arg(s->error_mean(), 0, 'f', 2).arg(e, 0, 'f', 2)});
+                        QString("%1 mm vs %2 mm (paper %3 vs %4)").arg(s->error_mean(), 0, 'f', 2).arg(e, 0, 'f', 2)
+                            .arg(paper::kLambda0MeanErrorMm).arg(paper::kGridMeanErrorMm)});
       checks.push_back({"lambda = 0 has more zero-stimulation solutions than lambda = 1",
                         mean(s->zero) > mean(ours->zero),
-                        QString("%1 vs %2 of %3 (paper 30 vs 0 of 36)").arg(mean(s->zero), 0, 'f', 1)
-                            .arg(mean(ours->zero), 0, 'f', 1).arg(ours->grid_targets)});
+                        QString("%1 vs %2 of %3 (paper %4 vs %5 of %6)").arg(mean(s->zero), 0, 'f', 1)
+                            .arg(mean(ours->zero), 0, 'f', 1).arg(ours->grid_targets)
+                            .arg(paper::kLambda0ZeroComponentSolutions)
+                            .arg(paper::kGridZeroComponentSolutions).arg(paper::kGridTargets)});
       checks.push_back({"lambda = 0 has the lowest mean stimulation", [&] {
                           for (const MethodSummary& o : summary)
                             if (o.runs > 0 && &o != s && o.stim_mean() <= s->stim_mean()) return false;
@@ -284,10 +300,17 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
                               {"zero_component_solutions", pv.zero_solutions},
                               {"dataset_zero_component", pv.dataset_zero}}}});
   }
-  md += "\nPaper (Sec. V-A): ours 1.6 +- 1.1 mm after 1200 samples; weighted regression ~6x less accurate "
-        "with ~2x the stimulation; distal teacher ~4x the stimulation; uniform babbling 87.8 +- 48.3 mm; "
-        "lambda = 0 12 mm, the lowest stimulation, 30 of 36 solutions with a zero component (lambda = 1: "
-        "none); dataset 910 (lambda = 0) vs 133 (lambda = 1) of 1200 samples with a zero component. "
+  md += QString("\nPaper (Sec. V-A): ours %1 +- %2 mm after %3 samples; weighted regression ~6x less "
+                "accurate with ~2x the stimulation; distal teacher ~4x the stimulation; uniform "
+                "babbling %4 +- %5 mm; lambda = 0 %6 mm, the lowest stimulation, %7 of %8 solutions "
+                "with a zero component (lambda = 1: none); dataset %9 (lambda = 0) vs %10 "
+                "(lambda = 1) of %3 samples with a zero component. ")
+            .arg(paper::kGridMeanErrorMm).arg(paper::kGridSdErrorMm).arg(paper::kBudgetSamples)
+            .arg(paper::kUniformMeanErrorMm).arg(paper::kUniformSdErrorMm)
+            .arg(paper::kLambda0MeanErrorMm).arg(paper::kLambda0ZeroComponentSolutions)
+            .arg(paper::kGridTargets).arg(paper::kLambda0DatasetZeroSamples)
+            .arg(paper::kOursDatasetZeroSamples);
+  md += "
         "A component counts as zero below 1e-3. Grid errors include the reaches that did not settle within "
         "the settle timeout (hand position at the timeout); 'unsettled reaches' counts them (mean per run).\n\n"
         "## The paper's claims on these runs\n\n";

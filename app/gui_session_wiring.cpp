@@ -6,6 +6,7 @@
 
 #include "app/gui_setting_command.h"
 #include "app/main_window.h"
+#include "core/eval/paper_results.h"
 #include "widgets/antagonist_scatter.h"
 #include "widgets/arm_view.h"
 #include "widgets/cocontraction_panel.h"
@@ -226,8 +227,9 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
     }
     case EvaluationSnapshot::Kind::Circle:
       workspace_->setCircleResult(e.circle);
-      statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: 8 mm)")
-                                   .arg(e.circle.mean_path_error_mm, 0, 'f', 2), 10000);
+      statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: %2 mm)")
+                                   .arg(e.circle.mean_path_error_mm, 0, 'f', 2)
+                                   .arg(paper::kCircleErrorMm), 10000);
       break;
     case EvaluationSnapshot::Kind::Compare: {
       comparison_->setResults(e.methods);
@@ -243,9 +245,13 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       std::vector<std::pair<QString, StiffnessResult>> refs;
       for (const auto& [k, r] : e.with_feedback.ellipses) refs.emplace_back(tr("%1 projections").arg(k), r);
       stiffness_->setReferences(refs);
-      statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: 1-2 vs 8-20)")
+      statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: %3-%4 vs %5-%6)")
                                    .arg(e.with_feedback.max_drift_mm, 0, 'f', 2)
-                                   .arg(e.without_feedback.max_drift_mm, 0, 'f', 2), 15000);
+                                   .arg(e.without_feedback.max_drift_mm, 0, 'f', 2)
+                                   .arg(paper::kDriftWithFeedbackMm[0])
+                                   .arg(paper::kDriftWithFeedbackMm[1])
+                                   .arg(paper::kDriftWithoutFeedbackMm[0])
+                                   .arg(paper::kDriftWithoutFeedbackMm[1]), 15000);
       break;
     }
   }

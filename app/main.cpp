@@ -22,6 +22,8 @@ const Command kCommands[] = {
     {"settle", eq::cli::settleCommand, false},
     {"run", eq::cli::runCommand, false},
     {"reach", eq::cli::reachCommand, false},
+    {"stiffen", eq::cli::stiffenCommand, false},
+    {"track", eq::cli::trackCommand, false},
     {"bench", eq::cli::benchCommand, false},
     {"compare", eq::cli::compareCommand, false},
     {"figures", eq::cli::figuresCommand, true},

@@ -1,6 +1,8 @@
 #include "widgets/cocontraction_panel.h"
 
 #include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QPushButton>
 #include <QGridLayout>
 #include <QLabel>
 #include <QSlider>
@@ -33,6 +35,31 @@ CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
   feedback_->setToolTip(tr("Eq. 14 with the pseudoinverse feedback term; off: nullspace steps only, "
                            "the hand drifts"));
   layout->addWidget(feedback_);
+  // stiffness on command: the drift-free walk until the measured stiffness meets the request
+  auto* stiffen_row = new QGridLayout;
+  min_stiffness_ = new QDoubleSpinBox(this);
+  min_stiffness_->setRange(1.0, 5000.0);
+  min_stiffness_->setDecimals(0);
+  min_stiffness_->setValue(80.0);
+  min_stiffness_->setSuffix(tr(" N/m"));
+  min_stiffness_->setToolTip(tr("Stiffness on command: the smallest eigenvalue of the hand "
+                                "stiffness wanted at the target (1 .. 5000 N/m), measured by force "
+                                "probes while the nullspace walk (eq. 14, drift-free) goes on"));
+  stiffen_ = new QPushButton(tr("Stiffen"), this);
+  stiffen_->setToolTip(min_stiffness_->toolTip());
+  stiffen_outcome_ = new QLabel(this);
+  stiffen_outcome_->setWordWrap(true);
+  stiffen_row->addWidget(new QLabel(tr("min stiffness"), this), 0, 0);
+  stiffen_row->addWidget(min_stiffness_, 0, 1);
+  stiffen_row->addWidget(stiffen_, 0, 2);
+  layout->addLayout(stiffen_row);
+  layout->addWidget(stiffen_outcome_);
+  connect(stiffen_, &QPushButton::clicked, this, [this] {
+    NullspaceRequest r = request();
+    r.min_stiffness_N_per_m = min_stiffness_->value();
+    stiffen_outcome_->setText(tr("stiffening to %1 N/m …").arg(r.min_stiffness_N_per_m, 0, 'f', 0));
+    emit nullspaceRequested(r);
+  });
   progress_ = new QLabel(this);
   drift_ = new QLabel(this);
   stiffness_ = new QLabel(this);
@@ -117,6 +144,10 @@ void CocontractionPanel::setState(const NullspaceState& s) {
   progress_->setText(tr("%1 of %2 projections%3").arg(s.projections).arg(s.requested)
                          .arg(s.done ? QString() : tr(" …")));
   drift_->setText(tr("hand drift: %1 mm").arg(s.drift_mm, 0, 'f', 2));
+  if (!s.stiffen_outcome.empty())
+    stiffen_outcome_->setText(tr("stiffness on command: %1 after %2 projections")
+                                  .arg(QString::fromStdString(s.stiffen_outcome))
+                                  .arg(s.projections));
   if (s.hasStiffness())
     stiffness_->setText(tr("stiffness eigenvalues: %1 / %2 N/m")
                             .arg(s.stiffness->eigenvalues_N_per_m[0], 0, 'f', 1)

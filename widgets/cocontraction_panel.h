@@ -11,6 +11,8 @@
 #include "core/session/session_types.h"
 
 class QCheckBox;
+class QDoubleSpinBox;
+class QPushButton;
 class QLabel;
 class QSlider;
 class QGridLayout;
@@ -37,6 +39,9 @@ class CocontractionPanel : public QWidget {
   QSlider* deltaSlider(int muscle) const { return deltas_.at(muscle); }
   QSlider* levelSlider() const { return level_; }
   QCheckBox* feedbackBox() const { return feedback_; }
+  /// Stiffness on command: the minor eigenvalue asked for [N/m], and the button that asks.
+  QDoubleSpinBox* minStiffnessBox() const { return min_stiffness_; }
+  QPushButton* stiffenButton() const { return stiffen_; }
 
  signals:
   void nullspaceRequested(const eq::NullspaceRequest& request);
@@ -50,6 +55,9 @@ class CocontractionPanel : public QWidget {
   QSlider* level_;
   QLabel *level_label_, *drift_, *progress_, *stiffness_;
   QCheckBox* feedback_;
+  QDoubleSpinBox* min_stiffness_;
+  QPushButton* stiffen_;
+  QLabel* stiffen_outcome_;
   double feedback_gain_{0.5}, nullspace_step_{0.01};
   bool quiet_{false};
 };

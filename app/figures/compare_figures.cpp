@@ -6,6 +6,7 @@
 #include <qcustomplot.h>
 
 #include "app/figures/figures.h"
+#include "core/eval/paper_results.h"
 #include "core/learn/baselines.h"
 
 namespace eq::figures {
@@ -103,10 +104,12 @@ void errorCurvesFigure(const CompareData& cmp, FigureWriter& out) {
     n_max = std::max(n_max, c.samples.back());
   }
   // the paper's values after 1200 samples (Sec. V-A), as open squares
-  if (n_max >= 1200) {
-    const std::vector<std::pair<QString, double>> paper{{"ours", 1.6}, {"uniform", 87.8}, {"lambda0", 12.0}};
+  if (n_max >= paper::kBudgetSamples) {
+    const std::vector<std::pair<QString, double>> paper_values{
+        {"ours", paper::kGridMeanErrorMm}, {"uniform", paper::kUniformMeanErrorMm},
+        {"lambda0", paper::kLambda0MeanErrorMm}};
     bool first = true;
-    for (const auto& [name, v] : paper) {
+    for (const auto& [name, v] : paper_values) {
       bool present = false;
       for (const MethodCurve& c : cs) present = present || c.name == name;
       if (!present) continue;
@@ -263,7 +266,9 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
   if (elbow)
     out.save(plot, "fig5b_elbow_stimulation_per_method",
              "Elbow flexor vs extensor stimulation in each method's dataset (first seed); points on the axes "
-             "are samples with a zero component (paper: 910 of 1200 for lambda = 0, 133 for lambda = 1)",
+             QString("are samples with a zero component (paper: %1 of %2 for lambda = 0, %3 for lambda = 1)")
+                 .arg(paper::kLambda0DatasetZeroSamples).arg(paper::kBudgetSamples)
+                 .arg(paper::kOursDatasetZeroSamples),
              400 * cols, 370 * rows + 40, equal);
   else
     out.save(plot, "fig6c_grid_reaching_per_method",

@@ -8,6 +8,7 @@
 #include <qcustomplot.h>
 
 #include "app/figures/figures.h"
+#include "core/eval/paper_results.h"
 #include "core/learn/target_paths.h"
 #include "core/plant/settle.h"
 #include "core/project/plant_factory.h"
@@ -110,8 +111,9 @@ void circleFigure(const RunData& run, FigureWriter& out) {
   addTitle(plot, QString("Fig. 4b circle followed in %1 s: mean distance from the circle %2 mm")
                      .arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1));
   QString caption = QString("Fig. 4b: the static policy switched over %1 circle targets (blue) in %2 s; hand path "
-                            "(orange) %3 mm from the circle on average (paper: 8 mm)")
-                        .arg(count).arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1);
+                            "(orange) %3 mm from the circle on average (paper: %4 mm)")
+                        .arg(count).arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1)
+                        .arg(paper::kCircleErrorMm);
   if (has_static)
     caption += QString("; the same stimulations held to equilibrium (green) end %1 mm from their targets, "
                        "so the rest is the arm's lag").arg(static_err, 0, 'f', 1);

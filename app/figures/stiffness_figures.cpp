@@ -5,6 +5,7 @@
 #include <qcustomplot.h>
 
 #include "app/figures/figures.h"
+#include "core/eval/paper_results.h"
 
 namespace eq::figures {
 
@@ -90,10 +91,13 @@ void stiffnessFigures(const RunData& run, FigureWriter& out) {
   panels[0]->axis(QCPAxis::atLeft)->setRangeUpper(panels[0]->axis(QCPAxis::atLeft)->range().upper * 1.25);
   out.save(plot, "fig7b_stimulation_force",
            QString("Fig. 7b: muscle stimulations (top) and forces (bottom) over %5 nullspace projections with "
-                   "feedback; final hand drift %1, %2 mm (paper: 1, 2 mm; without feedback 8, 20 mm, here %3, %4 mm)")
+                   "feedback; final hand drift %1, %2 mm (paper: %6, %7 mm; without feedback %8, %9 mm, here "
+                   "%3, %4 mm)")
                .arg(d1.at(0).toDouble(), 0, 'f', 1).arg(d1.at(1).toDouble(), 0, 'f', 1)
                .arg(d0.at(0).toDouble(), 0, 'f', 1).arg(d0.at(1).toDouble(), 0, 'f', 1)
-               .arg(k.empty() ? 0 : static_cast<int>(k.back())),
+               .arg(k.empty() ? 0 : static_cast<int>(k.back()))
+               .arg(paper::kDriftWithFeedbackMm[0]).arg(paper::kDriftWithFeedbackMm[1])
+               .arg(paper::kDriftWithoutFeedbackMm[0]).arg(paper::kDriftWithoutFeedbackMm[1]),
            900, 860);
 }
 

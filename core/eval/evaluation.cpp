@@ -153,31 +153,91 @@ CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eige
   return c;
 }
 
-StiffnessRun evaluateStiffnessModulation(Plant& plant, const ForwardModel& model,
+NullspaceWalk::NullspaceWalk(Plant& plant, const DifferentiableMap& model,
+                             const PolicyConfig& policy, const StiffnessModulationConfig& cfg,
+                             const SettleOptions& settle, bool with_feedback)
+    : plant_(plant), model_(model), policy_(policy), cfg_(cfg), settle_(settle),
+      with_feedback_(with_feedback),
+      step_(cfg.drift_control.enabled
+                ? cfg.drift_control.initial_step_fraction * cfg.nullspace_step
+                : cfg.nullspace_step) {}
+
+bool NullspaceWalk::settleAt(const Eigen::VectorXd& u, int k) {
+  const Equilibrium e = settle(plant_, u, settle_);
+  if (!e.step.ok()) {
+    message_ = "stiffness: simulation failed at projection " + std::to_string(k) + ": " +
+               e.step.message;
+    return false;
+  }
+  u_ = u;
+  x_m_ = e.x.head<2>();
+  if (k > 0) max_drift_m_ = std::max(max_drift_m_, (x_m_ - cfg_.x_ref_m).norm());
+  return true;
+}
+
+bool NullspaceWalk::start() {
+  const int m = plant_.info().controlCount();
+  if (cfg_.delta_a.size() != m) {
+    message_ = "stiffness: delta_a must have one entry per muscle";
+    return false;
+  }
+  bounds_ = {policyLowerBounds(policy_, m), policyUpperBounds(policy_, m)};
+  const Eigen::VectorXd u = solvePolicy(model_, cfg_.x_ref_m, policy_).u;
+  plant_.reset(0);
+  if (!settleAt(u, 0)) return false;
+  current_ = {};
+  current_.u = u_;
+  current_.x_m = x_m_;
+  current_.drift_m = x_m_ - cfg_.x_ref_m;
+  return true;
+}
+
+bool NullspaceWalk::project(int k) {
+  const DriftControl& dc = cfg_.drift_control;
+  const double gain = with_feedback_ ? cfg_.feedback_gain : 0.0;
+  // eq. 14 from the current equilibrium; each projection is held until it settles again
+  Eigen::MatrixXd J;
+  model_.evaluate(u_, &J);
+  const Eigen::Vector2d x_before = x_m_;
+  const Eigen::VectorXd u_before = u_;
+  const Eigen::VectorXd u_next = combinedNullspaceUpdate(J, u_, cfg_.x_ref_m, x_before, gain,
+                                                         step_, cfg_.delta_a, &bounds_);
+  last_change_ = (u_next - u_before).norm();
+  if (!settleAt(u_next, k)) return false;
+  if (dc.enabled) {
+    // the hand moved by more than wanted: the learned Jacobian is off here, so take smaller
+    // projections; where it did not, grow back towards the nominal step
+    const double moved_m = (x_m_ - x_before).norm();
+    const double ratio = moved_m > 0.0 ? dc.max_move_m / moved_m : 2.0;
+    step_ = std::clamp(step_ * std::min(ratio, 1.25), dc.min_step_fraction * cfg_.nullspace_step,
+                       cfg_.nullspace_step);
+    // eq. 8 at the new point until the drift is back under the threshold
+    for (int i = 0; i < dc.max_inner_steps && (x_m_ - cfg_.x_ref_m).norm() > dc.threshold_m;
+         ++i) {
+      model_.evaluate(u_, &J);
+      const Eigen::VectorXd u_fb =
+          feedbackStep(J, u_, cfg_.x_ref_m, x_m_, std::max(gain, 0.5), &bounds_);
+      ++inner_steps_;
+      if (!settleAt(u_fb, k)) return false;
+    }
+  }
+  current_ = {};
+  current_.k = k;
+  current_.u = u_;
+  current_.x_m = x_m_;
+  current_.drift_m = x_m_ - cfg_.x_ref_m;
+  return true;
+}
+
+StiffnessRun evaluateStiffnessModulation(Plant& plant, const DifferentiableMap& model,
                                          const PolicyConfig& policy,
                                          const StiffnessModulationConfig& cfg,
                                          const SettleOptions& settle_options, bool with_feedback) {
   StiffnessRun run;
   run.with_feedback = with_feedback;
-  const int m = plant.info().controlCount();
-  if (cfg.delta_a.size() != m) {
-    run.message = "stiffness: delta_a must have one entry per muscle";
-    return run;
-  }
-  StimulationBounds bounds{policyLowerBounds(policy, m), policyUpperBounds(policy, m)};
-  Eigen::VectorXd u = solvePolicy(model, cfg.x_ref_m, policy).u;
-  plant.reset(0);
-  auto record = [&](int k) -> bool {
-    const Equilibrium e = settle(plant, u, settle_options);
-    if (!e.step.ok()) {
-      run.message = "stiffness: simulation failed at projection " + std::to_string(k) + ": " + e.step.message;
-      return false;
-    }
-    StiffnessIteration it;
-    it.k = k;
-    it.u = u;
-    it.x_m = e.x.head<2>();
-    it.drift_m = it.x_m - cfg.x_ref_m;
+  NullspaceWalk walk(plant, model, policy, cfg, settle_options, with_feedback);
+  auto record = [&](int k) {
+    StiffnessIteration it = walk.current();
     const PlantSnapshot snap = plant.snapshot();
     it.force_N.resize(static_cast<int>(snap.muscles.size()));
     for (size_t i = 0; i < snap.muscles.size(); ++i) it.force_N[i] = snap.muscles[i].force_N;
@@ -185,23 +245,31 @@ StiffnessRun evaluateStiffnessModulation(Plant& plant, const ForwardModel& model
     if (std::find(cfg.measure_at.begin(), cfg.measure_at.end(), k) != cfg.measure_at.end() &&
         plant.info().has_exact_state) {
       const Eigen::VectorXd saved = plant.saveState();
-      run.ellipses.emplace_back(k, measureStiffness(plant, u, cfg.stiffness));
+      run.ellipses.emplace_back(k, measureStiffness(plant, it.u, cfg.stiffness));
       plant.restoreState(saved);
     }
-    return true;
   };
-  if (!record(0)) return run;
-  // eq. 14 from the current equilibrium; each projection is held until it settles again
+  if (!walk.start()) {
+    run.message = walk.message();
+    return run;
+  }
+  record(0);
+  double step_fraction_sum = 0.0;
   for (int k = 1; k <= cfg.projections; ++k) {
-    Eigen::MatrixXd J;
-    model.evaluate(u, &J);
-    const Eigen::Vector2d x = run.iterations.back().x_m;
-    u = combinedNullspaceUpdate(J, u, cfg.x_ref_m, x, with_feedback ? cfg.feedback_gain : 0.0,
-                                cfg.nullspace_step, cfg.delta_a, &bounds);
-    if (!record(k)) return run;
+    if (!walk.project(k)) {
+      run.message = walk.message();
+      return run;
+    }
+    step_fraction_sum += walk.stepFraction();
+    record(k);
   }
   for (size_t i = 1; i < run.iterations.size(); ++i)
     run.max_drift_mm = std::max(run.max_drift_mm, 1e3 * run.iterations[i].drift_m.norm());
+  if (cfg.drift_control.enabled) {
+    run.max_drift_mm = 1e3 * walk.maxDrift_m();  // also the states before the inner steps
+    run.inner_steps = walk.innerSteps();
+    if (cfg.projections > 0) run.mean_step_fraction = step_fraction_sum / cfg.projections;
+  }
   run.final_drift_mm = 1e3 * run.iterations.back().drift_m;
   run.ok = true;
   return run;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/learn/forward_model.h"
+#include "core/learn/jacobian_tools.h"
 #include "core/learn/policy.h"
 #include "core/learn/rng.h"
 #include "core/learn/target_paths.h"
@@ -85,6 +86,19 @@ CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eige
                                 double radius_m, int count, double duration_s,
                                 const SettleOptions& settle, double sample_interval_s = 0.005);
 
+/// Drift control of the eq. 14 walk (beyond the paper; off in the paper's rows): after each
+/// projection, eq. 8 feedback steps until the hand is back within threshold_m of x_ref, and a
+/// nullspace step that shrinks where a projection moved the hand (the learned Jacobian is off
+/// there) and grows back, up to the nominal step, where it did not.
+struct DriftControl {
+  bool enabled{false};
+  double threshold_m{0.0005};      ///< inner feedback until |x - x_ref| is below this
+  int max_inner_steps{10};         ///< inner feedback steps per projection at most
+  double max_move_m{0.0005};       ///< wanted hand move of one projection (sets the step)
+  double min_step_fraction{0.02};  ///< the step never falls below this fraction of nominal
+  double initial_step_fraction{0.25};  ///< the walk starts careful and grows by 1.25 a step
+};
+
 /// Stiffness modulation (eq. 14) at x_ref from u = pi(x_ref).
 struct StiffnessModulationConfig {
   Eigen::Vector2d x_ref_m{0.5, 0.0};
@@ -94,6 +108,7 @@ struct StiffnessModulationConfig {
   int projections{200};
   std::vector<int> measure_at{0, 100, 200};  ///< projections at which stiffness is measured
   StiffnessOptions stiffness;
+  DriftControl drift_control;
 };
 struct StiffnessIteration {
   int k{0};
@@ -108,12 +123,55 @@ struct StiffnessRun {
   std::vector<std::pair<int, StiffnessResult>> ellipses;
   double max_drift_mm{0.0};      ///< max |x - x_ref| after the first iteration
   Eigen::Vector2d final_drift_mm{Eigen::Vector2d::Zero()};
+  /// Drift control only: inner feedback steps taken, and the max drift over every settled
+  /// state (also before the inner steps corrected it), which max_drift_mm then equals.
+  int inner_steps{0};
+  double mean_step_fraction{1.0};  ///< mean nullspace step over the nominal one
   bool ok{false};
   std::string message;
 };
-StiffnessRun evaluateStiffnessModulation(Plant& plant, const ForwardModel& model,
+StiffnessRun evaluateStiffnessModulation(Plant& plant, const DifferentiableMap& model,
                                          const PolicyConfig& policy,
                                          const StiffnessModulationConfig& cfg,
                                          const SettleOptions& settle, bool with_feedback);
+
+/// The eq. 14 walk one projection at a time (evaluateStiffnessModulation and stiffness on
+/// command, tracking.h, share it). start() solves u = pi(x_ref) and settles from rest.
+class NullspaceWalk {
+ public:
+  NullspaceWalk(Plant& plant, const DifferentiableMap& model, const PolicyConfig& policy,
+                const StiffnessModulationConfig& cfg, const SettleOptions& settle,
+                bool with_feedback);
+  bool start();
+  /// One projection (with cfg.drift_control: and its inner feedback steps); false on failure.
+  bool project(int k);
+  const StiffnessIteration& current() const { return current_; }
+  /// Size of the last projection's change of u (0 when the bounds left no room).
+  double lastChange() const { return last_change_; }
+  int innerSteps() const { return inner_steps_; }
+  double stepFraction() const {
+    return cfg_.nullspace_step > 0.0 ? step_ / cfg_.nullspace_step : 1.0;
+  }
+  /// Largest |x - x_ref| [m] over every settled state after start (drift control), or over the
+  /// projections' states (paper).
+  double maxDrift_m() const { return max_drift_m_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  bool settleAt(const Eigen::VectorXd& u, int k);
+  Plant& plant_;
+  const DifferentiableMap& model_;
+  const PolicyConfig& policy_;
+  const StiffnessModulationConfig& cfg_;
+  const SettleOptions& settle_;
+  bool with_feedback_;
+  StimulationBounds bounds_;
+  Eigen::VectorXd u_;
+  Eigen::Vector2d x_m_{Eigen::Vector2d::Zero()};
+  StiffnessIteration current_;
+  double step_{0.0}, last_change_{0.0}, max_drift_m_{0.0};
+  int inner_steps_{0};
+  std::string message_;
+};
 
 }  // namespace eq

@@ -173,9 +173,60 @@ EvaluationConfig evaluationFromJson(JsonReader r, int m) {
   c.stiffness.probe_force_N = s.number("probe_force_N", c.stiffness.probe_force_N, 1e-6, 100.0);
   c.stiffness.directions = s.integer("probe_directions", c.stiffness.directions, 3, 360);
   c.stiffness.hold_s = s.number("probe_hold_s", c.stiffness.hold_s, 0.01, 1000.0);
+  JsonReader d = s.object("drift_free");
+  DriftControl& dc = c.drift_control;
+  e.drift_free_enabled = d.boolean("enabled", e.drift_free_enabled);
+  dc.threshold_m = d.number("threshold_m", dc.threshold_m, 1e-6, 0.1);
+  dc.max_inner_steps = d.integer("max_inner_steps", dc.max_inner_steps, 0, 1000);
+  dc.max_move_m = d.number("max_move_m", dc.max_move_m, 1e-6, 0.1);
+  dc.min_step_fraction = d.number("min_step_fraction", dc.min_step_fraction, 1e-4, 1.0);
+  dc.initial_step_fraction =
+      d.number("initial_step_fraction", dc.initial_step_fraction, 1e-4, 1.0);
+  d.finish();
   s.finish();
+  JsonReader t = r.object("tracking");
+  TrackingConfig& tc = e.tracking;
+  tc.enabled = t.boolean("enabled", tc.enabled);
+  tc.control_rate_hz = t.number("control_rate_hz", tc.control_rate_hz, 1.0, 1000.0);
+  tc.phase_lead = t.boolean("phase_lead", tc.phase_lead);
+  tc.lead_s = t.number("lead_s", tc.lead_s, -1.0, 10.0);
+  tc.feedback = t.boolean("feedback", tc.feedback);
+  tc.feedback_gain = t.number("feedback_gain", tc.feedback_gain, 1e-6, 1.0);
+  tc.cocontraction = t.boolean("cocontraction", tc.cocontraction);
+  tc.cocontraction_level = t.number("cocontraction_level", tc.cocontraction_level, 0.0, 1.0);
+  const Eigen::VectorXd durations = t.vector(
+      "durations_s", Eigen::Map<const Eigen::VectorXd>(tc.durations_s.data(),
+                                                       static_cast<int>(tc.durations_s.size())),
+      -1, 0.01, 1e4);
+  tc.durations_s.assign(durations.data(), durations.data() + durations.size());
+  t.finish();
+  JsonReader st = r.object("stiffen");
+  StiffenRequest& sr = e.stiffen;
+  sr.min_stiffness_N_per_m = st.number("min_stiffness_N_per_m", sr.min_stiffness_N_per_m, 0.0,
+                                       1e6);
+  sr.scale = st.number("scale", sr.scale, 0.0, 1000.0);
+  sr.measure_every = st.integer("measure_every", sr.measure_every, 1, 100000);
+  sr.max_projections = st.integer("max_projections", sr.max_projections, 0, 1000000);
+  st.finish();
   r.finish();
   return e;
+}
+
+QJsonObject driftFreeToJson(const EvaluationConfig& e) {
+  const DriftControl& dc = e.stiffness.drift_control;
+  return {{"enabled", e.drift_free_enabled}, {"threshold_m", dc.threshold_m},
+          {"max_inner_steps", dc.max_inner_steps}, {"max_move_m", dc.max_move_m},
+          {"min_step_fraction", dc.min_step_fraction},
+          {"initial_step_fraction", dc.initial_step_fraction}};
+}
+
+QJsonObject trackingToJson(const TrackingConfig& t) {
+  QJsonArray durations;
+  for (double d : t.durations_s) durations.append(d);
+  return {{"enabled", t.enabled}, {"control_rate_hz", t.control_rate_hz},
+          {"phase_lead", t.phase_lead}, {"lead_s", t.lead_s}, {"feedback", t.feedback},
+          {"feedback_gain", t.feedback_gain}, {"cocontraction", t.cocontraction},
+          {"cocontraction_level", t.cocontraction_level}, {"durations_s", durations}};
 }
 
 QJsonObject evaluationToJson(const EvaluationConfig& e) {
@@ -200,7 +251,13 @@ QJsonObject evaluationToJson(const EvaluationConfig& e) {
                                     {"measure_at", toJsonArray(c.measure_at)},
                                     {"probe_force_N", c.stiffness.probe_force_N},
                                     {"probe_directions", c.stiffness.directions},
-                                    {"probe_hold_s", c.stiffness.hold_s}}}};
+                                    {"probe_hold_s", c.stiffness.hold_s},
+                                    {"drift_free", driftFreeToJson(e)}}},
+          {"tracking", trackingToJson(e.tracking)},
+          {"stiffen", QJsonObject{{"min_stiffness_N_per_m", e.stiffen.min_stiffness_N_per_m},
+                                  {"scale", e.stiffen.scale},
+                                  {"measure_every", e.stiffen.measure_every},
+                                  {"max_projections", e.stiffen.max_projections}}}};
 }
 
 // kind "remote": the controls the robot must announce, in order (at least one, distinct)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/eval/evaluation.h"
+#include "core/eval/tracking.h"
 #include "core/learn/babbler.h"
 #include "core/plant/human_arm_params.h"
 #include "core/plant/pneumatic_arm_params.h"
@@ -34,8 +35,14 @@ struct EvaluationConfig {
   int circle_targets{50};
   double circle_duration_s{5.0};
   bool circle_enabled{true};
-  StiffnessModulationConfig stiffness;
+  StiffnessModulationConfig stiffness;  ///< the paper's rows run with drift_control off
   bool stiffness_enabled{true};
+  /// Beyond the paper (issue 13): the drift-free nullspace run beside the paper's two
+  /// (stiffness.drift_control), the tracking circle beside the static one, and the request of
+  /// stiffness on command (`equilibria stiffen`, the Co-contraction panel).
+  bool drift_free_enabled{true};
+  TrackingConfig tracking;
+  StiffenRequest stiffen;
 };
 
 /// A babbling history entry (error vs samples, setting changes).

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/eval/tracking.h"
 #include "core/learn/jacobian_tools.h"
 #include "core/session/session_state.h"
 #include "core/session/session_worker.h"
@@ -101,6 +102,41 @@ void SessionWorker::reach(const ReachRequest& rq) {
   idle();
 }
 
+void SessionWorker::stiffenOnCommand(const NullspaceRequest& rq, const Eigen::Vector2d& x_ref) {
+  Session& s = *session_;
+  StiffnessModulationConfig walk = s.project.evaluation.stiffness;
+  walk.x_ref_m = x_ref;
+  walk.delta_a = rq.delta_a;
+  walk.feedback_gain = rq.feedback_gain;
+  walk.nullspace_step = rq.nullspace_step;
+  walk.drift_control.enabled = true;
+  StiffenRequest request = s.project.evaluation.stiffen;
+  request.min_stiffness_N_per_m = rq.min_stiffness_N_per_m;
+  request.scale = 0.0;
+  const StiffenResult r = stiffenToRequest(*s.plant, s.babbler->model(), s.project.babbling.policy,
+                                           walk, request, s.project.babbling.settle);
+  s.nullspace_valid = false;  // the walk took its own path from pi(x_ref)
+  NullspaceState ns;
+  ns.x_ref_m = x_ref;
+  ns.requested = request.max_projections;
+  ns.plant = s.plant->snapshot();
+  if (r.ok) {
+    const StiffenStep& last = r.path.back();
+    ns.projections = last.projections;
+    ns.u = last.u;
+    ns.x_m = ns.plant.hand_m;
+    ns.drift_mm = last.drift_mm;
+    ns.stiffness = std::make_shared<const StiffnessResult>(last.stiffness);
+    ns.stiffen_outcome = r.stop_reason;
+  } else {
+    ns.stiffen_outcome = r.message;
+  }
+  ns.done = true;
+  endJob();
+  emit nullspaceChanged(ns);
+  idle();
+}
+
 void SessionWorker::postNullspace(const NullspaceRequest& request) {
   {
     std::lock_guard<std::mutex> lock(nullspace_mutex_);
@@ -136,6 +172,10 @@ void SessionWorker::processNullspace() {
     s.target = x_ref;
     s.base_u = solvePolicy(s.babbler->model(), x_ref, pc).u;
     s.nullspace_valid = false;
+  }
+  if (rq.min_stiffness_N_per_m > 0.0) {
+    stiffenOnCommand(rq, x_ref);
+    return;
   }
   // continue from the last state when only more projections of the same kind are asked for
   const bool same = s.nullspace_valid && s.nullspace_delta.size() == m &&

@@ -92,6 +92,9 @@ struct NullspaceRequest {
   double feedback_gain{0.5};
   double nullspace_step{0.01};
   bool measure_stiffness{true};
+  /// > 0: stiffness on command (core/eval/tracking.h) instead of `projections`: the drift-free
+  /// walk until the measured minor eigenvalue reaches this [N/m] or the stimulation bound.
+  double min_stiffness_N_per_m{0.0};
 };
 
 /// State of the co-contraction update.
@@ -109,6 +112,8 @@ struct NullspaceState {
   std::shared_ptr<const StiffnessResult> stiffness;
   bool hasStiffness() const { return stiffness && stiffness->ok; }
   bool done{false};             ///< the request is complete
+  /// Stiffness on command: "reached", "stimulation bound", "max projections" or the failure.
+  std::string stiffen_outcome;
 };
 
 /// One method of the comparison (paper Fig. 6): babbled from u0 with the project's budget on a

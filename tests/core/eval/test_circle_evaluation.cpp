@@ -6,54 +6,11 @@
 #include <cmath>
 
 #include "core/eval/evaluation.h"
+#include "tests/support/lag_plant.h"
 
 using namespace eq;
 
-namespace {
-
-/// x' = (A u + b - x) / tau, integrated exactly for piecewise-constant u.
-class LagPlant final : public Plant {
- public:
-  LagPlant(Eigen::MatrixXd A, Eigen::Vector2d b, double tau_s) : A_(std::move(A)), b_(b), tau_s_(tau_s) {
-    reset(0);
-  }
-  PlantInfo info() const override {
-    PlantInfo i;
-    i.kind = "lag";
-    for (int k = 0; k < A_.cols(); ++k) i.control_names.push_back("u" + std::to_string(k + 1));
-    i.observation_names = {"hand_x_m", "hand_y_m"};
-    i.control_min = Eigen::VectorXd::Zero(A_.cols());
-    i.control_max = Eigen::VectorXd::Ones(A_.cols());
-    return i;
-  }
-  void reset(std::uint64_t) override { x_ = b_, v_.setZero(), t_ = 0.0; }
-  StepResult advance(const Eigen::VectorXd& u, double dt) override {
-    const Eigen::Vector2d goal = A_ * u + b_;
-    const Eigen::Vector2d next = goal + (x_ - goal) * std::exp(-dt / tau_s_);
-    v_ = (goal - next) / tau_s_;
-    x_ = next;
-    t_ += dt;
-    return {StepStatus::Ok, t_, ""};
-  }
-  Eigen::VectorXd observe() const override { return x_; }
-  double handSpeed_m_per_s() const override { return v_.norm(); }
-  PlantSnapshot snapshot() const override {
-    PlantSnapshot s;
-    s.hand_m = x_;
-    return s;
-  }
-  double time_s() const override { return t_; }
-  Eigen::Vector2d equilibrium(const Eigen::VectorXd& u) const { return A_ * u + b_; }
-  const Eigen::MatrixXd& A() const { return A_; }
-
- private:
-  Eigen::MatrixXd A_;
-  Eigen::Vector2d b_, x_, v_;
-  double tau_s_;
-  double t_{0.0};
-};
-
-}  // namespace
+using eq_test::LagPlant;
 
 class TestCircleEvaluation : public QObject {
   Q_OBJECT

@@ -8,47 +8,13 @@
 #include "core/eval/evaluation.h"
 #include "core/learn/baselines.h"
 #include "core/learn/inverse_model.h"
+#include "tests/support/linear_plant.h"
 
 using namespace eq;
 
 namespace {
 
-/// x = A u + b at once: a plant whose equilibrium map is known exactly (STYLE.md §4).
-class LinearPlant final : public Plant {
- public:
-  LinearPlant(Eigen::MatrixXd A, Eigen::VectorXd b) : A_(std::move(A)), b_(std::move(b)) {
-    x_ = b_;
-  }
-  PlantInfo info() const override {
-    PlantInfo i;
-    i.kind = "linear";
-    for (int k = 0; k < A_.cols(); ++k) i.control_names.push_back("u" + std::to_string(k + 1));
-    i.observation_names = {"hand_x_m", "hand_y_m"};
-    i.control_min = Eigen::VectorXd::Zero(A_.cols());
-    i.control_max = Eigen::VectorXd::Ones(A_.cols());
-    for (int k = 0; k + 1 < A_.cols(); k += 2) i.antagonist_pairs.emplace_back(k, k + 1);
-    return i;
-  }
-  void reset(std::uint64_t) override { x_ = b_, t_ = 0.0; }
-  StepResult advance(const Eigen::VectorXd& u, double dt) override {
-    x_ = A_ * u.cwiseMax(0.0).cwiseMin(1.0) + b_;
-    t_ += dt;
-    return {StepStatus::Ok, t_, ""};
-  }
-  Eigen::VectorXd observe() const override { return x_; }
-  double handSpeed_m_per_s() const override { return 0.0; }
-  PlantSnapshot snapshot() const override {
-    PlantSnapshot s;
-    s.hand_m = x_.head<2>();
-    return s;
-  }
-  double time_s() const override { return t_; }
-
- private:
-  Eigen::MatrixXd A_;
-  Eigen::VectorXd b_, x_;
-  double t_{0.0};
-};
+using eq_test::LinearPlant;
 
 /// Two antagonist pairs: x moves with u1 - u2 and u3 - u4 (co-contraction is the nullspace).
 LinearPlant antagonistPlant() {
