@@ -4,7 +4,7 @@ add_executable(equilibria main.cpp cli.h application.cpp cli_common.cpp cli_sett
 target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_report.cpp run_files.h run_files.cpp cli_figures.cpp
   figures/figures.h
   figures/figure_io.cpp figures/run_figures.cpp figures/stiffness_figures.cpp
-  figures/robot_figures.cpp figures/compare_figures.cpp)
+  figures/robot_figures.cpp figures/compare_figures.cpp figures/tracking_figures.cpp)
 target_link_libraries(equilibria PRIVATE QCustomPlot::QCustomPlot Qt5::PrintSupport)
 target_include_directories(equilibria PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(equilibria PRIVATE eq::project eq::eval eq::learn eq::plant eq::remote Qt5::Core

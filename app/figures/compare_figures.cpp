@@ -65,15 +65,6 @@ std::vector<MethodCurve> curves(const QJsonObject& report) {
   return out;
 }
 
-void setLogAxis(QCPAxis* a) {
-  a->setScaleType(QCPAxis::stLogarithmic);
-  QSharedPointer<QCPAxisTickerLog> t(new QCPAxisTickerLog);
-  t->setSubTickCount(8);
-  a->setTicker(t);
-  a->setNumberFormat("gb");
-  a->setNumberPrecision(3);
-}
-
 void errorCurvesFigure(const CompareData& cmp, FigureWriter& out) {
   const std::vector<MethodCurve> cs = curves(cmp.report);
   if (cs.empty()) return;

@@ -250,4 +250,13 @@ void FigureWriter::writeIndex(const QString& title) const {
   }
 }
 
+void setLogAxis(QCPAxis* a) {
+  a->setScaleType(QCPAxis::stLogarithmic);
+  QSharedPointer<QCPAxisTickerLog> t(new QCPAxisTickerLog);
+  t->setSubTickCount(8);
+  a->setTicker(t);
+  a->setNumberFormat("gb");
+  a->setNumberPrecision(3);
+}
+
 }  // namespace eq::figures

@@ -13,6 +13,7 @@
 #include "core/project/project.h"
 
 class QCustomPlot;
+class QCPAxis;
 class QCPAxisRect;
 class QCPCurve;
 class QCPGraph;
@@ -74,6 +75,8 @@ QCPCurve* addCurve(QCPAxisRect* rect, const std::vector<double>& x, const std::v
                    const QPen& pen, const QString& name, QCPLegend* legend);
 /// Grid reaching: reference targets (blue circles) vs reached (orange), joined by grey lines.
 void drawReaching(QCustomPlot& plot, QCPAxisRect* rect, const CsvTable& grid, QCPLegend* legend);
+/// A logarithmic axis with decade ticks.
+void setLogAxis(QCPAxis* axis);
 /// Axis ranges around the data of the rect's plottables, widened by `margin` of each span.
 void fitRanges(QCPAxisRect* rect, double margin = 0.06);
 
@@ -82,6 +85,7 @@ struct RunData {
   QString dir;
   QJsonObject report;
   CsvTable dataset, grid, curve, circle, circle_static, stiffness;
+  CsvTable tracking_circle, circle_durations;  ///< beyond the paper (tracking mode)
   std::optional<Project> project;  ///< trained-project.json, if present and loadable
   QString project_error;
 };
@@ -94,6 +98,9 @@ void runFigures(const RunData& run, FigureWriter& out, bool robot_panels);
 void stiffnessFigures(const RunData& run, FigureWriter& out);
 void trainingPrecisionFigure(const RunData& run, FigureWriter& out);
 void meanStimulationFigure(const RunData& run, FigureWriter& out);
+/// Beyond the paper: circle error vs circle duration, static and tracking mode, and the
+/// tracking circle's path.
+void trackingFigures(const RunData& run, FigureWriter& out);
 /// The run's control names (from its trained project), or u1..um.
 std::vector<std::string> controlNames(const RunData& run, int m);
 /// Number of columns prefix1, prefix2, ... in a table.

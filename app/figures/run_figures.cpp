@@ -296,6 +296,8 @@ RunData loadRun(const QString& dir) {
   r.circle = readCsv(dir + "/circle.csv");
   r.circle_static = readCsv(dir + "/circle_static.csv");
   r.stiffness = readCsv(dir + "/stiffness.csv");
+  r.tracking_circle = readCsv(dir + "/tracking_circle.csv");
+  r.circle_durations = readCsv(dir + "/circle_error_vs_duration.csv");
   const QString trained = dir + "/trained-project.json";
   if (QFileInfo::exists(trained)) {
     try {
@@ -325,6 +327,7 @@ void runFigures(const RunData& run, FigureWriter& out, bool robot_panels) {
   if (!run.dataset.empty()) elbowFigure(run, out);
   curveFigure(run, out, "fig6a_run_error_vs_samples", "Fig. 6a (ours only)");
   stiffnessFigures(run, out);
+  trackingFigures(run, out);
 }
 
 }  // namespace eq::figures

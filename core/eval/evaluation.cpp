@@ -175,6 +175,20 @@ bool NullspaceWalk::settleAt(const Eigen::VectorXd& u, int k) {
   return true;
 }
 
+bool NullspaceWalk::correct(int k) {
+  // eq. 8 at the current point until the drift is back under the threshold
+  const DriftControl& dc = cfg_.drift_control;
+  const double gain = std::max(with_feedback_ ? cfg_.feedback_gain : 0.0, 0.5);
+  for (int i = 0; i < dc.max_inner_steps && (x_m_ - cfg_.x_ref_m).norm() > dc.threshold_m; ++i) {
+    Eigen::MatrixXd J;
+    model_.evaluate(u_, &J);
+    const Eigen::VectorXd u_fb = feedbackStep(J, u_, cfg_.x_ref_m, x_m_, gain, &bounds_);
+    ++inner_steps_;
+    if (!settleAt(u_fb, k)) return false;
+  }
+  return true;
+}
+
 bool NullspaceWalk::start() {
   const int m = plant_.info().controlCount();
   if (cfg_.delta_a.size() != m) {
@@ -185,6 +199,8 @@ bool NullspaceWalk::start() {
   const Eigen::VectorXd u = solvePolicy(model_, cfg_.x_ref_m, policy_).u;
   plant_.reset(0);
   if (!settleAt(u, 0)) return false;
+  // drift control: the walk starts on the target, not where the model's error left the hand
+  if (cfg_.drift_control.enabled && !correct(0)) return false;
   current_ = {};
   current_.u = u_;
   current_.x_m = x_m_;
@@ -200,8 +216,15 @@ bool NullspaceWalk::project(int k) {
   model_.evaluate(u_, &J);
   const Eigen::Vector2d x_before = x_m_;
   const Eigen::VectorXd u_before = u_;
+  Eigen::VectorXd delta_a = cfg_.delta_a;
+  if (dc.enabled) {
+    // a muscle at its upper bound cannot co-contract further: walk in the nullspace of the
+    // others, so that clamping does not undo the projection and move the hand
+    for (Eigen::Index i = 0; i < u_.size(); ++i)
+      if (u_[i] >= bounds_.u_max[i] - 1e-9) J.col(i).setZero(), delta_a[i] = 0.0;
+  }
   const Eigen::VectorXd u_next = combinedNullspaceUpdate(J, u_, cfg_.x_ref_m, x_before, gain,
-                                                         step_, cfg_.delta_a, &bounds_);
+                                                         step_, delta_a, &bounds_);
   last_change_ = (u_next - u_before).norm();
   if (!settleAt(u_next, k)) return false;
   if (dc.enabled) {
@@ -211,15 +234,7 @@ bool NullspaceWalk::project(int k) {
     const double ratio = moved_m > 0.0 ? dc.max_move_m / moved_m : 2.0;
     step_ = std::clamp(step_ * std::min(ratio, 1.25), dc.min_step_fraction * cfg_.nullspace_step,
                        cfg_.nullspace_step);
-    // eq. 8 at the new point until the drift is back under the threshold
-    for (int i = 0; i < dc.max_inner_steps && (x_m_ - cfg_.x_ref_m).norm() > dc.threshold_m;
-         ++i) {
-      model_.evaluate(u_, &J);
-      const Eigen::VectorXd u_fb =
-          feedbackStep(J, u_, cfg_.x_ref_m, x_m_, std::max(gain, 0.5), &bounds_);
-      ++inner_steps_;
-      if (!settleAt(u_fb, k)) return false;
-    }
+    if (!correct(k)) return false;
   }
   current_ = {};
   current_.k = k;

@@ -136,7 +136,8 @@ StiffnessRun evaluateStiffnessModulation(Plant& plant, const DifferentiableMap& 
                                          const SettleOptions& settle, bool with_feedback);
 
 /// The eq. 14 walk one projection at a time (evaluateStiffnessModulation and stiffness on
-/// command, tracking.h, share it). start() solves u = pi(x_ref) and settles from rest.
+/// command, tracking.h, share it). start() solves u = pi(x_ref) and settles from rest (with
+/// drift control, then corrects the hand onto x_ref by eq. 8 steps).
 class NullspaceWalk {
  public:
   NullspaceWalk(Plant& plant, const DifferentiableMap& model, const PolicyConfig& policy,
@@ -159,6 +160,7 @@ class NullspaceWalk {
 
  private:
   bool settleAt(const Eigen::VectorXd& u, int k);
+  bool correct(int k);  ///< drift control's inner eq. 8 steps
   Plant& plant_;
   const DifferentiableMap& model_;
   const PolicyConfig& policy_;

@@ -97,6 +97,7 @@ StepResponse measureStepResponse(Plant& plant, const DifferentiableMap& model,
       return out;
     }
     const Eigen::Vector2d x_start = home.x.head<2>();
+    const double t_start_s = plant.time_s();
     const Eigen::Vector2d goal = x_m + step_m * Eigen::Vector2d::Unit(axis);
     const Equilibrium e = settle(plant, solvePolicy(model, goal, policy).u, recorded);
     const Eigen::Vector2d moved = e.x.head<2>() - x_start;
@@ -109,7 +110,7 @@ StepResponse measureStepResponse(Plant& plant, const DifferentiableMap& model,
     double tau = e.time_s;
     for (size_t i = 0; i < e.trajectory_m.size(); ++i)
       if ((e.trajectory_m[i] - x_start).dot(moved) >= (1.0 - std::exp(-1.0)) * moved.squaredNorm()) {
-        tau = e.trajectory_time_s[i];
+        tau = e.trajectory_time_s[i] - t_start_s;
         break;
       }
     out.tau_s[axis] = tau;

@@ -133,7 +133,7 @@ class TestTracking : public QObject {
     cfg.x_ref_m = Eigen::Vector2d(0.51, 0.0);
     cfg.delta_a = Eigen::Vector4d(0.1, 0.1, 0.0, 0.0);
     cfg.nullspace_step = 0.2;
-    cfg.projections = 60;
+    cfg.projections = 25;  // u stays inside the box (at a bound the walk cannot hold the hand)
     cfg.measure_at.clear();
     SettleOptions settle = fineSettle();
     const StiffnessRun paper = evaluateStiffnessModulation(plant, model, policy, cfg, settle, true);

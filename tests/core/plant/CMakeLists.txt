@@ -4,3 +4,4 @@ eq_add_test(test_cvode_integrator SOURCES test_cvode_integrator.cpp LIBS eq::pla
 eq_add_test(test_pneumatic_arm_plant SOURCES test_pneumatic_arm_plant.cpp LIBS eq::plant)
 eq_add_test(test_remote_plant SOURCES test_remote_plant.cpp
   LIBS eq::remote eq::project eq::learn eq::plant)
+eq_add_test(test_settle SOURCES test_settle.cpp LIBS eq::plant)
