@@ -310,8 +310,8 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
             .arg(paper::kLambda0MeanErrorMm).arg(paper::kLambda0ZeroComponentSolutions)
             .arg(paper::kGridTargets).arg(paper::kLambda0DatasetZeroSamples)
             .arg(paper::kOursDatasetZeroSamples);
-  md += "
-        "A component counts as zero below 1e-3. Grid errors include the reaches that did not settle within "
+  md +=
+      "A component counts as zero below 1e-3. Grid errors include the reaches that did not settle within "
         "the settle timeout (hand position at the timeout); 'unsettled reaches' counts them (mean per run).\n\n"
         "## The paper's claims on these runs\n\n";
   QJsonArray checks_json;

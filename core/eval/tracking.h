@@ -29,7 +29,7 @@ struct TrackingConfig {
   double lead_s{-1.0};
   /// Eq. 8 feedback on the measured hand, accumulated every control step (integral action).
   bool feedback{true};
-  double feedback_gain{0.2};       ///< alpha per control step, in (0, 1]
+  double feedback_gain{0.05};      ///< alpha per control step, in (0, 1]; 0.3 oscillates
   /// Extra co-contraction: u + level N(J) delta_a (eq. 10) on every command, which stiffens
   /// the arm without moving the hand (to first order); delta_a of the stiffness evaluation.
   bool cocontraction{false};

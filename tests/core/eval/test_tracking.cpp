@@ -109,8 +109,10 @@ class TestTracking : public QObject {
     const TimedPath path = circlePath({0.5, 0.0}, 0.05, 10.0);
     const TrackingResult open = evaluateTracking(plant, wrong, policyFor(2), path,
                                                  only(false, false), {}, fineSettle());
+    TrackingConfig with_feedback = only(false, true);
+    with_feedback.feedback_gain = 0.2;  // this plant's lag is short: a faster integral is stable
     const TrackingResult closed = evaluateTracking(plant, wrong, policyFor(2), path,
-                                                   only(false, true), {}, fineSettle());
+                                                   with_feedback, {}, fineSettle());
     QVERIFY(open.ok && closed.ok);
     qInfo("model error: open loop %.2f mm, with feedback %.2f mm from x_ref(t)",
           open.mean_target_error_mm, closed.mean_target_error_mm);
