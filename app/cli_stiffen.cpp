@@ -14,21 +14,8 @@
 
 namespace eq {
 
-BeyondThePaper evaluateBeyondThePaper(Plant& plant, const ForwardModel& model,
-                                      const Project& project) {
-  const EvaluationConfig& ev = project.evaluation;
-  CircleSpec circle;
-  circle.center_m = project.x0_m;
-  circle.radius_m = ev.circle_radius_m;
-  circle.targets = ev.circle_targets;
-  circle.duration_s = ev.circle_duration_s;
-  return evaluateBeyondThePaper(plant, model, project.babbling.policy, project.babbling.settle,
-                                circle, ev.circle_enabled, ev.stiffness,
-                                ev.stiffness_enabled && ev.drift_free_enabled, ev.tracking);
-}
-
-QJsonObject beyondJson(const BeyondThePaper& b, const Project& project) {
-  const TrackingConfig& t = project.evaluation.tracking;
+QJsonObject beyondJson(const BeyondThePaper& b, const EvaluationConfig& evaluation) {
+  const TrackingConfig& t = evaluation.tracking;
   QJsonArray rows;
   for (const DurationErrors& d : b.durations)
     rows.append(QJsonObject{{"duration_s", d.duration_s}, {"ok", d.ok},
@@ -36,7 +23,7 @@ QJsonObject beyondJson(const BeyondThePaper& b, const Project& project) {
                             {"tracking_mean_path_error_mm", d.tracking_mm}});
   const TrackingResult& r = b.tracking;
   return {{"ran", b.tracking_ran}, {"ok", r.ok}, {"message", QString::fromStdString(r.message)},
-          {"duration_s", project.evaluation.circle_duration_s},
+          {"duration_s", evaluation.circle_duration_s},
           {"control_rate_hz", t.control_rate_hz}, {"phase_lead", t.phase_lead},
           {"lead_s", QJsonArray{r.lead_s.x(), r.lead_s.y()}}, {"feedback", t.feedback},
           {"feedback_gain", t.feedback_gain}, {"cocontraction", t.cocontraction},
