@@ -7,6 +7,7 @@
 
 #include "app/gui_setting_command.h"
 #include "app/main_window.h"
+#include "core/eval/paper_results.h"
 #include "widgets/antagonist_scatter.h"
 #include "widgets/arm_view.h"
 #include "widgets/cocontraction_panel.h"
@@ -329,8 +330,9 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       workspace_->setCircleResult(e.circle);
       // the hand's path over the circle, at the reach playback speed
       arm_->playPath(e.circle.time_s, e.circle.hand_m, e.circle.targets, reach_->playbackSpeed());
-      statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: 8 mm)")
-                                   .arg(e.circle.mean_path_error_mm, 0, 'f', 2), 10000);
+      statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: %2 mm)")
+                                   .arg(e.circle.mean_path_error_mm, 0, 'f', 2)
+                                   .arg(paper::kCircleErrorMm), 10000);
       break;
     case EvaluationSnapshot::Kind::Compare: {
       comparison_->setResults(e.methods);
@@ -347,9 +349,13 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       for (const auto& [k, r] : e.with_feedback.ellipses) refs.emplace_back(tr("%1 projections").arg(k), r);
       stiffness_->setCurrent({}, tr("stiffness modulation with feedback (paper Fig. 7a)"));
       stiffness_->playReferences(refs);  // one batch of projections after the other
-      statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: 1-2 vs 8-20)")
+      statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: %3-%4 vs %5-%6)")
                                    .arg(e.with_feedback.max_drift_mm, 0, 'f', 2)
-                                   .arg(e.without_feedback.max_drift_mm, 0, 'f', 2), 15000);
+                                   .arg(e.without_feedback.max_drift_mm, 0, 'f', 2)
+                                   .arg(paper::kDriftWithFeedbackMm[0])
+                                   .arg(paper::kDriftWithFeedbackMm[1])
+                                   .arg(paper::kDriftWithoutFeedbackMm[0])
+                                   .arg(paper::kDriftWithoutFeedbackMm[1]), 15000);
       break;
     }
   }

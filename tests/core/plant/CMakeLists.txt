@@ -7,3 +7,4 @@ eq_add_test(test_remote_plant SOURCES test_remote_plant.cpp
 eq_add_test(test_robot_protocol SOURCES test_robot_protocol.cpp LIBS eq::remote)
 eq_add_test(test_robot_server SOURCES test_robot_server.cpp
   LIBS eq::remote eq::project eq::plant)
+eq_add_test(test_settle SOURCES test_settle.cpp LIBS eq::plant)
