@@ -1,5 +1,8 @@
 add_executable(equilibria main.cpp cli.h application.cpp cli_common.cpp cli_settle.cpp cli_run.cpp
   cli_robot.cpp)
+# sweeps: one process per run, locally or as a Slurm job array, and their collected summary
+target_sources(equilibria PRIVATE cli_sweep_plan.h cli_sweep_plan.cpp cli_sweep.cpp
+  cli_sweep_slurm.h cli_sweep_slurm.cpp cli_sweep_status.cpp)
 # the method comparison and the paper's figures (QCustomPlot, exported offscreen)
 target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_report.cpp run_files.h run_files.cpp cli_figures.cpp
   figures/figures.h

@@ -38,6 +38,20 @@ int figuresCommand(const std::vector<std::string>& args);
 int robotServerCommand(const std::vector<std::string>& args);
 /// `estop HOST:PORT [--timeout S]`: emergency stop of a robot (zero stimulation, latched).
 int estopCommand(const std::vector<std::string>& args);
+/// `sweep PROJECT --out DIR [--vary key=values]... [--methods ...] [--seeds 1-10]
+/// [--backend local|slurm] ...`, or `sweep DIR --resubmit-failed`: many runs, one process each.
+int sweepCommand(const std::vector<std::string>& args);
+/// `sweep-task DIR --index I`: runs (or resumes) run I of a sweep; what a worker or a Slurm
+/// array task executes.
+int sweepTaskCommand(const std::vector<std::string>& args);
+/// `sweep-status DIR`: done / running / failed / not started per run.
+int sweepStatusCommand(const std::vector<std::string>& args);
+/// `collect DIR`: tables, figures, runs.csv and the failed runs of a (partial) sweep.
+int collectCommand(const std::vector<std::string>& args);
+/// Runs a subcommand and maps its exceptions to the exit codes (message on stderr): UsageError,
+/// ProjectError and std::invalid_argument -> 2, any other exception -> 1.
+int runReportingErrors(const std::string& command, int (*run)(const std::vector<std::string>&),
+                       const std::vector<std::string>& args);
 /// The Qt application object for a command: QCoreApplication, or a QApplication (widgets,
 /// QCustomPlot) when `gui` is true; a QApplication without a display uses the offscreen platform.
 std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv, bool gui);

@@ -2,8 +2,10 @@
 #include <QStringList>
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 
 #include "app/cli.h"
+#include "core/project/json_reader.h"
 
 namespace eq::cli {
 
@@ -21,6 +23,15 @@ void printUsage() {
       "          [--seeds 1,2,3] [--samples N] [--jobs J] [--set key=value ...]\n"
       "                                    the paper's method comparison (Fig. 6), runs in parallel\n"
       "  compare --summarize DIR           rewrite DIR's table and claims from its compare.json\n"
+      "  sweep PROJECT --out DIR [--vary key=v1,v2|FROM:TO:STEP ...] [--methods ...]\n"
+      "          [--seeds 1-10] [--samples N] [--set key=value ...] [--backend local|slurm]\n"
+      "          [--jobs J] [--partition P] [--time T] [--cpus-per-task C] [--mem M]\n"
+      "          [--sbatch-arg ARG ...] [--dry-run]\n"
+      "                                    many runs, one process each, here or on Slurm\n"
+      "  sweep DIR --resubmit-failed       run the failed and missing runs of a sweep again\n"
+      "  sweep-task DIR --index I          run (or resume) run I of a sweep (a worker's job)\n"
+      "  sweep-status DIR                  done / running / failed / not started per run\n"
+      "  collect DIR                       tables, figures and runs.csv of a (partial) sweep\n"
       "  figures INPUT... --out DIR        the paper's figures (PNG + PDF) from run or compare\n"
       "                                    directories, report.json, or a project (runs it first)\n"
       "  robot-server PROJECT [--port P] [--host H] [--once] [--watchdog S] [--inject-fault KIND@N]\n"
@@ -80,6 +91,25 @@ std::string positional(const std::vector<std::string>& args,
     return args[i];
   }
   return {};
+}
+
+int runReportingErrors(const std::string& command, int (*run)(const std::vector<std::string>&),
+                       const std::vector<std::string>& args) {
+  try {
+    return run(args);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const ProjectError& e) {
+    std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "equilibria %s: invalid setting: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "equilibria %s: failed: %s\n", command.c_str(), e.what());
+    return 1;
+  }
 }
 
 }  // namespace eq::cli

@@ -14,6 +14,7 @@
 #include "core/eval/evaluation.h"
 #include "core/eval/training_metrics.h"
 #include "core/learn/babbler.h"
+#include "core/learn/baselines.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
 #include "app/run_files.h"
@@ -66,13 +67,22 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int runCommand(const std::vector<std::string>& args) {
-  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot"};
+  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot",
+                                               "--method"};
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
     throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value] "
-                     "[--robot host:port]");
+                     "[--robot host:port] [--method ours|distal|weighted|uniform|lambda0|nonoise]");
   Project project = loadWithOverrides(args, file);
+  // --method: another babbling strategy of the paper's comparison (core/learn/baselines.h);
+  // lambda0 and nonoise are settings, so the trained project records them
+  const std::string method_name = optionValue(args, "--method");
+  const Method method = method_name.empty() ? Method::Ours : parseMethod(method_name);
+  project.babbling = methodConfig(project.babbling, method);
+  const bool inverse_policy = method == Method::DistalTeacher ||
+                              method == Method::DistalReachedOnly ||
+                              method == Method::WeightedInverse;
   if (!QDir().mkpath(QString::fromStdString(out))) throw UsageError("--out: cannot create " + out);
   const QString dir = QString::fromStdString(out) + "/";
   const auto t_start = std::chrono::steady_clock::now();
@@ -82,7 +92,9 @@ int runCommand(const std::vector<std::string>& args) {
   Plant& plant = *plant_ptr;
   const PlantInfo info = plant.info();
   const bool remote = info.kind == "remote";
-  Babbler babbler(plant, project.babbling);
+  MethodLearner learner(plant, project.babbling, method);
+  Babbler& babbler = learner.babbler();
+  const PolicyFn policy = [&](const Eigen::Vector2d& x) { return learner.policy(x); };
   // a lost robot or an emergency stop ends the run cleanly: the data so far is saved, exit 1
   auto saveSoFar = [&](const std::string& why) {
     const int m = info.controlCount();
@@ -129,7 +141,7 @@ int runCommand(const std::vector<std::string>& args) {
   auto evaluateNow = [&](int n) {
     if (n == last_grid_samples) return last_grid;  // same model, same seed: same result
     const auto t0 = std::chrono::steady_clock::now();
-    const GridEvaluation g = evaluateGrid(plant, babbler.model(), project.babbling.policy, grid,
+    const GridEvaluation g = evaluateGrid(plant, policy, grid,
                                           project.babbling.settle, ev.grid_from_rest,
                                           Rng::deriveSeed(project.seed, 7));
     eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -178,11 +190,11 @@ int runCommand(const std::vector<std::string>& args) {
   const GridEvaluation final_grid = evaluateNow(n_samples);
   CircleEvaluation circle;
   if (ev.circle_enabled)
-    circle = evaluateCircle(plant, babbler.model(), project.babbling.policy, babbler.x0(),
+    circle = evaluateCircle(plant, policy, babbler.x0(),
                             ev.circle_radius_m, ev.circle_targets, ev.circle_duration_s,
                             project.babbling.settle);
   StiffnessRun with_fb, without_fb;
-  if (ev.stiffness_enabled) {
+  if (ev.stiffness_enabled && !inverse_policy) {  // the nullspace of the forward model's eq. 4
     with_fb = evaluateStiffnessModulation(plant, babbler.model(), project.babbling.policy,
                                           ev.stiffness, project.babbling.settle, true);
     without_fb = evaluateStiffnessModulation(plant, babbler.model(), project.babbling.policy,
@@ -314,6 +326,7 @@ int runCommand(const std::vector<std::string>& args) {
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},
                             {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
                             {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
+  if (!method_name.empty()) report.insert("method", QString::fromStdString(describeMethod(method).name));
   writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
 
   const ReachSummary& g = final_grid.summary;

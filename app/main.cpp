@@ -1,13 +1,11 @@
 // equilibria: the workbench executable. Subcommands run headless (DESIGN.md §7).
 #include <QCoreApplication>
 #include <cstdio>
-#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/cli.h"
-#include "core/project/json_reader.h"
 
 namespace {
 
@@ -27,6 +25,10 @@ const Command kCommands[] = {
     {"figures", eq::cli::figuresCommand, true},
     {"robot-server", eq::cli::robotServerCommand, false},
     {"estop", eq::cli::estopCommand, false},
+    {"sweep", eq::cli::sweepCommand, false},
+    {"sweep-task", eq::cli::sweepTaskCommand, false},
+    {"sweep-status", eq::cli::sweepStatusCommand, false},
+    {"collect", eq::cli::collectCommand, true},
     {"gui", eq::cli::guiCommand, true},
 };
 
@@ -55,19 +57,5 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::unique_ptr<QCoreApplication> app = eq::cli::makeApplication(argc, argv, found->needs_gui_application);
-  try {
-    return found->run(args);
-  } catch (const eq::cli::UsageError& e) {
-    std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
-    return 2;
-  } catch (const eq::ProjectError& e) {
-    std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "equilibria %s: invalid setting: %s\n", command.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "equilibria %s: failed: %s\n", command.c_str(), e.what());
-    return 1;
-  }
+  return eq::cli::runReportingErrors(command, found->run, args);
 }

@@ -4,6 +4,9 @@ eq_add_test(test_robot_bridge SOURCES test_robot_bridge.cpp LIBS eq::project eq:
 add_dependencies(test_robot_bridge equilibria)
 eq_add_test(test_compare SOURCES test_compare.cpp LIBS Qt5::Core Qt5::Gui)
 add_dependencies(test_compare equilibria)
+# sweeps on the local backend and on a one-node Slurm cluster (skipped where it cannot start)
+eq_add_test(test_sweep SOURCES test_sweep.cpp LIBS Qt5::Core TIMEOUT 600)
+add_dependencies(test_sweep equilibria)
 # the workbench end to end: MainWindow, worker thread, reach, save/load, shutdown mid-run.
 # (Its earlier SIGSEGV was a co-contraction state carrying a 32-byte-aligned Eigen::Matrix2d
 # through a queued signal, which Qt 5 allocates 16-byte aligned; core/session now keeps such
