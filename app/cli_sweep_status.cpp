@@ -179,7 +179,9 @@ int collectCommand(const std::vector<std::string>& args) {
     std::vector<std::string> overrides = plan.common_overrides;
     for (const auto& [key, value] : first.setting) overrides.push_back(key + "=" + value);
     QDir().mkpath(out + "/" + sub);
-    const CompareSetup setup{plan.project_file, base, methods, plan.seeds, 1, 0.0, overrides};
+    double runs_wall_s = 0.0;  // one process per run: the report's "wall time" is their sum
+    for (const CompareRun& r : runs) runs_wall_s += r.wall_s;
+    const CompareSetup setup{plan.project_file, base, methods, plan.seeds, 1, runs_wall_s, overrides};
     const QString table = writeCompareReport(out + "/" + sub, setup, runs);
     md += QString("Files: %1/ (compare.json, summary.csv, figures/)\n\n").arg(sub) +
           table.mid(table.indexOf('\n') + 1) + "\n";

@@ -165,6 +165,7 @@ void MainWindow::createActions() {
   recent_menu_ = file->addMenu(tr("Open &recent"));
   file->addAction(tr("&Save"), this, &MainWindow::save, QKeySequence::Save);
   file->addAction(tr("Save &as…"), this, &MainWindow::saveAsDialog, QKeySequence::SaveAs);
+  file->addAction(tr("Open s&weep directory…"), this, &MainWindow::openSweepDialog);
   file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
 

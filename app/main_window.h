@@ -66,6 +66,11 @@ class MainWindow : public QMainWindow {
   QString lastError() const { return last_error_; }
   const RunStatus& runStatus() const { return status_; }
   QUndoStack* undoStack() const { return undo_; }
+  /// Shows a collected sweep (DIR/collect of `equilibria collect DIR`) read-only in the
+  /// comparison view and a "Sweep" dock (gui_sweep_view.cpp). False with a message otherwise.
+  bool openSweepDirectory(const QString& dir, QString* error = nullptr);
+  QString sweepDirectory() const { return sweep_dir_; }
+  ComparisonPlot* comparisonPlot() const { return comparison_; }
 
  signals:
   /// A project was opened, created or reset; the views show it.
@@ -106,6 +111,7 @@ class MainWindow : public QMainWindow {
   void updateTitle();
   void setDirty(bool dirty);
   void about();
+  void openSweepDialog();  // gui_sweep_view.cpp
   void showError(const QString& title, const QString& message);
 
   SessionHost* host_{nullptr};
@@ -132,6 +138,7 @@ class MainWindow : public QMainWindow {
   QByteArray default_layout_;
 
   QString path_;               ///< file of the open project (empty: untitled)
+  QString sweep_dir_;          ///< the sweep shown in the comparison view (empty: none)
   QString project_name_;
   bool pending_template_{false};
   bool dirty_{false};

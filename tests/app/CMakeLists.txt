@@ -7,6 +7,10 @@ add_dependencies(test_compare equilibria)
 # sweeps on the local backend and on a one-node Slurm cluster (skipped where it cannot start)
 eq_add_test(test_sweep SOURCES test_sweep.cpp LIBS Qt5::Core TIMEOUT 600)
 add_dependencies(test_sweep equilibria)
+# its Slurm part on its own, so that CTest reports it as skipped (not passed) without Slurm
+add_test(NAME test_sweep_slurm COMMAND test_sweep slurmSweepWithACancelledTaskEqualsTheLocalOne)
+set_tests_properties(test_sweep_slurm PROPERTIES TIMEOUT 600
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;EQ_TEST_SLURM=1" SKIP_REGULAR_EXPRESSION "SKIP   : TestSweep::")
 # the workbench end to end: MainWindow, worker thread, reach, save/load, shutdown mid-run.
 # (Its earlier SIGSEGV was a co-contraction state carrying a 32-byte-aligned Eigen::Matrix2d
 # through a queued signal, which Qt 5 allocates 16-byte aligned; core/session now keeps such

@@ -190,7 +190,15 @@ class TestSweep : public QObject {
   }
 
   void slurmSweepWithACancelledTaskEqualsTheLocalOne() {
-    QVERIFY(!clean_.isEmpty());
+    if (!qEnvironmentVariableIsSet("EQ_TEST_SLURM"))
+      QSKIP("the Slurm backend is tested by the CTest test test_sweep_slurm");
+    if (clean_.isEmpty()) {  // run alone: the local reference first
+      clean_ = tmp_.path() + "/clean";
+      const Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs +
+                                              QStringList{"--out", clean_, "--jobs", "2"});
+      QVERIFY2(r.code == 0, qPrintable(r.err));
+      QVERIFY2(eq_test::runEquilibria({"collect", clean_}).code == 0, "collect failed");
+    }
     const QString state = tmp_.path() + "/slurm-cluster";
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
     env.insert("EQ_SLURM_PORT", "16817");  // beside any cluster already running here
