@@ -52,9 +52,10 @@ std::string arraySpec(const std::vector<int>& indices) {
 
 QString sbatchScript(const SweepPlan& plan, const QString& dir, const SlurmOptions& options) {
   QString s = "#!/bin/bash\n";
-  s += QString("# Equilibria sweep of %1 (%2 runs): one array task per run; written by\n"
-               "# 'equilibria sweep --backend slurm'. A resubmitted task resumes its run.\n")
-           .arg(QString::fromStdString(plan.project_name)).arg(plan.runs.size());
+  s += QString("# Equilibria sweep, %1 runs of %2\n"
+               "# (written by 'equilibria sweep --backend slurm'): one array task per run;\n"
+               "# a task sent again resumes its run from the run's journal.\n")
+           .arg(plan.runs.size()).arg(QString::fromStdString(plan.project_name));
   s += "#SBATCH --job-name=eq-sweep\n";
   s += QString("#SBATCH --array=0-%1\n").arg(plan.runs.size() - 1);
   if (!options.partition.empty())
