@@ -10,6 +10,10 @@
 set -euo pipefail
 D="${1:-/tmp/equilibria-slurm}"
 PORT="${EQ_SLURM_PORT:-6817}"
+if ! [[ "$PORT" =~ ^[0-9]+$ ]] || [ "$PORT" -lt 1024 ] || [ "$PORT" -gt 65534 ]; then
+  echo "slurm-start: EQ_SLURM_PORT '$PORT' is not a port number in 1024-65534" >&2
+  exit 3
+fi
 
 for cmd in slurmctld slurmd munged munge sinfo sbatch squeue; do
   if ! command -v "$cmd" >/dev/null 2>&1 && [ ! -x "/usr/sbin/$cmd" ]; then

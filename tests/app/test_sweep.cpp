@@ -192,16 +192,10 @@ class TestSweep : public QObject {
   void slurmSweepWithACancelledTaskEqualsTheLocalOne() {
     if (!qEnvironmentVariableIsSet("EQ_TEST_SLURM"))
       QSKIP("the Slurm backend is tested by the CTest test test_sweep_slurm");
-    if (clean_.isEmpty()) {  // run alone: the local reference first
-      clean_ = tmp_.path() + "/clean";
-      const Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs +
-                                              QStringList{"--out", clean_, "--jobs", "2"});
-      QVERIFY2(r.code == 0, qPrintable(r.err));
-      QVERIFY2(eq_test::runEquilibria({"collect", clean_}).code == 0, "collect failed");
-    }
     const QString state = tmp_.path() + "/slurm-cluster";
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    env.insert("EQ_SLURM_PORT", "16817");  // beside any cluster already running here
+    if (!env.contains("EQ_SLURM_PORT"))
+      env.insert("EQ_SLURM_PORT", "16817");  // beside any cluster already running here
     QProcess start;
     start.setProcessEnvironment(env);
     start.start("bash", {kScripts + "/slurm-start.sh", state});
@@ -213,6 +207,13 @@ class TestSweep : public QObject {
       QString script, state;
       ~Stop() { QProcess::execute("bash", {script, state}); }
     } stop{kScripts + "/slurm-stop.sh", state};
+    if (clean_.isEmpty()) {  // run alone: the local reference first
+      clean_ = tmp_.path() + "/clean";
+      const Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs +
+                                              QStringList{"--out", clean_, "--jobs", "2"});
+      QVERIFY2(r.code == 0, qPrintable(r.err));
+      QVERIFY2(eq_test::runEquilibria({"collect", clean_}).code == 0, "collect failed");
+    }
     auto slurm = [&](const QString& program, const QStringList& args) {
       QProcess p;
       p.setProcessEnvironment(env);
