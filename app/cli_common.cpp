@@ -15,6 +15,7 @@ void printUsage() {
       "usage: equilibria <command> [options]\n\n"
       "  settle PROJECT --u u1,...,um      settle the plant from rest at u; print the equilibrium\n"
       "  run PROJECT --out DIR [--samples N] [--seed S] [--set key=value ...] [--robot HOST:PORT]\n"
+      "      [--method ours|distal|weighted|uniform|lambda0|nonoise]\n"
       "                                    babble, evaluate (grid, circle, stiffness), write a report\n"
       "  reach PROJECT --target x,y        solve the policy of a trained project and reach x_ref\n"
       "  bench PROJECT [--settles N] [--json FILE]\n"

@@ -7,6 +7,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QProcess>
+#include <QSaveFile>
 #include <QSysInfo>
 #include <QStringList>
 #include <cerrno>
@@ -14,9 +15,9 @@
 #include <csignal>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "app/cli.h"
-#include "app/run_files.h"
 #include "core/project/json_reader.h"
 #include "core/project/project.h"
 
@@ -67,6 +68,13 @@ bool taskProcessAlive(qint64 pid) {
   QFile cmdline(QString("/proc/%1/cmdline").arg(pid));
   if (!cmdline.open(QIODevice::ReadOnly)) return true;  // no /proc: trust kill()
   return cmdline.readAll().contains("sweep-task");
+}
+
+/// Tasks and sweep-status read sweep.json and task.json while others write them: never torn.
+void writeAtomically(const QString& path, const QByteArray& bytes) {
+  QSaveFile f(path);
+  if (!f.open(QIODevice::WriteOnly) || f.write(bytes) < 0 || !f.commit())
+    throw std::runtime_error(path.toStdString() + ": cannot be written");
 }
 
 }  // namespace
@@ -221,7 +229,7 @@ void saveSweepPlan(const SweepPlan& plan, const QString& dir) {
       {"backend", QString::fromStdString(plan.backend)},
       {"executable", QString::fromStdString(plan.executable)},
       {"slurm_submissions", submissions}, {"runs", runs}};
-  writeTextFile(dir + "/sweep.json", QJsonDocument(root).toJson());
+  writeAtomically(dir + "/sweep.json", QJsonDocument(root).toJson());
 }
 
 SweepPlan loadSweepPlan(const QString& dir) {
@@ -279,7 +287,7 @@ const char* runStateName(RunState s) {
 }
 
 void writeTaskState(const QString& run_dir, const QJsonObject& state) {
-  writeTextFile(run_dir + "/task.json", QJsonDocument(state).toJson());
+  writeAtomically(run_dir + "/task.json", QJsonDocument(state).toJson());
 }
 
 QJsonObject readTaskState(const QString& run_dir) {
