@@ -179,6 +179,7 @@ void MainWindow::createActions() {
   // explicit: QKeySequence::SaveAs is empty on some platforms
   file->addAction(tr("Save &as…"), this, &MainWindow::saveAsDialog,
                   QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
+  file->addAction(tr("Open s&weep directory…"), this, &MainWindow::openSweepDialog);
   file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
 

@@ -70,6 +70,11 @@ class MainWindow : public QMainWindow {
   const Project& currentSettings() const { return settings_; }
   QString plantKind() const { return plant_kind_; }
   QUndoStack* undoStack() const { return undo_; }
+  /// Shows a collected sweep (DIR/collect of `equilibria collect DIR`) read-only in the
+  /// comparison view and a "Sweep" dock (gui_sweep_view.cpp). False with a message otherwise.
+  bool openSweepDirectory(const QString& dir, QString* error = nullptr);
+  QString sweepDirectory() const { return sweep_dir_; }
+  ComparisonPlot* comparisonPlot() const { return comparison_; }
 
  signals:
   /// A project was opened, created or reset; the views show it.
@@ -119,6 +124,7 @@ class MainWindow : public QMainWindow {
   void setDirty(bool dirty);
   void about();
   void showManual();
+  void openSweepDialog();  // gui_sweep_view.cpp
   void showError(const QString& title, const QString& message);
 
   SessionHost* host_{nullptr};
@@ -146,6 +152,7 @@ class MainWindow : public QMainWindow {
   QByteArray default_layout_;
 
   QString path_;               ///< file of the open project (empty: untitled)
+  QString sweep_dir_;          ///< the sweep shown in the comparison view (empty: none)
   QString project_name_;
   Project settings_;
   QString plant_kind_;
