@@ -11,6 +11,8 @@
 #include "core/session/session_types.h"
 
 class QCheckBox;
+class QDoubleSpinBox;
+class QPushButton;
 class QLabel;
 class QSlider;
 class QGridLayout;
@@ -33,10 +35,18 @@ class CocontractionPanel : public QWidget {
   void setDefaults(const Eigen::VectorXd& delta_a, double feedback_gain, double nullspace_step);
   /// Shows the worker's progress; a fresh reach (0 projections requested) resets the level.
   void setState(const NullspaceState& state);
+  /// Nothing measured yet (a new project, a reset, an evaluation moved the arm): clears the
+  /// progress, drift and stiffness lines and sets the level back to 0 without a request.
+  void clear();
+  /// Says why no stiffness is shown (untrained model, unsettled arm, ...); empty clears it.
+  void setStiffnessNote(const QString& note);
   NullspaceRequest request() const;
   QSlider* deltaSlider(int muscle) const { return deltas_.at(muscle); }
   QSlider* levelSlider() const { return level_; }
   QCheckBox* feedbackBox() const { return feedback_; }
+  /// Stiffness on command: the minor eigenvalue asked for [N/m], and the button that asks.
+  QDoubleSpinBox* minStiffnessBox() const { return min_stiffness_; }
+  QPushButton* stiffenButton() const { return stiffen_; }
 
  signals:
   void nullspaceRequested(const eq::NullspaceRequest& request);
@@ -50,6 +60,9 @@ class CocontractionPanel : public QWidget {
   QSlider* level_;
   QLabel *level_label_, *drift_, *progress_, *stiffness_;
   QCheckBox* feedback_;
+  QDoubleSpinBox* min_stiffness_;
+  QPushButton* stiffen_;
+  QLabel* stiffen_outcome_;
   double feedback_gain_{0.5}, nullspace_step_{0.01};
   bool quiet_{false};
 };

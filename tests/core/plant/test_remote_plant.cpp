@@ -2,6 +2,9 @@
 // loopback runs against an in-process RobotServer give exactly the in-process results; client
 // safety (clamp, rate limit, zero on exit, emergency stop) and server safety (watchdog, limits);
 // and every failure (refused, stalled, killed, garbled, out of range) becomes a clear fault.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QtTest>
 #include <atomic>
 #include <chrono>
@@ -15,6 +18,7 @@
 #include "core/plant/settle.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
+#include "tests/support/robot_server_thread.h"
 
 using namespace eq;
 
@@ -27,37 +31,18 @@ Eigen::VectorXd u0() {
 }
 
 // a RobotServer on its own thread, serving its own pneumatic arm, on a free port
-class ServerThread {
+class ServerThread : public eq_test::RobotServerThread {
  public:
   explicit ServerThread(RobotServerOptions options = {}, PneumaticArmParams params = {})
-      : plant_(params) {
-    options.port = 0;
-    server_ = std::make_unique<RobotServer>(plant_, options);
-    port_ = server_->listen();
-    thread_ = std::thread([this] { alive_ = server_->serve(stop_); });
-  }
-  ~ServerThread() { shutdown(); }
-  void shutdown() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-  }
-  int port() const { return port_; }
+      : RobotServerThread(std::make_unique<PneumaticArmPlant>(params), options) {}
   RobotConnection connection() const {
     RobotConnection c;
-    c.port = port_;
+    c.port = port();
     c.connect_timeout_s = 2.0;
     c.reply_timeout_s = 2.0;
     c.max_rate_per_s = 0.0;
     return c;
   }
-
- private:
-  PneumaticArmPlant plant_;
-  std::unique_ptr<RobotServer> server_;
-  std::atomic<bool> stop_{false};
-  bool alive_{true};
-  int port_{0};
-  std::thread thread_;
 };
 
 RobotServerOptions withFault(RobotFault::Kind kind, int at) {
@@ -69,17 +54,23 @@ RobotServerOptions withFault(RobotFault::Kind kind, int at) {
 
 Project fastRobot() { return loadProject(EQ_PROJECTS_DIR "/pneumatic-robot-fast.json"); }
 
+// raw JSON lines, so that tests can also send what the codec would never encode
+std::string jsonLine(const QJsonObject& o) {
+  return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString();
+}
+QJsonObject parseLine(const std::string& line) {
+  return QJsonDocument::fromJson(QByteArray::fromStdString(line)).object();
+}
+
 // one status request on a fresh connection
 QJsonObject status(int port) {
   std::string error, line;
   LineSocket s = LineSocket::connectTo("127.0.0.1", port, 1.0, &error);
-  s.writeLine(encodeMessage({{"cmd", "hello"}, {"version", 1}}), deadlineIn(1.0));
+  s.writeLine(jsonLine({{"cmd", "hello"}, {"version", 1}}), deadlineIn(1.0));
   s.readLine(&line, deadlineIn(1.0));
-  s.writeLine(encodeMessage({{"cmd", "status"}}), deadlineIn(1.0));
+  s.writeLine(jsonLine({{"cmd", "status"}}), deadlineIn(1.0));
   s.readLine(&line, deadlineIn(1.0));
-  QJsonObject reply;
-  decodeMessage(line, &reply, &error);
-  return reply;
+  return parseLine(line);
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -383,11 +374,9 @@ class TestRemotePlant : public QObject {
     std::string error, line;
     LineSocket s = LineSocket::connectTo("127.0.0.1", server.port(), 1.0, &error);
     auto ask = [&](const QJsonObject& m) {
-      s.writeLine(encodeMessage(m), deadlineIn(1.0));
+      s.writeLine(jsonLine(m), deadlineIn(1.0));
       s.readLine(&line, deadlineIn(1.0));
-      QJsonObject reply;
-      decodeMessage(line, &reply, &error);
-      return reply;
+      return parseLine(line);
     };
     QCOMPARE(ask({{"cmd", "status"}}).value("error").toString(), QString("bad_request"));
     QCOMPARE(ask({{"cmd", "hello"}, {"version", 2}}).value("error").toString(), QString("version"));
