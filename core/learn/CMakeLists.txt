@@ -3,7 +3,8 @@
 set(EQ_LEARN_SOURCES
   differentiable_map.h
   forward_model.h forward_model.cpp forward_model_impl.h
-  mlp_kernels.h mlp_kernels_avx512.cpp mlp_train_step.cpp
+  mlp_kernels.h mlp_kernels_portable.cpp mlp_kernels_avx2.cpp mlp_kernels_avx512.cpp
+  mlp_train_step.cpp
 )
 add_library(eq_learn STATIC ${EQ_LEARN_SOURCES})
 add_library(eq::learn ALIAS eq_learn)

@@ -147,7 +147,11 @@ long long ForwardModel::forwardMacsPerSample() const {
   return macs;
 }
 
-const char* ForwardModel::trainingKernels() { return mlp::useAvx512() ? "avx512" : "portable"; }
+const char* ForwardModel::trainingKernels() { return mlp::selectedKernels().name; }
+
+std::vector<std::string> ForwardModel::availableTrainingKernels() {
+  return mlp::availableKernels();
+}
 
 void ForwardModel::setWeights(const MlpWeights& w) {
   const Impl& s = *impl_;

@@ -40,10 +40,9 @@ struct TrainConfig {
   double final_learning_rate{0.0};
   int decay_from_samples{0};
   int decay_until_samples{0};
-  /// Threads of one train call: 1, or 2 (AVX-512 kernels: each thread takes half of every wide
-  /// layer, and the result is bit-identical to one thread's); 0 = auto, which is 1 unless the
-  /// environment sets EQ_TRAIN_THREADS=2. Two threads were slower on the machines measured so
-  /// far (cross-core traffic of the weights each step outweighs the halved arithmetic).
+  /// Threads of one train call: 1, or 2 (each thread owns half of the output units of every
+  /// wide layer; the result is bit-identical to one thread's); 0 = auto, which is 1 unless the
+  /// environment sets EQ_TRAIN_THREADS=2.
   int threads{0};
 };
 
@@ -137,9 +136,14 @@ class ForwardModel final : public DifferentiableMap {
   void reinitialise(std::uint64_t seed);
   /// Multiply-accumulate count of one forward pass (for throughput figures).
   long long forwardMacsPerSample() const;
-  /// Training kernels `train` uses on this machine: "avx512" (run-time CPU check) or "portable"
-  /// (Eigen; also forced by the environment variable EQ_LEARN_KERNELS=portable).
+  /// Training kernels `train` uses: the fastest set this CPU runs ("avx512", "avx2" or
+  /// "portable"), or the one the environment variable EQ_LEARN_KERNELS names. Every set gives
+  /// the same bits (core/learn/mlp_kernels.h); they differ in speed only. Throws
+  /// std::invalid_argument if EQ_LEARN_KERNELS names an unknown set or one this CPU lacks
+  /// (train() throws the same).
   static const char* trainingKernels();
+  /// The kernel sets this CPU can run, fastest first (always ends with "portable").
+  static std::vector<std::string> availableTrainingKernels();
 
  private:
   struct Impl;

@@ -51,6 +51,7 @@ struct ForwardModel::Impl {
   std::vector<float> work;
   std::vector<std::size_t> act_at, delta_at;  // act[0] = inputs, act[l] = output of layer l
   std::size_t target_at{0}, dt_at{0}, db_at{0}, grad_at{0};
+  std::size_t partial_at[2][2]{};  // [layer parity][block]: partial products of dX
   MatF data_u, data_x;  // normalised training set, one column per sample
   VecF data_w;
   std::vector<int> perm;
@@ -73,8 +74,8 @@ struct ForwardModel::Impl {
   void ensureState(OptimizerKind kind);
   /// Float64 forward pass of normalised inputs (columns) to network outputs (columns).
   Eigen::MatrixXd forwardColumns(const Eigen::MatrixXd& z) const;
-  double step(const int* idx, int B, const mlp::OptStep& o, float loss_scale, bool simd,
-              mlp::TeamShare share = {});
+  double step(const int* idx, int B, const mlp::OptStep& o, float loss_scale,
+              const mlp::Kernels& kernels, mlp::TeamShare share = {});
 };
 
 }  // namespace eq

@@ -1,7 +1,7 @@
-// AVX-512 training kernels of ForwardModel (see mlp_kernels.h), register-blocked over 12 x 32
-// values per tile:
+// AVX-512 training kernels of ForwardModel (see mlp_kernels.h for the arithmetic), register-
+// blocked over 12 x 32 values per tile:
 //   forward   Y  = act(W X + b)              (bias and ReLU fused)
-//   backward  dX = [X > 0] .* (W^T D)        (ReLU mask fused)
+//   backward  one block's part of W^T D
 //   gradient  W <- optimiser(W, D X^T)       (optimiser update fused, no gradient buffer)
 // Compiled for any x86-64 (target attributes), used only when the CPU has AVX-512F.
 // GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics headers (their
@@ -14,7 +14,7 @@
 
 #include <cstddef>
 
-#if EQ_FM_HAVE_AVX512
+#if EQ_MLP_X86
 #include <immintrin.h>
 #endif
 #if defined(__GNUC__) && !defined(__clang__)
@@ -23,7 +23,7 @@
 
 namespace eq::mlp {
 
-#if EQ_FM_HAVE_AVX512
+#if EQ_MLP_X86
 namespace {
 
 // --- AVX-512 kernels: a tile is C outputs x 32 samples (forward, backward) or 32 rows x C
@@ -34,7 +34,7 @@ EQ_AVX512 inline __mmask16 laneMask(int remaining) {
                          : static_cast<__mmask16>(remaining <= 0 ? 0u : (1u << remaining) - 1u);
 }
 
-/// Optimiser update of 16 (masked) weights from their gradient g; same formulas as applyUpdate.
+/// updateOne on 16 (masked) weights from their gradient g.
 EQ_AVX512 inline void updateLanes(float* w, float* m, float* v, __m512 g, __mmask16 k,
                                   const OptStep& o) {
   __m512 wv = _mm512_maskz_loadu_ps(k, w);
@@ -88,14 +88,14 @@ struct ForwardTile {  // Y[i, 0:32] = act(b[i] + sum_k W(i, k) X[k, 0:32]), i = 
   }
 };
 
-struct BackwardTile {  // dX[k, 0:32] = [X[k, :] > 0] .* sum_i W(i, k) D[i, 0:32], k = k0 .. k0 + C
+struct PartialTile {  // out[k, 0:32] = sum_{i in [i0, i1)} W(i, k) D[i, 0:32], k = k0 .. k0 + C
   template <int C>
   EQ_AVX512 static inline void run(int k0, const float* W, int M, const float* D, int P,
-                                   const float* X, float* dX) {
+                                   float* out, int i_begin, int i_end) {
     __m512 acc[C][2];
     _Pragma("GCC unroll 12") for (int c = 0; c < C; ++c) acc[c][0] = acc[c][1] =
         _mm512_setzero_ps();
-    for (int i = 0; i < M; ++i) {
+    for (int i = i_begin; i < i_end; ++i) {
       const __m512 d0 = _mm512_loadu_ps(D + i * P), d1 = _mm512_loadu_ps(D + i * P + 16);
       const float* wi = W + static_cast<std::size_t>(k0) * M + i;
       _Pragma("GCC unroll 12") for (int c = 0; c < C; ++c) {
@@ -104,24 +104,21 @@ struct BackwardTile {  // dX[k, 0:32] = [X[k, :] > 0] .* sum_i W(i, k) D[i, 0:32
         acc[c][1] = _mm512_fmadd_ps(wc, d1, acc[c][1]);
       }
     }
-    const __m512 zero = _mm512_setzero_ps();
     _Pragma("GCC unroll 12") for (int c = 0; c < C; ++c) {
-      const float* x = X + static_cast<std::size_t>(k0 + c) * P;
-      float* o = dX + static_cast<std::size_t>(k0 + c) * P;
-      const __mmask16 m0 = _mm512_cmp_ps_mask(_mm512_loadu_ps(x), zero, _CMP_GT_OQ);
-      const __mmask16 m1 = _mm512_cmp_ps_mask(_mm512_loadu_ps(x + 16), zero, _CMP_GT_OQ);
-      _mm512_storeu_ps(o, _mm512_maskz_mov_ps(m0, acc[c][0]));
-      _mm512_storeu_ps(o + 16, _mm512_maskz_mov_ps(m1, acc[c][1]));
+      float* o = out + static_cast<std::size_t>(k0 + c) * P;
+      _mm512_storeu_ps(o, acc[c][0]);
+      _mm512_storeu_ps(o + 16, acc[c][1]);
     }
   }
 };
 
-struct GradientTile {  // g = sum_{j<B} DT[j, i0:i0+32] X[k, j], k = k0 .. k0 + C; update W(:, k)
+// g = sum_{j<B} DT[j, i0:i0+32] X[k, j] for rows below i_end, k = k0 .. k0 + C; update W
+struct GradientTile {
   template <int C>
-  EQ_AVX512 static inline void run(int k0, int i0, float* W, float* m, float* v, int M,
-                                   const float* DT, int B, const float* X, int P,
+  EQ_AVX512 static inline void run(int k0, int i0, int i_end, float* W, float* m, float* v,
+                                   int M, const float* DT, int B, const float* X, int P,
                                    const OptStep& o) {
-    const __mmask16 r0 = laneMask(M - i0), r1 = laneMask(M - i0 - 16);
+    const __mmask16 r0 = laneMask(i_end - i0), r1 = laneMask(i_end - i0 - 16);
     __m512 acc[C][2];
     _Pragma("GCC unroll 12") for (int c = 0; c < C; ++c) acc[c][0] = acc[c][1] =
         _mm512_setzero_ps();
@@ -145,9 +142,8 @@ struct GradientTile {  // g = sum_{j<B} DT[j, i0:i0+32] X[k, j], k = k0 .. k0 + 
   }
 };
 
-/// Runs Tile::run<C>(t, args...) over t = begin .. end-1 in tiles of 12, then 6, 4, 2, 1.
-/// Every output is computed by the same chain of FMAs whatever the tiling, so splitting a range
-/// between threads at multiples of 12 changes no bit.
+/// Runs Tile::run<C>(t, args...) over t = begin .. end-1 in tiles of 12, then 6, 4, 2, 1
+/// (every output is the same chain of FMAs whatever the tiling).
 template <class Tile, class... A>
 EQ_AVX512 inline void tiles(int begin, int end, A... a) {
   int t = begin;
@@ -158,10 +154,8 @@ EQ_AVX512 inline void tiles(int begin, int end, A... a) {
   if (end - t >= 1) Tile::template run<1>(t, a...);
 }
 
-}  // namespace
-
-/// DT[j M + i] = D[i P + j] (i < M, j < B) and db[i] = sum_j D[i P + j], by 16 x 16 blocks
-/// transposed in registers (unpack 32-bit, unpack 64-bit, two 128-bit lane shuffles).
+/// The transpose by 16 x 16 blocks in registers (unpack 32-bit, unpack 64-bit, two 128-bit lane
+/// shuffles).
 EQ_AVX512 void transposeAvx512(const float* D, int M, int P, int B, float* DT, float* db,
                                int i_begin, int i_end) {  // rows [i_begin, i_end), multiples of 16
   for (int i0 = i_begin; i0 < i_end; i0 += 16) {
@@ -202,21 +196,22 @@ EQ_AVX512 void transposeAvx512(const float* D, int M, int P, int B, float* DT, f
   }
 }
 
-/// Narrow layers (M < 16, e.g. the output): G(i, k) = sum_j D[i P + j] X[k P + j] as dot
-/// products over the (zero-padded) samples, and db[i] = sum_j D[i P + j].
 EQ_AVX512 void narrowGradientAvx512(const float* D, int M, const float* X, int P, int B,
                                     float* G, float* db, int k_begin, int k_end) {
-  for (int i = 0; db && i < M; ++i) {  // db null: another thread sums the bias gradient
+  alignas(64) float lanes[16];
+  for (int i = 0; db && i < M; ++i) {
     __m512 s = _mm512_setzero_ps();
     for (int j = 0; j < B; j += 16) s = _mm512_add_ps(s, _mm512_loadu_ps(D + i * P + j));
-    db[i] = _mm512_reduce_add_ps(s);
+    _mm512_store_ps(lanes, s);
+    db[i] = reduce16(lanes);
   }
   for (int k = k_begin; k < k_end; ++k)
     for (int i = 0; i < M; ++i) {
       __m512 s = _mm512_setzero_ps();
       for (int j = 0; j < B; j += 16)
         s = _mm512_fmadd_ps(_mm512_loadu_ps(D + i * P + j), _mm512_loadu_ps(X + k * P + j), s);
-      G[static_cast<std::size_t>(k) * M + i] = _mm512_reduce_add_ps(s);
+      _mm512_store_ps(lanes, s);
+      G[static_cast<std::size_t>(k) * M + i] = reduce16(lanes);
     }
 }
 
@@ -225,16 +220,21 @@ EQ_AVX512 void forwardAvx512(const float* W, const float* b, int M, int K, const
   for (int c0 = 0; c0 < B; c0 += kChunk)
     tiles<ForwardTile>(i_begin, i_end, W, M, K, X + c0, P, b, Y + c0, relu);
 }
-EQ_AVX512 void backwardAvx512(const float* W, int M, const float* D, int P, int B, const float* X,
-                              float* dX, int k_begin, int k_end) {
+EQ_AVX512 void backwardPartialAvx512(const float* W, int M, int K, const float* D, int P, int B,
+                                     float* out, int i_begin, int i_end) {
   for (int c0 = 0; c0 < B; c0 += kChunk)
-    tiles<BackwardTile>(k_begin, k_end, W, M, D + c0, P, X + c0, dX + c0);
+    tiles<PartialTile>(0, K, W, M, D + c0, P, out + c0, i_begin, i_end);
 }
-EQ_AVX512 void gradientAvx512(float* W, float* m, float* v, int M, const float* DT, int B,
-                              const float* X, int P, const OptStep& o, int k_begin, int k_end) {
-  for (int i0 = 0; i0 < M; i0 += kChunk)
-    tiles<GradientTile>(k_begin, k_end, i0, W, m, v, M, DT, B, X, P, o);
+EQ_AVX512 void gradientAvx512(float* W, float* m, float* v, int M, int K, const float* DT, int B,
+                              const float* X, int P, const OptStep& o, int i_begin, int i_end) {
+  for (int i0 = i_begin; i0 < i_end; i0 += kChunk)
+    tiles<GradientTile>(0, K, i0, i_end, W, m, v, M, DT, B, X, P, o);
 }
-#endif  // EQ_FM_HAVE_AVX512
+
+}  // namespace
+
+const Kernels kAvx512Kernels{"avx512", forwardAvx512, backwardPartialAvx512, transposeAvx512,
+                             gradientAvx512, narrowGradientAvx512};
+#endif  // EQ_MLP_X86
 
 }  // namespace eq::mlp

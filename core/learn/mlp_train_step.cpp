@@ -1,7 +1,6 @@
-// ForwardModel::train and one minibatch step (Impl::step) on the feature-major layout of
-// mlp_kernels.h: the AVX-512 kernels when the CPU has them (optionally with a helper thread that
-// takes half of every wide layer), otherwise the same layout through Eigen. Both are
-// deterministic; they round differently from each other. Denormals are flushed while training.
+// ForwardModel::train and one minibatch step (Impl::step) on the feature-major layout and the
+// kernel sets of mlp_kernels.h (same bits whichever set runs), on one or two threads (same bits
+// whatever the team size). Denormals are flushed while training.
 #include "core/learn/forward_model.h"
 #include "core/learn/forward_model_impl.h"
 #include "core/learn/mlp_kernels.h"
@@ -27,38 +26,6 @@ namespace mlp {
 
 using Eigen::Index;
 
-void applyUpdate(float* w, float* m, float* v, const float* g, Index n, const OptStep& o) {
-  using Arr = Eigen::Map<Eigen::ArrayXf>;
-  Arr W(w, n), Mo(m, m ? n : 0), Vo(v, v ? n : 0);
-  const Eigen::Map<const Eigen::ArrayXf> G(g, n);
-  switch (o.kind) {
-    case OptimizerKind::Sgd:
-      W = W * o.decay - o.lr * G;
-      break;
-    case OptimizerKind::Momentum:
-      Mo = o.mu * Mo + (G + o.wd * W);
-      W -= o.lr * Mo;
-      break;
-    case OptimizerKind::Adam:
-      Mo = o.b1 * Mo + (1.0f - o.b1) * (G + o.wd * W);
-      Vo = o.b2 * Vo + (1.0f - o.b2) * (G + o.wd * W).square();
-      W -= o.step_size * Mo / (Vo.sqrt() * o.inv_sqrt_bc2 + o.eps);
-      break;
-  }
-}
-
-/// AVX-512 kernels unless the CPU lacks them or EQ_LEARN_KERNELS=portable is set.
-bool useAvx512() {
-  const char* env = std::getenv("EQ_LEARN_KERNELS");
-  if (env && std::strcmp(env, "portable") == 0) return false;
-#if EQ_FM_HAVE_AVX512
-  static const bool has = __builtin_cpu_supports("avx512f");
-  return has;
-#else
-  return false;
-#endif
-}
-
 /// Two or more threads in lockstep through the phases of a training step. Phases last 2-30 us,
 /// so members spin (then yield, should the machine be oversubscribed) rather than sleep. Once
 /// cancelled (a member failed or the team is shutting down), every wait returns at once.
@@ -76,7 +43,7 @@ class SpinBarrier {
     for (int spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
       if (cancelled()) return;
       if (spins < 4000) {
-#if EQ_FM_HAVE_AVX512
+#if EQ_MLP_X86
         _mm_pause();
 #endif
       } else {
@@ -157,7 +124,9 @@ void ForwardModel::Impl::ensureCapacity(int batch) {
   target_at = take(static_cast<std::size_t>(outDim()) * P);
   dt_at = take(widest * P);
   db_at = take(widest);
-  grad_at = take(largest);  // gradient of the portable kernels
+  grad_at = take(largest);  // gradient of a narrow layer
+  for (auto& parity : partial_at)  // dX partial products of two blocks, two layers in flight
+    for (std::size_t& at : parity) at = take(widest * P);
   work.assign(at + 16, 0.0f);
 }
 
@@ -180,22 +149,37 @@ void ForwardModel::Impl::ensureState(OptimizerKind kind) {
 }
 
 
+namespace {
+
+/// The first row of block 1 of a layer with M outputs: layers of 32 outputs and more are two
+/// blocks (cut at a multiple of 16 near M / 2), narrower ones a single block (cut = M). A block
+/// is the unit of ownership with two threads, and the unit of summation of dX = W^T D always.
+int blockCut(int M) { return M < 32 ? M : (M / 2 + 8) / 16 * 16; }
+
+}  // namespace
+
 /// One minibatch step on samples idx[0..B). Returns sum_j w_j ||e_j||^2 before the update.
-/// With a team, every member calls this with its own `part` in lockstep (AVX-512 only): each
-/// takes a share of the rows (forward) and weight columns (backward, gradient) of every layer;
-/// part 0 also does the small serial pieces (gather, loss, biases). The result is bit-identical
-/// to one thread's, and returned by part 0.
+/// Owner computes: the output units of every layer are cut in blocks (blockCut); with a team of
+/// two, thread t owns block t of every wide layer (part 0 also every single-block layer and the
+/// serial pieces: gather, loss) and is the only one to read or write those rows of W, their
+/// moments and biases, in forward, gradient and update. Only activations and deltas cross: the
+/// forward pass needs all of the layer below, and dX = W^T D is the sum of the blocks' partial
+/// products, added by the owner of each row of dX. One thread performs the same blocks in the
+/// same order, so the result does not depend on the team size. part 0 returns the loss.
 double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float loss_scale,
-                                bool simd, TeamShare share) {
+                                const Kernels& kern, TeamShare share) {
   const int L = layers(), m = inDim(), d = outDim();
   const int padded = (B + kChunk - 1) / kChunk * kChunk;
   const bool lead = share.part == 0;
   auto sync = [&] { if (share.barrier) share.barrier->arriveAndWait(); };
-  // this member's share of [0, n) cut at a multiple of `align` (tile and block boundaries)
-  auto range = [&](int n, int align) {
-    if (share.parts == 1) return std::pair<int, int>(0, n);
-    const int cut = std::min(n, (n / 2 + align - 1) / align * align);
-    return lead ? std::pair<int, int>(0, cut) : std::pair<int, int>(cut, n);
+  // the blocks [first, last) of a layer with M outputs that this member owns
+  auto owned = [&](int M) {
+    const int blocks = blockCut(M) < M ? 2 : 1;
+    if (share.parts == 1) return std::pair<int, int>(0, blocks);
+    return lead ? std::pair<int, int>(0, 1) : std::pair<int, int>(1, blocks);
+  };
+  auto rows = [&](int M, int block) {
+    return block == 0 ? std::pair<int, int>(0, blockCut(M)) : std::pair<int, int>(blockCut(M), M);
   };
   float* x0 = buf(act_at[0]);
   float* t = buf(target_at);
@@ -211,23 +195,13 @@ double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float l
   // forward: fused bias + ReLU on hidden layers, linear or sigmoid output
   for (int l = 0; l < L; ++l) {
     const int M = sizes[l + 1], K = sizes[l];
-    const bool hidden = l + 1 < L;
-#if EQ_FM_HAVE_AVX512
-    if (simd) {
-      const auto [i0, i1] = M >= 16 ? range(M, 12) : std::pair<int, int>(0, lead ? M : 0);
-      forwardAvx512(w.W[l].data(), w.b[l].data(), M, K, buf(act_at[l]), P, B, buf(act_at[l + 1]),
-                    hidden, i0, i1);
+    const auto [b0, b1] = owned(M);
+    for (int blk = b0; blk < b1; ++blk) {
+      const auto [i0, i1] = rows(M, blk);
+      kern.forward(w.W[l].data(), w.b[l].data(), M, K, buf(act_at[l]), P, B, buf(act_at[l + 1]),
+                   l + 1 < L, i0, i1);
     }
-#endif
-    if (!simd) {
-      MapF y = view(act_at[l + 1], B, M);
-      y.noalias() = view(act_at[l], B, K) * w.W[l].transpose();
-      if (hidden)
-        y = (y.rowwise() + w.b[l].transpose()).cwiseMax(0.0f);
-      else
-        y.rowwise() += w.b[l].transpose();
-    }
-    sync();
+    sync();  // the next layer needs every row
   }
   float* y = buf(act_at[L]);
   float* dl = buf(delta_at[L]);
@@ -253,61 +227,44 @@ double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float l
     }
   }
   sync();
-  // backward: propagate with the old weights of layer l, then update layer l
+  // backward: the partial products with the old weights of layer l, then the update of layer l
   const OptStep ob = [&] { OptStep b = o; b.wd = 0.0f; b.decay = 1.0f; return b; }();
   for (int l = L - 1; l >= 0; --l) {
     const int M = sizes[l + 1], K = sizes[l];
     float* mw = mW[l].size() ? mW[l].data() : nullptr;
     float* vw = vW[l].size() ? vW[l].data() : nullptr;
+    float* mbias = mb[l].size() ? mb[l].data() : nullptr;
+    float* vbias = vb[l].size() ? vb[l].data() : nullptr;
+    const float* D = buf(delta_at[l + 1]);
+    const float* X = buf(act_at[l]);
     float* db = buf(db_at);
-#if EQ_FM_HAVE_AVX512
-    if (simd) {
-      const auto [k0, k1] = range(K, 12);
+    const auto [b0, b1] = owned(M);
+    float* partial[2] = {buf(partial_at[l % 2][0]), buf(partial_at[l % 2][1])};
+    for (int blk = b0; blk < b1; ++blk) {
+      const auto [i0, i1] = rows(M, blk);
+      if (M >= 16) kern.transpose(D, M, P, B, buf(dt_at), db, i0, i1);
+      if (l > 0) kern.backwardPartial(w.W[l].data(), M, K, D, P, B, partial[blk], i0, i1);
+    }
+    for (int blk = b0; blk < b1; ++blk) {
+      const auto [i0, i1] = rows(M, blk);
       if (M >= 16) {
-        const auto [r0, r1] = range(M, 16);
-        transposeAvx512(buf(delta_at[l + 1]), M, P, B, buf(dt_at), db, r0, r1);
-        sync();  // the gradient of every column needs all of DT
-        if (l > 0) backwardAvx512(w.W[l].data(), M, buf(delta_at[l + 1]), P, B, buf(act_at[l]),
-                                  buf(delta_at[l]), k0, k1);
-        gradientAvx512(w.W[l].data(), mw, vw, M, buf(dt_at), B, buf(act_at[l]), P, o, k0, k1);
-      } else {
-        if (l > 0) backwardAvx512(w.W[l].data(), M, buf(delta_at[l + 1]), P, B, buf(act_at[l]),
-                                  buf(delta_at[l]), k0, k1);
+        kern.gradient(w.W[l].data(), mw, vw, M, K, buf(dt_at), B, X, P, o, i0, i1);
+      } else {  // one block: G for all of W, then the update
         float* g = buf(grad_at);
-        narrowGradientAvx512(buf(delta_at[l + 1]), M, buf(act_at[l]), P, B, g, lead ? db : nullptr,
-                             k0, k1);
-        const std::size_t at = static_cast<std::size_t>(k0) * M;
-        applyUpdate(w.W[l].data() + at, mw ? mw + at : nullptr, vw ? vw + at : nullptr, g + at,
-                    Index(k1 - k0) * M, o);
+        kern.narrowGradient(D, M, X, P, B, g, db, 0, K);
+        applyUpdate(w.W[l].data(), mw, vw, g, Index(M) * K, o);
       }
+      applyUpdate(w.b[l].data() + i0, mbias ? mbias + i0 : nullptr, vbias ? vbias + i0 : nullptr,
+                  db + i0, i1 - i0, ob);
     }
-#endif
-    if (!simd) {
-      const MapF D = view(delta_at[l + 1], B, M), X = view(act_at[l], B, K);
-      if (l > 0) {
-        MapF dX = view(delta_at[l], B, K);
-        dX.noalias() = D * w.W[l];
-        dX = dX.cwiseProduct((X.array() > 0.0f).cast<float>().matrix());
-      }
-      Eigen::Map<VecF>(db, M) = D.colwise().sum().transpose();
-      MatF& W = w.W[l];
-      if (o.kind == OptimizerKind::Sgd) {  // the gradient GEMM accumulates into W (or V)
-        if (o.decay != 1.0f) W *= o.decay;
-        W.noalias() -= (o.lr * D.transpose()) * X;
-      } else if (o.kind == OptimizerKind::Momentum) {
-        mW[l] = o.mu * mW[l] + o.wd * W;
-        mW[l].noalias() += D.transpose() * X;
-        W -= o.lr * mW[l];
-      } else {
-        Eigen::Map<MatF> G(buf(grad_at), M, K);
-        G.noalias() = D.transpose() * X;
-        applyUpdate(W.data(), mw, vw, G.data(), G.size(), o);
-      }
+    if (l == 0) break;
+    sync();  // every block's partial product of dX is ready
+    const bool two = blockCut(M) < M;
+    const auto [k0, k1] = owned(K);
+    for (int blk = k0; blk < k1; ++blk) {
+      const auto [r0, r1] = rows(K, blk);
+      combineDeltas(partial[0], two ? partial[1] : nullptr, X, buf(delta_at[l]), P, B, r0, r1);
     }
-    if (lead)
-      applyUpdate(w.b[l].data(), mb[l].size() ? mb[l].data() : nullptr,
-                  vb[l].size() ? vb[l].data() : nullptr, db, M, ob);
-    sync();  // the next layer down needs all of dX; the next step all of the weights
   }
   return sse;
 }
@@ -382,7 +339,7 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   [[maybe_unused]] const FlushDenormals flush{};
   s.ensureCapacity(B);
   s.ensureState(cfg.optimizer);
-  const bool simd = useAvx512();
+  const Kernels& kernels = selectedKernels();
   OptStep o;
   o.kind = cfg.optimizer;
   o.lr = static_cast<float>(cfg.learning_rate);
@@ -394,8 +351,8 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   o.eps = static_cast<float>(cfg.adam_epsilon);
   s.perm.resize(n);
   const double loss_norm = 1.0 / (weight_sum * s.outDim());
-  // a second thread takes half of every wide layer (AVX-512 kernels only; see Impl::step)
-  const int team = simd ? trainingThreads(cfg, s.sizes) : 1;
+  // a second thread owns half of every wide layer (see Impl::step)
+  const int team = trainingThreads(cfg, s.sizes);
   stats.threads = team;
   SpinBarrier barrier(team);
   struct Order {
@@ -406,13 +363,16 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   std::unique_ptr<TeamHelper> helper;
   if (team == 2)
     helper = std::make_unique<TeamHelper>(barrier, [&] {
-      s.step(order.idx, order.B, order.o, wscale, simd, TeamShare{1, 2, &barrier});
+      // a copy: the lead posts the next step's order while this one may still be running (the
+      // lead cannot pass the first barrier of its next step before this copy is taken)
+      const Order mine = order;
+      s.step(mine.idx, mine.B, mine.o, wscale, kernels, TeamShare{1, 2, &barrier});
     });
   auto runStep = [&](const int* idx, int b) {
-    if (team == 1) return s.step(idx, b, o, wscale, simd);
+    if (team == 1) return s.step(idx, b, o, wscale, kernels);
     order.idx = idx, order.B = b, order.o = o;
     barrier.arriveAndWait();
-    const double sse = s.step(idx, b, o, wscale, simd, TeamShare{0, 2, &barrier});
+    const double sse = s.step(idx, b, o, wscale, kernels, TeamShare{0, 2, &barrier});
     helper->check();
     return sse;
   };

@@ -1,5 +1,6 @@
 # tests for core/learn
 eq_add_test(test_forward_model SOURCES test_forward_model.cpp LIBS eq::learn)
+eq_add_test(test_mlp_kernels SOURCES test_mlp_kernels.cpp LIBS eq::learn)
 eq_add_test(test_policy SOURCES test_policy.cpp LIBS eq::learn)
 eq_add_test(test_jacobian_tools SOURCES test_jacobian_tools.cpp LIBS eq::learn)
 eq_add_test(test_exploration_noise SOURCES test_exploration_noise.cpp LIBS eq::learn)

@@ -1,8 +1,10 @@
-// Tests for core/learn/forward_model.cpp: exact Jacobian, the training step against float64
-// backpropagation (both kernel sets), convergence, warm start, determinism, sigmoid output,
-// sample weights, weight shape checks and deep copies.
+// Tests for core/learn/forward_model.cpp and mlp_train_step.cpp: exact Jacobian, the training
+// step against float64 backpropagation (every kernel set), the same bits from every kernel set
+// and team size, convergence, warm start, determinism, sigmoid output, sample weights, weight
+// shape checks and deep copies.
 #include <QtTest/QtTest>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -11,6 +13,7 @@
 #include "core/learn/forward_model.h"
 
 Q_DECLARE_METATYPE(eq::OptimizerKind)
+Q_DECLARE_METATYPE(std::string)
 
 namespace {
 
@@ -92,12 +95,21 @@ eq::MlpWeights referenceGradient(const eq::ForwardModel& f, const Eigen::MatrixX
   return g;
 }
 
-/// Runs `body` with the portable (Eigen) kernels forced, or with the default ones.
+/// Runs `body` with the kernel set `name` forced by EQ_LEARN_KERNELS ("" = the default).
 template <class F>
-void withKernels(bool portable, F body) {
-  if (portable) qputenv("EQ_LEARN_KERNELS", "portable");
+void withKernels(const std::string& name, F body) {
+  if (!name.empty()) qputenv("EQ_LEARN_KERNELS", name.c_str());
   body();
-  if (portable) qunsetenv("EQ_LEARN_KERNELS");
+  if (!name.empty()) qunsetenv("EQ_LEARN_KERNELS");
+}
+
+/// Every kernel set the CPU runs, with a message for the ones it lacks.
+std::vector<std::string> kernelSets() {
+  const std::vector<std::string> sets = eq::ForwardModel::availableTrainingKernels();
+  for (const char* name : {"avx512", "avx2"})
+    if (std::find(sets.begin(), sets.end(), name) == sets.end())
+      qInfo("this CPU cannot run the %s kernels: not tested here", name);
+  return sets;
 }
 
 Eigen::VectorXd vec(std::initializer_list<double> v) {
@@ -183,20 +195,20 @@ class TestForwardModel : public QObject {
   void oneFullBatchStepFollowsTheExactGradient_data() {
     QTest::addColumn<int>("n");
     QTest::addColumn<bool>("weighted");
-    QTest::addColumn<bool>("portable");
-    for (bool portable : {false, true})
+    QTest::addColumn<std::string>("kernels");
+    for (const std::string& kernels : kernelSets())
       for (int n : {1, 7, 32, 45, 70}) {
-        const QString kernels = portable ? "portable" : "default";
-        QTest::newRow(qPrintable(QString("n=%1 %2").arg(n).arg(kernels))) << n << false << portable;
+        const char* k = kernels.c_str();
+        QTest::newRow(qPrintable(QString("n=%1 %2").arg(n).arg(k))) << n << false << kernels;
         if (n == 45)
-          QTest::newRow(qPrintable(QString("n=45 weighted %1").arg(kernels))) << n << true << portable;
+          QTest::newRow(qPrintable(QString("n=45 weighted %1").arg(k))) << n << true << kernels;
       }
   }
   void oneFullBatchStepFollowsTheExactGradient() {
     // hidden sizes 37 and 9 exercise every register-tile remainder and the narrow-layer path
     QFETCH(int, n);
     QFETCH(bool, weighted);
-    QFETCH(bool, portable);
+    QFETCH(std::string, kernels);
     const Eigen::MatrixXd u = uniformRows(n, 6, 0.0, 1.0, 91), x = smoothMap(u);
     Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
     if (weighted) w = uniformRows(n, 1, 0.0, 3.0, 92).col(0);
@@ -208,7 +220,7 @@ class TestForwardModel : public QObject {
     cfg.batch_size = n;
     cfg.learning_rate = 0.1;
     std::mt19937_64 rng(1);
-    withKernels(portable, [&] { f.train(u, x, cfg, rng, weighted ? &w : nullptr); });
+    withKernels(kernels, [&] { f.train(u, x, cfg, rng, weighted ? &w : nullptr); });
     // (W_before - W_after) / lr is the float32 gradient up to ~ulp(W) / (lr |g|) ~ 1e-6 relative
     // (measured 2e-6); an indexing or padding error would be O(1)
     for (std::size_t l = 0; l < g.W.size(); ++l) {
@@ -222,31 +234,45 @@ class TestForwardModel : public QObject {
     }
   }
 
-  void portableAndDefaultKernelsAgree_data() {
+  void everyKernelSetGivesTheSameBits_data() {
     QTest::addColumn<eq::OptimizerKind>("kind");
-    QTest::newRow("sgd") << eq::OptimizerKind::Sgd;
-    QTest::newRow("momentum") << eq::OptimizerKind::Momentum;
-    QTest::newRow("adam") << eq::OptimizerKind::Adam;
+    QTest::addColumn<bool>("sigmoid");
+    QTest::newRow("sgd") << eq::OptimizerKind::Sgd << false;
+    QTest::newRow("momentum") << eq::OptimizerKind::Momentum << false;
+    QTest::newRow("adam") << eq::OptimizerKind::Adam << false;
+    QTest::newRow("adam, sigmoid output, weighted") << eq::OptimizerKind::Adam << true;
   }
-  void portableAndDefaultKernelsAgree() {
-    // same arithmetic in another order: the trained functions differ by float rounding only
+  void everyKernelSetGivesTheSameBits() {
+    // one arithmetic (mlp_kernels.h): the trained weights and losses are equal to the bit
     QFETCH(eq::OptimizerKind, kind);
+    QFETCH(bool, sigmoid);
     const Eigen::MatrixXd u = uniformRows(90, 6, 0.0, 1.0, 93), x = smoothMap(u);
+    const Eigen::VectorXd w = uniformRows(90, 1, 0.0, 2.0, 94).col(0);
     eq::TrainConfig cfg;
     cfg.optimizer = kind;
     cfg.learning_rate = kind == eq::OptimizerKind::Adam ? 1e-3 : 0.01;
     cfg.epochs = 3;
     cfg.weight_decay = 1e-3;
     cfg.batch_size = 20;
-    const eq::ForwardModel init(6, 2, eq::MlpConfig{}, someNormalisation(6, 2), 16);
-    eq::ForwardModel a = init, b = init;
-    std::mt19937_64 rng_a(2), rng_b(2);
-    withKernels(false, [&] { a.train(u, x, cfg, rng_a); });
-    withKernels(true, [&] { b.train(u, x, cfg, rng_b); });
-    const Eigen::MatrixXd pa = a.predictBatch(u), pb = b.predictBatch(u), p0 = init.predictBatch(u);
-    const double moved = (pa - p0).cwiseAbs().maxCoeff(), diff = (pa - pb).cwiseAbs().maxCoeff();
-    QVERIFY2(diff <= 1e-3 * moved, qPrintable(QString("kernels differ by %1, training moved %2")
-                                                  .arg(diff).arg(moved)));
+    const eq::MlpConfig net = mlp({300, 45, 9}, sigmoid ? eq::OutputActivation::Sigmoid
+                                                        : eq::OutputActivation::Linear);
+    const eq::ForwardModel init(6, 2, net, someNormalisation(6, 2), 16);
+    std::vector<eq::MlpWeights> trained;
+    std::vector<double> losses;
+    const std::vector<std::string> sets = kernelSets();
+    for (const std::string& k : sets) {
+      eq::ForwardModel f = init;
+      std::mt19937_64 rng(2);
+      withKernels(k, [&] { losses.push_back(f.train(u, x, cfg, rng, sigmoid ? &w : nullptr)
+                                                .final_loss); });
+      trained.push_back(f.weights());
+    }
+    QVERIFY(!sameWeights(trained.front(), init.weights()));
+    for (std::size_t i = 1; i < sets.size(); ++i) {
+      QVERIFY2(sameWeights(trained[i], trained[0]),
+               qPrintable(QString::fromStdString(sets[i] + " and " + sets[0] + " differ")));
+      QCOMPARE(losses[i], losses[0]);
+    }
   }
 
   void trainingReducesLossOnASmoothFunction_data() {
@@ -373,14 +399,13 @@ class TestForwardModel : public QObject {
     QTest::newRow("adam, batch 17") << eq::OptimizerKind::Adam << 17;
   }
   void twoThreadsGiveTheSameBitsAsOne() {
-    // the team splits rows and weight columns of each layer, never a sum: results must be equal
-    // to the bit, for widths that do not split evenly (70 and 40 against tiles of 12 and 16)
+    // each thread owns a block of rows of each layer and the blocks' sums are added in the same
+    // order by one thread or two: results must be equal to the bit, for every kernel set and for
+    // widths that do not split evenly (70 and 40 against tiles of 12 and 16)
     QFETCH(eq::OptimizerKind, kind);
     QFETCH(int, batch);
     const Eigen::MatrixXd u = uniformRows(130, 6, 0.0, 1.0, 61), x = smoothMap(u);
     const eq::MlpConfig net = mlp({70, 40});
-    if (eq::ForwardModel::trainingKernels() != std::string("avx512"))
-      QSKIP("the two-thread step needs the AVX-512 kernels");
     if (std::thread::hardware_concurrency() < 2) QSKIP("one core: train() stays on one thread");
     eq::TrainConfig cfg;
     cfg.optimizer = kind;
@@ -396,9 +421,14 @@ class TestForwardModel : public QObject {
       used.push_back(f.train(u, x, cfg, rng).threads);
       return f.weights();
     };
-    const eq::MlpWeights one = run(1), two = run(2);
-    QCOMPARE(used, (std::vector<int>{1, 2}));
-    QVERIFY(sameWeights(one, two));
+    for (const std::string& k : kernelSets()) {
+      used.clear();
+      eq::MlpWeights one, two;
+      withKernels(k, [&] { one = run(1), two = run(2); });
+      QCOMPARE(used, (std::vector<int>{1, 2}));
+      QVERIFY2(sameWeights(one, two), k.c_str());
+    }
+    const eq::MlpWeights one = run(1);
     QVERIFY(!sameWeights(one, eq::ForwardModel(6, 2, net, someNormalisation(6, 2), 12).weights()));
   }
 
