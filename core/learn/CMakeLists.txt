@@ -7,6 +7,16 @@ set(EQ_LEARN_SOURCES
   mlp_train_step.cpp
 )
 add_library(eq_learn STATIC ${EQ_LEARN_SOURCES})
+# The training arithmetic is defined to the FMA (mlp_kernels.h): no compiler-fused a * b + c in
+# these files, so that a build with and without -march=x86-64-v3 (EQ_NATIVE_ISA) rounds alike.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(mlp_kernels_avx2.cpp mlp_kernels_avx512.cpp mlp_train_step.cpp
+                              PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  # the portable loops are written to be vectorised across independent outputs (-O2's cheap cost
+  # model leaves them scalar: 8x slower); vectorising an elementwise loop changes no bit
+  set_source_files_properties(mlp_kernels_portable.cpp PROPERTIES COMPILE_OPTIONS
+                              "-ffp-contract=off;-ftree-vectorize;-fvect-cost-model=dynamic")
+endif()
 add_library(eq::learn ALIAS eq_learn)
 target_include_directories(eq_learn PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(eq_learn PUBLIC Eigen3::Eigen PRIVATE NLopt::nlopt)

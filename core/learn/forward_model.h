@@ -41,8 +41,10 @@ struct TrainConfig {
   int decay_from_samples{0};
   int decay_until_samples{0};
   /// Threads of one train call: 1, or 2 (each thread owns half of the output units of every
-  /// wide layer; the result is bit-identical to one thread's); 0 = auto, which is 1 unless the
-  /// environment sets EQ_TRAIN_THREADS=2.
+  /// wide layer; the result is bit-identical to one thread's); 0 = auto: EQ_TRAIN_THREADS=1|2
+  /// if the environment sets it, else 2 when the machine has two cores free (1-minute load
+  /// average <= cores - 1.5, judged once per process), else 1. The workbench and parallel
+  /// `compare` workers set 1.
   int threads{0};
 };
 
@@ -117,7 +119,8 @@ class ForwardModel final : public DifferentiableMap {
   /// last minibatch of an epoch may be short. Optional per-sample weights (size n, >= 0, not all
   /// 0): loss = sum w_i ||.||^2 / sum w_i; each minibatch's gradient is scaled by the dataset's
   /// mean weight, so zero-weight samples contribute nothing. n = 0 is a no-op. Throws
-  /// std::invalid_argument on mismatched sizes or bad settings. Single-threaded; on x86 it
+  /// std::invalid_argument on mismatched sizes or bad settings. One or two threads
+  /// (TrainConfig::threads, same bits); on x86 it
   /// flushes float denormals to zero while it runs and restores the caller's mode.
   TrainStats train(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                    const TrainConfig& config, std::mt19937_64& rng,

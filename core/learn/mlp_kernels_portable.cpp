@@ -141,16 +141,15 @@ const Kernels& selectedKernels() {
   const char* env = std::getenv("EQ_LEARN_KERNELS");
   const std::vector<std::string> names = availableKernels();
   const std::string wanted = env && *env ? env : names.front();
+  std::string runs;
+  for (const std::string& n : names) runs += (runs.empty() ? "" : ", ") + n;
   if (wanted != "avx512" && wanted != "avx2" && wanted != "portable")
     throw std::invalid_argument("EQ_LEARN_KERNELS=" + wanted +
-                                ": unknown kernel set (allowed: avx512, avx2, portable)");
+                                ": unknown kernel set (allowed: avx512, avx2, portable; this "
+                                "CPU runs: " + runs + ")");
   if (std::find(names.begin(), names.end(), wanted) == names.end())
-  {
-    std::string can;
-    for (const std::string& n : names) can += (can.empty() ? "" : ", ") + n;
     throw std::invalid_argument("EQ_LEARN_KERNELS=" + wanted + ": this CPU cannot run the " +
-                                wanted + " kernels (it can run: " + can + ")");
-  }
+                                wanted + " kernels (this CPU runs: " + runs + ")");
 #if EQ_MLP_X86
   if (wanted == "avx512") return kAvx512Kernels;
   if (wanted == "avx2") return kAvx2Kernels;

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -270,12 +271,24 @@ double ForwardModel::Impl::step(const int* idx, int B, const OptStep& o, float l
 }
 
 int trainingThreads(const TrainConfig& c, const std::vector<int>& sizes) {
-  // auto is one thread: on the 2-vCPU machines measured here two threads took 165 us per
-  // paper-sized step against 126 us for one (tests/bench/bench_training, EQ_TRAIN_THREADS=2)
-  const char* env = std::getenv("EQ_TRAIN_THREADS");
-  const int wanted = c.threads != 0 ? c.threads : (env && std::strcmp(env, "2") == 0 ? 2 : 1);
-  const int widest = *std::max_element(sizes.begin(), sizes.end());
-  return wanted == 2 && std::thread::hardware_concurrency() >= 2 && widest >= 16 ? 2 : 1;
+  // auto: EQ_TRAIN_THREADS=1|2 if set, else two threads when two cores are free (judged once
+  // per process from the load average: a second spinning thread on a busy core only waits)
+  static const int auto_threads = [] {
+    const char* env = std::getenv("EQ_TRAIN_THREADS");
+    if (env && (std::strcmp(env, "1") == 0 || std::strcmp(env, "2") == 0)) return *env - '0';
+    double load = 0.0;
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+      if (std::fscanf(f, "%lf", &load) != 1) load = 1e9;
+      std::fclose(f);
+    }
+    const double cores = std::thread::hardware_concurrency();
+    return cores >= 2 && cores - load >= 1.5 ? 2 : 1;  // two cores, at most half a core busy
+  }();
+  const int wanted = c.threads != 0 ? c.threads : auto_threads;
+  // a team needs a layer of two blocks (blockCut) to share
+  const bool shareable = std::any_of(sizes.begin() + 1, sizes.end(),
+                                     [](int M) { return blockCut(M) < M; });
+  return wanted == 2 && std::thread::hardware_concurrency() >= 2 && shareable ? 2 : 1;
 }
 
 double learningRateAt(const TrainConfig& c, int n) {

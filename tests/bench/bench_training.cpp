@@ -1,13 +1,18 @@
 // bench_training: throughput of ForwardModel::train on the paper's workload (Driess et al. 2018):
 // 6-300-300-2 ReLU MLP, batch 32, 20 epochs, warm start. Mirrors shared/peers/train_bench.py:
 //   (a) single: one train call of 20 epochs on N = 1200 points, repeated (median reported);
-//   (b) incremental: after each new sample n = 1..N, 20 epochs over all n points (O(N^2) work).
+//   (b) incremental: after each new sample n = 1..N, 20 epochs over all n points (O(N^2) work);
+//   (c) kernels: (a) for every kernel set this CPU runs (EQ_LEARN_KERNELS) x 1 and 2 threads,
+//       the repeats interleaved across the variants (the machine's load drifts), with each
+//       variant's speed relative to the default set on one thread.
 // FLOP accounting as the peer: 3 x forward (2 x 92,400 MAC) = 554,400 FLOP per sample-epoch.
 //
-//   bench_training [--mode single|incremental|both] [--opt sgd|momentum|adam] [--n 1200]
+//   bench_training [--mode single|incremental|both|kernels] [--opt sgd|momentum|adam] [--n 1200]
 //                  [--n-max 1200] [--repeats 5] [--incremental-repeats 1] [--time-limit 300]
-//                  [--epochs 20] [--batch 32] [--seed 1] [--json bench_training.json]
+//                  [--epochs 20] [--batch 32] [--seed 1] [--threads 1|2] [--kernels NAME]
+//                  [--json bench_training.json]
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,8 +30,8 @@
 namespace {
 
 struct Args {
-  std::string mode{"both"}, opt{"momentum"}, json{"bench_training.json"};
-  int n{1200}, n_max{1200}, repeats{5}, incremental_repeats{1}, epochs{20}, batch{32};
+  std::string mode{"both"}, opt{"momentum"}, json{"bench_training.json"}, kernels;
+  int n{1200}, n_max{1200}, repeats{5}, incremental_repeats{1}, epochs{20}, batch{32}, threads{1};
   double time_limit_s{300.0};
   std::uint64_t seed{1};
 };
@@ -50,10 +55,13 @@ Args parse(int argc, char** argv) {
     else if (k == "--batch") a.batch = std::stoi(next());
     else if (k == "--time-limit") a.time_limit_s = std::stod(next());
     else if (k == "--seed") a.seed = std::stoull(next());
+    else if (k == "--threads") a.threads = std::stoi(next());
+    else if (k == "--kernels") a.kernels = next();
     else throw std::invalid_argument("unknown option " + k + " (see the header of bench_training.cpp)");
   }
-  if (a.mode != "single" && a.mode != "incremental" && a.mode != "both")
-    throw std::invalid_argument("--mode must be single, incremental or both");
+  if (a.mode != "single" && a.mode != "incremental" && a.mode != "both" && a.mode != "kernels")
+    throw std::invalid_argument("--mode must be single, incremental, both or kernels");
+  if (a.threads != 1 && a.threads != 2) throw std::invalid_argument("--threads must be 1 or 2");
   if (a.opt != "sgd" && a.opt != "momentum" && a.opt != "adam")
     throw std::invalid_argument("--opt must be sgd, momentum or adam");
   return a;
@@ -92,6 +100,7 @@ eq::TrainConfig trainConfig(const Args& a) {
   if (a.opt == "sgd") c.optimizer = eq::OptimizerKind::Sgd, c.learning_rate = 0.01;
   if (a.opt == "momentum") c.optimizer = eq::OptimizerKind::Momentum, c.learning_rate = 0.01;
   if (a.opt == "adam") c.optimizer = eq::OptimizerKind::Adam, c.learning_rate = 1e-3;
+  c.threads = a.threads;
   return c;
 }
 
@@ -124,21 +133,74 @@ long long stepsFor(long long n, int epochs, int batch) { return epochs * ((n + b
 
 }  // namespace
 
+/// (c): one train call per variant and repeat, round robin; returns the JSON member.
+std::string compareKernels(const Args& a, const eq::TrainConfig& base, double flop_se) {
+  struct Variant {
+    std::string kernels;
+    int threads;
+    std::vector<double> times;
+  };
+  std::vector<Variant> variants;
+  for (const std::string& k : eq::ForwardModel::availableTrainingKernels())
+    for (int t : {1, 2}) variants.push_back({k, t, {}});
+  Eigen::MatrixXd u, x;
+  makeData(a.n, a.seed, u, x);
+  std::vector<eq::MlpWeights> result(variants.size());
+  for (int r = 0; r < a.repeats; ++r)
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      setenv("EQ_LEARN_KERNELS", variants[v].kernels.c_str(), 1);
+      eq::TrainConfig cfg = base;
+      cfg.threads = variants[v].threads;
+      eq::ForwardModel model = makeModel(a.seed + r);
+      std::mt19937_64 rng(a.seed + r);
+      const double t0 = now_s();
+      model.train(u, x, cfg, rng);
+      variants[v].times.push_back(now_s() - t0);
+      if (r == 0) result[v] = model.weights();
+    }
+  unsetenv("EQ_LEARN_KERNELS");
+  const double ref = median(variants.front().times);
+  const long long steps = stepsFor(a.n, a.epochs, a.batch);
+  std::ostringstream json;
+  json << ",\n  \"kernels\": [";
+  std::printf("[kernels] N=%d, median of %d interleaved repeats; speed relative to %s, 1 thread\n",
+              a.n, a.repeats, variants.front().kernels.c_str());
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const double t = median(variants[v].times);
+    bool same = result[v].W.size() == result[0].W.size();
+    for (std::size_t l = 0; same && l < result[v].W.size(); ++l)
+      same = result[v].W[l] == result[0].W[l] && result[v].b[l] == result[0].b[l];
+    std::printf("  %-8s %d thread%s: %.4f s (%.1f us/step, %.1f GFLOP/s), speed x%.2f, weights %s\n",
+                variants[v].kernels.c_str(), variants[v].threads, variants[v].threads > 1 ? "s" : " ",
+                t, 1e6 * t / steps, a.n * double(a.epochs) * flop_se / t / 1e9, ref / t,
+                same ? "same bits" : "DIFFERENT");
+    json << (v ? ", " : "") << "{\"kernels\": \"" << variants[v].kernels << "\", \"threads\": "
+         << variants[v].threads << ", \"times_s\": " << list(variants[v].times)
+         << ", \"median_s\": " << t << ", \"us_per_step\": " << 1e6 * t / steps
+         << ", \"speed_relative\": " << ref / t << ", \"same_bits\": " << (same ? "true" : "false")
+         << "}";
+  }
+  json << "]";
+  return json.str();
+}
+
 int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
+  if (!a.kernels.empty()) setenv("EQ_LEARN_KERNELS", a.kernels.c_str(), 1);
   const eq::TrainConfig cfg = trainConfig(a);
   const double flop_se = 6.0 * static_cast<double>(makeModel(a.seed).forwardMacsPerSample());
   std::ostringstream json;
   json.precision(6);
   json << "{\n  \"bench\": \"bench_training\", \"opt\": \"" << a.opt << "\", \"epochs\": " << a.epochs
-       << ", \"batch\": " << a.batch << ", \"threads\": 1, \"kernels\": \""
+       << ", \"batch\": " << a.batch << ", \"threads\": " << a.threads << ", \"kernels\": \""
        << eq::ForwardModel::trainingKernels() << "\", \"flops_per_sample_epoch\": " << flop_se
        << ", \"loadavg_start\": \"" << loadavg() << "\"";
   std::printf("bench_training: 6-300-300-2 ReLU, opt=%s, batch %d, %d epochs, %.0f FLOP/sample-epoch,"
-              " %s kernels, 1 thread (load %s)\n", a.opt.c_str(), a.batch, a.epochs, flop_se,
-              eq::ForwardModel::trainingKernels(), loadavg().c_str());
+              " %s kernels, %d thread(s) (load %s)\n", a.opt.c_str(), a.batch, a.epochs, flop_se,
+              eq::ForwardModel::trainingKernels(), a.threads, loadavg().c_str());
 
-  if (a.mode != "incremental") {
+  if (a.mode == "kernels") json << compareKernels(a, cfg, flop_se);
+  if (a.mode == "single" || a.mode == "both") {
     // (a) one train call of `epochs` epochs on N points, fresh model each repeat
     Eigen::MatrixXd u, x;
     makeData(a.n, a.seed, u, x);
@@ -190,7 +252,7 @@ int main(int argc, char** argv) try {
          << ", \"cpu_over_wall\": " << median(cpu_ratio) << "}";
   }
 
-  if (a.mode != "single") {
+  if (a.mode == "incremental" || a.mode == "both") {
     // (b) the babbling schedule: retrain after each new sample, warm-started
     Eigen::MatrixXd u, x;
     makeData(a.n_max, a.seed, u, x);
