@@ -255,8 +255,7 @@ int runCommand(const std::vector<std::string>& args) {
   std::vector<int> layer_sizes{babbler.model().inputDim()};
   for (int h : project.babbling.model.mlp.hidden_sizes) layer_sizes.push_back(h);
   layer_sizes.push_back(babbler.model().outputDim());
-  const int train_threads = ForwardModel::trainingKernels() == std::string("avx512")
-                                ? trainingThreads(project.babbling.model.training, layer_sizes) : 1;
+  const int train_threads = trainingThreads(project.babbling.model.training, layer_sizes);
   auto stiffnessJson = [&](const StiffnessRun& r) {
     QJsonArray ellipses;
     for (const auto& [k, e] : r.ellipses) ellipses.append(ellipseJson(k, e));

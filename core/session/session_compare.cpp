@@ -11,7 +11,9 @@
 namespace eq {
 void SessionWorker::compareMethods() {
   if (!session_ || shutdown_.load()) return;
-  const Project project = session_->project;
+  Project project = session_->project;
+  if (project.babbling.model.training.threads == 0)  // the workbench trains on one thread
+    project.babbling.model.training.threads = 1;
   const std::vector<MethodDescription>& methods = allMethods();
   const int budget = project.babbling.samples;
   const int total = budget * static_cast<int>(methods.size());

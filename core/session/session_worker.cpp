@@ -65,6 +65,8 @@ std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project proj
     const int m = s->plant->info().controlCount();
     s->plant->reset(project.seed);
     s->rest = s->plant->snapshot();
+    // the workbench trains on one thread (the GUI keeps a core); same bits as two
+    if (project.babbling.model.training.threads == 0) project.babbling.model.training.threads = 1;
     s->babbler = std::make_unique<Babbler>(*s->plant, project.babbling);
     if (!project.dataset.samples.empty()) {
       // continue a saved session: its dataset and network (retrained if it has none)

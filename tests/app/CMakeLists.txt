@@ -13,3 +13,6 @@ if(TARGET eq_gui)
   eq_add_test(test_gui_command SOURCES test_gui_command.cpp LIBS Qt5::Gui)
   add_dependencies(test_gui_command equilibria)
 endif()
+# same bits from every training kernel set and team size (issue 17); runs the fast projects
+eq_add_test(test_kernel_paths SOURCES test_kernel_paths.cpp LIBS Qt5::Core TIMEOUT 1500)
+add_dependencies(test_kernel_paths equilibria)
