@@ -65,6 +65,8 @@ std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project proj
     const int m = s->plant->info().controlCount();
     s->plant->reset(project.seed);
     s->rest = s->plant->snapshot();
+    // the workbench trains on one thread (the GUI keeps a core); same bits as two
+    if (project.babbling.model.training.threads == 0) project.babbling.model.training.threads = 1;
     s->engine = std::make_unique<ExperimentEngine>(*s->plant, project);
     s->babbler = &s->engine->babbler();
     if (!project.dataset.samples.empty()) {
