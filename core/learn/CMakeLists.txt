@@ -3,9 +3,12 @@
 set(EQ_LEARN_SOURCES
   differentiable_map.h
   forward_model.h forward_model.cpp
+  mlp_evaluation.h mlp_evaluation.cpp
 )
 add_library(eq_learn STATIC ${EQ_LEARN_SOURCES})
 add_library(eq::learn ALIAS eq_learn)
+# fixed summation order, no FMA contraction: the same bits with and without AVX2/AVX-512/FMA
+set_source_files_properties(mlp_evaluation.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")
 target_include_directories(eq_learn PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(eq_learn PUBLIC Eigen3::Eigen PRIVATE NLopt::nlopt)
 # policy (eq. 4, 7), Jacobian tools (eqs. 8, 10, 14), exploration noise (eqs. 11-12), target paths

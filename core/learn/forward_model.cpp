@@ -17,6 +17,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include "core/learn/forward_model.h"
+#include "core/learn/mlp_evaluation.h"
 #include "core/learn/rng.h"
 
 #include <algorithm>
@@ -409,6 +410,7 @@ struct ForwardModel::Impl {
   std::vector<int> sizes;  // m, hidden..., d
   MlpWeights w;            // float32, as trained
   std::vector<Eigen::MatrixXd> Wd;  // float64 mirror of w for inference
+  MlpEvaluator evaluator;           // float64, fixed summation order: evaluate()
   std::vector<Eigen::VectorXd> bd;
 
   // optimiser state: momentum buffer or Adam first moment (m*), Adam second moment (v*)
@@ -443,6 +445,9 @@ struct ForwardModel::Impl {
       Wd[l] = w.W[l].cast<double>();
       bd[l] = w.b[l].cast<double>();
     }
+    evaluator.setWeights(w.W, w.b, config.output_activation == OutputActivation::Sigmoid);
+    evaluator.setNormalisation(norm.input_offset, norm.input_scale, norm.output_offset,
+                               norm.output_scale);
   }
 
   void initialise(std::uint64_t seed) {
@@ -736,39 +741,39 @@ void ForwardModel::setWeights(const MlpWeights& w) {
   impl_->has_state = false;
 }
 
+namespace {
+struct ForwardScratch final : EvaluationScratch {
+  Eigen::VectorXd u;  // the point of `pass`
+  MlpPass pass;
+};
+}  // namespace
+
 Eigen::VectorXd ForwardModel::evaluate(const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian) const {
+  return evaluateReusing(u, jacobian, nullptr);
+}
+
+std::unique_ptr<EvaluationScratch> ForwardModel::makeScratch() const {
+  return std::make_unique<ForwardScratch>();
+}
+
+Eigen::VectorXd ForwardModel::evaluateReusing(const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian,
+                                              EvaluationScratch* scratch) const {
   const Impl& s = *impl_;
   if (u.size() != s.inDim())
     throw std::invalid_argument("ForwardModel::evaluate: input has size " +
                                 std::to_string(u.size()) + ", expected " +
                                 std::to_string(s.inDim()));
-  const int L = s.layers();
-  std::vector<Eigen::VectorXd> a(L + 1);
-  a[0] = (u - s.norm.input_offset).cwiseQuotient(s.norm.input_scale);
-  for (int l = 0; l < L; ++l) {
-    a[l + 1].noalias() = s.Wd[l] * a[l];
-    a[l + 1] += s.bd[l];
-    if (l + 1 < L)
-      a[l + 1] = a[l + 1].cwiseMax(0.0);
-    else if (s.config.output_activation == OutputActivation::Sigmoid)
-      a[l + 1] = (1.0 + (-a[l + 1].array()).exp()).inverse().matrix();
+  ForwardScratch local;
+  auto* kept = dynamic_cast<ForwardScratch*>(scratch);
+  ForwardScratch& fs = kept ? *kept : local;
+  if (!(fs.pass.valid && fs.u.size() == u.size() && fs.u == u)) {
+    fs.pass.valid = false;
+    s.evaluator.forward(u, &fs.pass);
+    fs.u = u;
   }
-  if (jacobian) {
-    // reverse mode: R = diag(out_scale) [diag(y(1-y))] W_L D_{L-1} ... D_1 W_1 diag(1/in_scale)
-    Eigen::MatrixXd R = s.norm.output_scale.asDiagonal();
-    if (s.config.output_activation == OutputActivation::Sigmoid)
-      R.diagonal().array() *= a[L].array() * (1.0 - a[L].array());
-    Eigen::MatrixXd next;
-    for (int l = L - 1; l >= 0; --l) {
-      next.resize(R.rows(), s.Wd[l].cols());
-      for (Index r = 0; r < R.rows(); ++r)  // one GEMV per output: no packing of W
-        next.row(r).noalias() = R.row(r) * s.Wd[l];
-      if (l > 0) next.array().rowwise() *= (a[l].array() > 0.0).cast<double>().transpose();
-      R.swap(next);
-    }
-    *jacobian = R * s.norm.input_scale.cwiseInverse().asDiagonal();
-  }
-  return s.norm.output_offset + s.norm.output_scale.cwiseProduct(a[L]);
+  // reverse mode: diag(out_scale) [diag(y(1-y))] W_L D_{L-1} ... D_1 W_1 diag(1/in_scale)
+  if (jacobian) *jacobian = s.evaluator.jacobian(fs.pass);
+  return s.evaluator.output(fs.pass);
 }
 
 Eigen::MatrixXd ForwardModel::predictBatch(const Eigen::MatrixXd& inputs) const {

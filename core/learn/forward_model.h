@@ -109,6 +109,11 @@ class ForwardModel final : public DifferentiableMap {
   /// Throws std::invalid_argument if u has the wrong size.
   Eigen::VectorXd evaluate(const Eigen::VectorXd& u,
                            Eigen::MatrixXd* jacobian = nullptr) const override;
+  /// Keeps the activations of the last point (see DifferentiableMap::evaluateReusing). The
+  /// evaluation sums in a fixed order (core/learn/mlp_evaluation.h): same bits on any x86-64.
+  std::unique_ptr<EvaluationScratch> makeScratch() const override;
+  Eigen::VectorXd evaluateReusing(const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian,
+                                  EvaluationScratch* scratch) const override;
   /// Batched prediction: rows of `inputs` (n x m) -> rows (n x d).
   Eigen::MatrixXd predictBatch(const Eigen::MatrixXd& inputs) const;
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <nlopt.hpp>
 #include <stdexcept>
 #include <vector>
@@ -58,6 +59,9 @@ struct SolveContext {
   int m{0}, d{0};
   int evaluations{0};
   std::string failure;  // set when phi threw or returned non-finite values
+  // the map's own state between calls: SLSQP asks for phi at a line-search point, then for phi
+  // and J at the same point once it accepts it; the map then skips its forward pass
+  std::unique_ptr<EvaluationScratch> scratch;
   // last phi evaluation (SLSQP may ask twice at one point)
   Eigen::VectorXd cached_u, cached_x;
   Eigen::MatrixXd cached_J;
@@ -72,7 +76,7 @@ struct SolveContext {
     const bool hit = cache_valid && cached_u.size() == u.size() && cached_u == u &&
                      (cache_has_jacobian || !want_jacobian);
     if (!hit) {
-      cached_x = phi->evaluate(u, want_jacobian ? &cached_J : nullptr);
+      cached_x = phi->evaluateReusing(u, want_jacobian ? &cached_J : nullptr, scratch.get());
       ++evaluations;
       cached_u = u;
       cache_valid = true;
@@ -233,6 +237,7 @@ PolicyResult solvePolicy(const DifferentiableMap& phi, const Eigen::VectorXd& x_
 
   SolveContext ctx;
   ctx.phi = &phi;
+  ctx.scratch = phi.makeScratch();
   ctx.cfg = &cfg;
   ctx.x_ref = x_ref;
   ctx.m = m;
