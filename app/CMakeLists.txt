@@ -6,6 +6,31 @@ target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_repor
   figures/figure_io.cpp figures/run_figures.cpp figures/stiffness_figures.cpp
   figures/robot_figures.cpp figures/compare_figures.cpp)
 target_link_libraries(equilibria PRIVATE QCustomPlot::QCustomPlot Qt5::PrintSupport)
+# run manifests (issue 17): the build facts are baked in at configure time, on this file only
+target_sources(equilibria PRIVATE run_manifest.h run_manifest.cpp cli_verify.cpp)
+# `equilibria bench`: the table of issue 11 with the peer (tests/bench/peer_sqp.py) beside
+target_sources(equilibria PRIVATE cli_bench.cpp bench_problem.h)
+set_source_files_properties(cli_bench.cpp PROPERTIES COMPILE_DEFINITIONS
+  "EQ_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE EQ_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE eq_git_result)
+if(NOT eq_git_result EQUAL 0)
+  set(EQ_GIT_COMMIT "unknown")
+endif()
+execute_process(COMMAND git status --porcelain --untracked-files=no
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE eq_git_dirty ERROR_QUIET)
+if(eq_git_dirty)
+  string(APPEND EQ_GIT_COMMIT "-dirty")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" eq_build_type_upper)
+set(eq_build_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${eq_build_type_upper}}")
+if(EQ_NATIVE_ISA)
+  string(APPEND eq_build_flags " -march=x86-64-v3")
+endif()
+string(STRIP "${eq_build_flags}" eq_build_flags)
+set_source_files_properties(run_manifest.cpp PROPERTIES COMPILE_DEFINITIONS
+  "EQ_GIT_COMMIT=\"${EQ_GIT_COMMIT}\";EQ_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";EQ_BUILD_FLAGS=\"${eq_build_flags}\";EQ_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 target_include_directories(equilibria PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(equilibria PRIVATE eq::project eq::eval eq::learn eq::plant eq::remote Qt5::Core
   Qt5::Widgets)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <QCoreApplication>
+#include <QJsonObject>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -22,7 +23,10 @@ struct UsageError : std::runtime_error {
 int settleCommand(const std::vector<std::string>& args);
 int runCommand(const std::vector<std::string>& args);
 int reachCommand(const std::vector<std::string>& args);
+/// `bench PROJECT [--quick] [--settles N] [--json FILE] [--no-peer]`: the table of issue 11.
 int benchCommand(const std::vector<std::string>& args);
+/// n settles from rest at u ~ U[0, 0.5]^m on the project's plant; prints and returns figures.
+QJsonObject settleBenchmark(const Project& project, int n);
 /// `equilibria gui [PROJECT] [--screenshot FILE] [--steps N] [--size WxH]`: the workbench.
 int guiCommand(const std::vector<std::string>& args);
 /// True when DISPLAY or WAYLAND_DISPLAY is set.
@@ -33,6 +37,9 @@ bool guiAvailable();
 int compareCommand(const std::vector<std::string>& args);
 /// `figures INPUT... --out DIR`: the paper's figures (PNG + PDF) from run / compare directories.
 int figuresCommand(const std::vector<std::string>& args);
+/// `verify RUN_DIR [--keep DIR]`: re-runs a run or compare from its manifest.json and says
+/// "same bits" (exit 0) or names the first difference (file, line, sample; exit 1).
+int verifyCommand(const std::vector<std::string>& args);
 /// `robot-server PROJECT --port P [--host H] [--once] [--watchdog S] [--inject-fault KIND@N]`:
 /// serves the project's simulated plant over the robot protocol (docs/robot-protocol.md).
 int robotServerCommand(const std::vector<std::string>& args);

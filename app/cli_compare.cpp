@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "app/cli.h"
+#include "app/run_manifest.h"
 #include "app/compare_report.h"
 #include "app/run_files.h"
 #include "core/eval/evaluation.h"
@@ -248,6 +249,7 @@ int compareCommand(const std::vector<std::string>& args) {
   }
   const CompareSetup setup{file, base, methods, seeds, jobs, wall_s, overrides};
   const QString md = writeCompareReport(dir, setup, runs);
+  writeRunManifest(dir, {"compare", args, file, jobs > 1 ? 1 : base.babbling.model.training.threads});
   std::printf("%s", md.toStdString().c_str());
   std::printf("\nfiles: %s/{compare.json,summary.md,summary.csv,error_vs_samples.csv,runs/}\n", out.c_str());
   bool all_ok = true;

@@ -17,6 +17,7 @@
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
 #include "app/run_files.h"
+#include "app/run_manifest.h"
 
 namespace eq::cli {
 
@@ -315,6 +316,7 @@ int runCommand(const std::vector<std::string>& args) {
                             {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
                             {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
   writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
+  writeRunManifest(dir, {"run", args, file, train_threads});
 
   const ReachSummary& g = final_grid.summary;
   std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,

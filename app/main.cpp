@@ -24,6 +24,7 @@ const Command kCommands[] = {
     {"reach", eq::cli::reachCommand, false},
     {"bench", eq::cli::benchCommand, false},
     {"compare", eq::cli::compareCommand, false},
+    {"verify", eq::cli::verifyCommand, false},
     {"figures", eq::cli::figuresCommand, true},
     {"robot-server", eq::cli::robotServerCommand, false},
     {"estop", eq::cli::estopCommand, false},

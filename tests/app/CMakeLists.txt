@@ -1,5 +1,7 @@
 eq_add_test(test_cli SOURCES test_cli.cpp LIBS Qt5::Core)
 add_dependencies(test_cli equilibria)
+eq_add_test(test_verify SOURCES test_verify.cpp LIBS Qt5::Core)
+add_dependencies(test_verify equilibria)
 eq_add_test(test_robot_bridge SOURCES test_robot_bridge.cpp LIBS eq::project eq::remote)
 add_dependencies(test_robot_bridge equilibria)
 eq_add_test(test_compare SOURCES test_compare.cpp LIBS Qt5::Core Qt5::Gui)

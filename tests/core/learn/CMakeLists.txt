@@ -1,5 +1,8 @@
 # tests for core/learn
 eq_add_test(test_forward_model SOURCES test_forward_model.cpp LIBS eq::learn)
+eq_add_test(test_mlp_evaluation SOURCES test_mlp_evaluation.cpp LIBS eq::learn)
+# the reference in the test rounds like the code under test: no FMA contraction
+set_source_files_properties(test_mlp_evaluation.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 eq_add_test(test_policy SOURCES test_policy.cpp LIBS eq::learn)
 eq_add_test(test_jacobian_tools SOURCES test_jacobian_tools.cpp LIBS eq::learn)
 eq_add_test(test_exploration_noise SOURCES test_exploration_noise.cpp LIBS eq::learn)
