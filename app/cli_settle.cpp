@@ -57,13 +57,7 @@ int settleCommand(const std::vector<std::string>& args) {
   return e.usable() ? 0 : 1;
 }
 
-int benchCommand(const std::vector<std::string>& args) {
-  const std::string file = positional(args, {"--settles", "--json"});
-  if (file.empty()) throw UsageError("usage: equilibria bench PROJECT [--settles N] [--json FILE]");
-  const Project project = loadProject(file);
-  const std::string n_text = optionValue(args, "--settles");
-  const int n = n_text.empty() ? 200 : std::stoi(n_text);
-  const std::string json = optionValue(args, "--json").empty() ? "bench_settle.json" : optionValue(args, "--json");
+QJsonObject settleBenchmark(const Project& project, int n) {
   const std::unique_ptr<Plant> plant_ptr = makePlant(project);
   Plant& plant = *plant_ptr;
   const int m = plant.info().controlCount();
@@ -106,10 +100,7 @@ int benchCommand(const std::vector<std::string>& args) {
                 {"median_wall_ms", med}, {"max_wall_ms", mx}, {"median_sim_s", median(sim_s)},
                 {"sim_s_per_wall_s", total_sim / total_wall}, {"median_rhs_evaluations", median(rhs)},
                 {"median_jacobian_evaluations", median(jac)}};
-  QFile f(QString::fromStdString(json));
-  if (f.open(QIODevice::WriteOnly)) f.write(QJsonDocument(o).toJson());
-  std::printf("  written to %s\n", json.c_str());
-  return 0;
+  return o;
 }
 
 }  // namespace eq::cli

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "app/bench_problem.h"
 #include "core/learn/forward_model.h"
 #include "core/learn/policy.h"
 #include "core/learn/rng.h"
@@ -70,15 +71,6 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-/// The peer's smooth 2-link-arm-like map R^6 -> R^2 (peer_common.py arm_map), metres.
-Eigen::Vector2d armMap(const Eigen::VectorXd& u) {
-  const double l1 = 0.31, l2 = 0.34;
-  const double ds = u[0] - u[1], de = u[2] - u[3], db = u[4] - u[5], cc = u.sum() / 6.0;
-  const double q1 = 0.35 + 1.1 * std::tanh(1.5 * ds + 0.6 * db) + 0.2 * cc;
-  const double q2 = 1.30 + 1.0 * std::tanh(1.5 * de + 0.6 * db) - 0.3 * cc * cc;
-  return {l1 * std::cos(q1) + l2 * std::cos(q1 + q2), l1 * std::sin(q1) + l2 * std::sin(q1 + q2)};
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -120,23 +112,13 @@ double microseconds(F&& f, int n = 2000) {
 int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
   // the model: random He initialisation, or trained on the peer's map (not timed)
-  const eq::Normalisation norm =
-      eq::normalisationFromBounds(Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6),
-                                  Eigen::Vector2d(-0.65, -0.65), Eigen::Vector2d(0.65, 0.65));
-  eq::ForwardModel model(6, 2, eq::MlpConfig{}, norm, eq::Rng::deriveSeed(a.seed, 1));
+  eq::ForwardModel model = eq::bench::benchNetwork(a.seed);
   double train_rmse_m = -1.0;
   if (a.net == "trained") {
     eq::Rng data_rng(eq::Rng::deriveSeed(a.seed, 2));
-    Eigen::MatrixXd U(1200, 6), X(1200, 2);
-    for (int i = 0; i < 1200; ++i) {
-      for (int k = 0; k < 6; ++k) U(i, k) = data_rng.uniform01();
-      X.row(i) = armMap(U.row(i).transpose()).transpose();
-    }
-    eq::TrainConfig tc;
-    tc.epochs = a.train_epochs;
-    tc.optimizer = eq::OptimizerKind::Adam;
-    tc.learning_rate = 1e-3;
-    model.train(U, X, tc, data_rng.engine());
+    Eigen::MatrixXd U, X;
+    eq::bench::armMapData(data_rng, &U, &X);
+    eq::bench::fitBenchNetwork(model, U, X, a.train_epochs, data_rng);
     train_rmse_m = std::sqrt(model.meanSquaredError(U, X));
   }
 
@@ -148,12 +130,8 @@ int main(int argc, char** argv) try {
   cfg.xtol_rel = a.xtol_rel;
   cfg.max_iterations = a.max_iterations;
   eq::Rng target_rng(eq::Rng::deriveSeed(a.seed, 3));
-  std::vector<Eigen::VectorXd> x_refs;
-  for (int t = 0; t < a.targets; ++t) {
-    Eigen::VectorXd u(6);
-    for (int k = 0; k < 6; ++k) u(k) = cfg.u0(k) + a.spread * (2.0 * target_rng.uniform01() - 1.0);
-    x_refs.push_back(model.evaluate(u.cwiseMax(0.0).cwiseMin(1.0)));
-  }
+  const std::vector<Eigen::VectorXd> x_refs =
+      eq::bench::benchTargets(model, cfg.u0, a.spread, a.targets, target_rng);
 
   // timed passes
   eq::solvePolicy(model, x_refs.front(), cfg);  // warm-up
@@ -188,10 +166,11 @@ int main(int argc, char** argv) try {
   const double med_ms = median(pass_medians_ms);
   const double success_rate = static_cast<double>(successes) / a.targets;
   std::printf(
-      "[policy] net=%s targets=%dx%d: median %.3f ms/solve, p90 %.3f ms, evaluations "
+      "[policy] net=%s targets=%dx%d: median %.3f ms/solve, p90 %.3f ms, p99 %.3f ms, evaluations "
       "median %.0f mean %.1f, success %.1f%% (constraint met %.1f%%), phi %.1f us, "
       "phi+J %.1f us, 1200 solves %.2f s\n",
-      a.net.c_str(), a.targets, a.repeats, med_ms, 1e3 * percentile(times_s, 90), median(evals),
+      a.net.c_str(), a.targets, a.repeats, med_ms, 1e3 * percentile(times_s, 90),
+      1e3 * percentile(times_s, 99), median(evals),
       mean(evals), 100.0 * success_rate, 100.0 * met / a.targets, us_phi, us_jac, 1.2 * med_ms);
   std::ostringstream json;
   json.precision(6);
@@ -201,6 +180,7 @@ int main(int argc, char** argv) try {
        << ", \"constraint_tolerance_m\": " << a.tol_m << ", \"xtol_rel\": " << a.xtol_rel
        << ", \"max_iterations\": " << a.max_iterations << ", \"seed\": " << a.seed
        << ",\n  \"median_ms\": " << med_ms << ", \"p90_ms\": " << 1e3 * percentile(times_s, 90)
+       << ", \"p99_ms\": " << 1e3 * percentile(times_s, 99)
        << ", \"mean_ms\": " << 1e3 * mean(times_s) << ", \"median_ms_per_pass\": [";
   for (std::size_t i = 0; i < pass_medians_ms.size(); ++i)
     json << (i ? ", " : "") << pass_medians_ms[i];
