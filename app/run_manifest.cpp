@@ -42,7 +42,8 @@ namespace {
 
 // members of result .json files that are not results: timings, the worker count and the path
 // the project was read from (verify may re-run from the manifest's copy)
-const QStringList kNotResults{"timing", "wall_s", "cpu_s", "sum_of_run_s", "jobs", "project_file"};
+const QStringList kNotResults{"timing", "wall_s", "cpu_s", "sum_of_run_s", "jobs",
+                               "project_file", "write_s"};
 
 QJsonValue withoutTimings(const QJsonValue& v) {
   if (v.isObject()) {
@@ -118,7 +119,8 @@ QString manifestFileHash(const QString& path) {
   return sha256Hex(out.toJson(QJsonDocument::Compact));
 }
 
-void writeRunManifest(const QString& dir, const RunManifestInput& input) {
+void writeRunManifest(const QString& run_dir, const RunManifestInput& input) {
+  const QString dir = QDir(run_dir).absolutePath();  // --out may be relative
   // the effective settings: the project file with the command line's overrides, no learned state
   Project effective = cli::loadWithOverrides(input.arguments, input.project_file);
   effective.dataset = Dataset{};

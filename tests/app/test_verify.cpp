@@ -65,6 +65,7 @@ class TestVerify : public QObject {
       QFile file(dir.path() + "/" + path);
       QVERIFY2(file.open(QIODevice::ReadOnly), qPrintable(path));
       const QByteArray bytes = file.readAll();
+      QVERIFY2(f.value("sha256").toString().size() == 64, qPrintable(path));
       if (path == "dataset.csv") {
         saw_dataset = true;
         QCOMPARE(f.value("sha256").toString().toLatin1(), sha256(bytes));

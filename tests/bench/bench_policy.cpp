@@ -21,7 +21,7 @@
 #include "app/bench_problem.h"
 #include "core/learn/forward_model.h"
 #include "core/learn/policy.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 
 namespace {
 
