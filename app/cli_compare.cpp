@@ -283,7 +283,8 @@ int compareCommand(const std::vector<std::string>& args) {
   }
   const CompareSetup setup{file, base, methods, seeds, jobs, wall_s, overrides};
   const QString md = writeCompareReport(dir, setup, runs);
-  writeRunManifest(dir, {"compare", args, file, jobs > 1 ? 1 : base.babbling.model.training.threads});
+  const int train_threads = jobs > 1 ? 1 : base.babbling.model.training.threads;
+  writeRunManifest(dir, {"compare", args, file, train_threads});
   std::printf("%s", md.toStdString().c_str());
   std::printf("\nfiles: %s/{compare.json,summary.md,summary.csv,error_vs_samples.csv,runs/}\n", out.c_str());
   bool all_ok = true;
