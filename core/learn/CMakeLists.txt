@@ -5,6 +5,7 @@ set(EQ_LEARN_SOURCES
   forward_model.h forward_model.cpp forward_model_impl.h
   mlp_kernels.h mlp_kernels_portable.cpp mlp_kernels_avx2.cpp mlp_kernels_avx512.cpp
   mlp_train_step.cpp
+  mlp_evaluation.h mlp_evaluation.cpp
 )
 add_library(eq_learn STATIC ${EQ_LEARN_SOURCES})
 # The training arithmetic is defined to the FMA (mlp_kernels.h): no compiler-fused a * b + c in
@@ -18,6 +19,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
                               "-ffp-contract=off;-ftree-vectorize;-fvect-cost-model=dynamic")
 endif()
 add_library(eq::learn ALIAS eq_learn)
+# fixed summation order, no FMA contraction: the same bits with and without AVX2/AVX-512/FMA
+set_source_files_properties(mlp_evaluation.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")
 target_include_directories(eq_learn PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(eq_learn PUBLIC Eigen3::Eigen PRIVATE NLopt::nlopt)
 # policy (eq. 4, 7), Jacobian tools (eqs. 8, 10, 14), exploration noise (eqs. 11-12), target paths

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/learn/forward_model.h"
+#include "core/learn/mlp_evaluation.h"
 #include "core/learn/mlp_kernels.h"
 
 namespace eq {
@@ -38,6 +39,7 @@ struct ForwardModel::Impl {
   MlpWeights w;            // float32, as trained
   std::vector<Eigen::MatrixXd> Wd;  // float64 mirror of w for inference
   std::vector<Eigen::VectorXd> bd;
+  MlpEvaluator evaluator;  // float64 in a fixed summation order: evaluate() (mlp_evaluation.h)
 
   // optimiser state: momentum buffer or Adam first moment (m*), Adam second moment (v*)
   bool has_state{false};
