@@ -26,6 +26,7 @@
 #include "core/run/experiment_engine.h"
 #include "core/run/run_journal.h"
 #include "app/run_files.h"
+#include "app/run_manifest.h"
 
 namespace eq::cli {
 
@@ -382,8 +383,7 @@ int runCommand(const std::vector<std::string>& args) {
   std::vector<int> layer_sizes{babbler.model().inputDim()};
   for (int h : project.babbling.model.mlp.hidden_sizes) layer_sizes.push_back(h);
   layer_sizes.push_back(babbler.model().outputDim());
-  const int train_threads = ForwardModel::trainingKernels() == std::string("avx512")
-                                ? trainingThreads(project.babbling.model.training, layer_sizes) : 1;
+  const int train_threads = trainingThreads(project.babbling.model.training, layer_sizes);
   auto stiffnessJson = [&](const StiffnessRun& r) {
     QJsonArray ellipses;
     for (const auto& [k, e] : r.ellipses) ellipses.append(ellipseJson(k, e));
@@ -456,6 +456,7 @@ int runCommand(const std::vector<std::string>& args) {
   if (!method_option.empty()) report.insert("method", QString::fromStdString(method_name));
   writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
   if (journal) journal->appendEnd();  // every file is written: a resume has nothing left to do
+  writeRunManifest(dir, {"run", args, file, train_threads});
 
   const ReachSummary& g = final_eval.grid_summary;
   std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,

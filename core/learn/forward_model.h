@@ -40,10 +40,11 @@ struct TrainConfig {
   double final_learning_rate{0.0};
   int decay_from_samples{0};
   int decay_until_samples{0};
-  /// Threads of one train call: 1, or 2 (AVX-512 kernels: each thread takes half of every wide
-  /// layer, and the result is bit-identical to one thread's); 0 = auto, which is 1 unless the
-  /// environment sets EQ_TRAIN_THREADS=2. Two threads were slower on the machines measured so
-  /// far (cross-core traffic of the weights each step outweighs the halved arithmetic).
+  /// Threads of one train call: 1, or 2 (each thread owns half of the output units of every
+  /// wide layer; the result is bit-identical to one thread's); 0 = auto: EQ_TRAIN_THREADS=1|2
+  /// if the environment sets it, else 2 when the machine has two cores free (1-minute load
+  /// average <= cores - 1.5, judged once per process), else 1. The workbench and parallel
+  /// `compare` workers set 1.
   int threads{0};
 };
 
@@ -109,6 +110,11 @@ class ForwardModel final : public DifferentiableMap {
   /// Throws std::invalid_argument if u has the wrong size.
   Eigen::VectorXd evaluate(const Eigen::VectorXd& u,
                            Eigen::MatrixXd* jacobian = nullptr) const override;
+  /// Keeps the activations of the last point (see DifferentiableMap::evaluateReusing). The
+  /// evaluation sums in a fixed order (core/learn/mlp_evaluation.h): same bits on any x86-64.
+  std::unique_ptr<EvaluationScratch> makeScratch() const override;
+  Eigen::VectorXd evaluateReusing(const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian,
+                                  EvaluationScratch* scratch) const override;
   /// Batched prediction: rows of `inputs` (n x m) -> rows (n x d).
   Eigen::MatrixXd predictBatch(const Eigen::MatrixXd& inputs) const;
 
@@ -118,7 +124,8 @@ class ForwardModel final : public DifferentiableMap {
   /// last minibatch of an epoch may be short. Optional per-sample weights (size n, >= 0, not all
   /// 0): loss = sum w_i ||.||^2 / sum w_i; each minibatch's gradient is scaled by the dataset's
   /// mean weight, so zero-weight samples contribute nothing. n = 0 is a no-op. Throws
-  /// std::invalid_argument on mismatched sizes or bad settings. Single-threaded; on x86 it
+  /// std::invalid_argument on mismatched sizes or bad settings. One or two threads
+  /// (TrainConfig::threads, same bits); on x86 it
   /// flushes float denormals to zero while it runs and restores the caller's mode.
   TrainStats train(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                    const TrainConfig& config, std::mt19937_64& rng,
@@ -137,9 +144,14 @@ class ForwardModel final : public DifferentiableMap {
   void reinitialise(std::uint64_t seed);
   /// Multiply-accumulate count of one forward pass (for throughput figures).
   long long forwardMacsPerSample() const;
-  /// Training kernels `train` uses on this machine: "avx512" (run-time CPU check) or "portable"
-  /// (Eigen; also forced by the environment variable EQ_LEARN_KERNELS=portable).
+  /// Training kernels `train` uses: the fastest set this CPU runs ("avx512", "avx2" or
+  /// "portable"), or the one the environment variable EQ_LEARN_KERNELS names. Every set gives
+  /// the same bits (core/learn/mlp_kernels.h); they differ in speed only. Throws
+  /// std::invalid_argument if EQ_LEARN_KERNELS names an unknown set or one this CPU lacks
+  /// (train() throws the same).
   static const char* trainingKernels();
+  /// The kernel sets this CPU can run, fastest first (always ends with "portable").
+  static std::vector<std::string> availableTrainingKernels();
 
  private:
   struct Impl;

@@ -1,5 +1,7 @@
 eq_add_test(test_cli SOURCES test_cli.cpp LIBS Qt5::Core)
 add_dependencies(test_cli equilibria)
+eq_add_test(test_verify SOURCES test_verify.cpp LIBS Qt5::Core)
+add_dependencies(test_verify equilibria)
 eq_add_test(test_robot_bridge SOURCES test_robot_bridge.cpp LIBS eq::project eq::remote)
 add_dependencies(test_robot_bridge equilibria)
 eq_add_test(test_compare SOURCES test_compare.cpp LIBS Qt5::Core Qt5::Gui)
@@ -26,3 +28,6 @@ eq_add_test(test_run_resume SOURCES test_run_resume.cpp LIBS Qt5::Core TIMEOUT 1
 add_dependencies(test_run_resume equilibria)
 eq_add_test(test_robot_resume SOURCES test_robot_resume.cpp LIBS Qt5::Core TIMEOUT 900)
 add_dependencies(test_robot_resume equilibria)
+# same bits from every training kernel set and team size (issue 17); runs the fast projects
+eq_add_test(test_kernel_paths SOURCES test_kernel_paths.cpp LIBS Qt5::Core TIMEOUT 1500)
+add_dependencies(test_kernel_paths equilibria)
