@@ -8,6 +8,12 @@
 namespace eq {
 namespace {
 
+// Safety limits of the tracking mode. The inverse of a lag asks for commands far outside the
+// path on fast paths (a 1 s circle: 4 radii ahead), which the arm cannot follow; and an
+// integral that keeps accumulating while the arm cannot follow winds up and throws it off.
+constexpr double kMaxLeadOffset_m = 0.05;      // |T x_ref'| at most
+constexpr double kFeedbackFreezeError_m = 0.03;  // no integration while further off
+
 // segment index and fraction of the path at time t (constant speed along the polyline)
 struct PathPoint {
   size_t segment{0};
@@ -174,12 +180,15 @@ TrackingResult evaluateTracking(Plant& plant, const DifferentiableMap& model,
     const double t_cmd = k * control_dt;
     const Eigen::Vector2d x_ref = path.at(t_cmd);
     if (cfg.feedback && k > 0) {
-      const Eigen::VectorXd x = plant.observe();
-      du += cfg.feedback_gain * (pseudoInverse(J) * (x_ref - x.head<2>()));
+      const Eigen::Vector2d error = x_ref - plant.observe().head<2>();
+      if (error.norm() < kFeedbackFreezeError_m)
+        du += cfg.feedback_gain * (pseudoInverse(J) * error);
     }
     // the command for the middle of this interval, led by the arm's lag
     const double t_mid = t_cmd + 0.5 * control_dt;
-    const Eigen::Vector2d x_cmd = path.at(t_mid) + r.lead_s.cwiseProduct(path.velocity(t_mid));
+    Eigen::Vector2d lead = r.lead_s.cwiseProduct(path.velocity(t_mid));
+    if (lead.norm() > kMaxLeadOffset_m) lead *= kMaxLeadOffset_m / lead.norm();
+    const Eigen::Vector2d x_cmd = path.at(t_mid) + lead;
     const Eigen::VectorXd u_ff = solvePolicy(model, x_cmd, policy).u;
     model.evaluate(u_ff, &J);
     Eigen::VectorXd u = u_ff + du;
