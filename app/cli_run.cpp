@@ -20,6 +20,7 @@
 #include "core/eval/paper_results.h"
 #include "core/eval/training_metrics.h"
 #include "core/learn/babbler.h"
+#include "core/learn/baselines.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
 #include "core/run/experiment_engine.h"
@@ -116,17 +117,26 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int runCommand(const std::vector<std::string>& args) {
-  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot"};
+  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot",
+                                               "--method"};
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
     throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value] "
-                     "[--robot host:port] [--resume]");
+                     "[--robot host:port] [--resume] "
+                     "[--method ours|distal|weighted|uniform|lambda0|nonoise]");
   Project project = loadWithOverrides(args, file);
+  // --method: another babbling strategy of the paper's comparison (core/learn/baselines.h);
+  // lambda0 and nonoise are settings, so the trained project records them
+  const std::string method_option = optionValue(args, "--method");
+  const Method method = method_option.empty() ? Method::Ours : parseMethod(method_option);
+  const std::string method_name = describeMethod(method).name;
+  project.babbling = methodConfig(project.babbling, method);
   if (!QDir().mkpath(QString::fromStdString(out))) throw UsageError("--out: cannot create " + out);
   const QString dir = QString::fromStdString(out) + "/";
   const std::string journal_path = (dir + kJournalFileName).toStdString();
-  const std::string resume_command = "equilibria run " + file + " --out " + out + " --resume";
+  const std::string resume_command = "equilibria run " + file + " --out " + out + " --resume" +
+                                     (method_option.empty() ? "" : " --method " + method_option);
 
   // the journal: resume from it (--resume), or start a new one
   std::optional<JournalContents> recorded;
@@ -149,11 +159,11 @@ int runCommand(const std::vector<std::string>& args) {
     if (recorded) {
       const std::vector<std::string> differences =
           settingsDifferences(recorded->settings, journalSettings(project));
-      if (!differences.empty() || recorded->method != "ours") {
+      if (!differences.empty() || recorded->method != method_name) {
         std::string why = journal_path + " belongs to another project or settings:";
         for (const std::string& d : differences) why += "\n  " + d;
-        if (recorded->method != "ours")
-          why += "\n  method: " + recorded->method + " in the journal, ours now";
+        if (recorded->method != method_name)
+          why += "\n  method: " + recorded->method + " in the journal, " + method_name + " now";
         throw UsageError(why);
       }
       if (recorded->finished) {
@@ -186,7 +196,7 @@ int runCommand(const std::vector<std::string>& args) {
   else if (recorded && !continue_dataset)
     journal = std::make_unique<JournalWriter>(journal_path, recorded->valid_bytes);
   else
-    journal = std::make_unique<JournalWriter>(journal_path, journalSettings(project), "ours");
+    journal = std::make_unique<JournalWriter>(journal_path, journalSettings(project), method_name);
   const StopSignals stop_signals;
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
@@ -195,7 +205,7 @@ int runCommand(const std::vector<std::string>& args) {
   Plant& plant = *plant_ptr;
   const PlantInfo info = plant.info();
   const bool remote = info.kind == "remote";
-  ExperimentEngine engine(plant, project);
+  ExperimentEngine engine(plant, project, method);
   const Babbler& babbler = engine.babbler();
   engine.attachJournal(journal.get());
   if (recorded) engine.replay(*recorded, !continue_dataset, !continue_dataset);
@@ -443,6 +453,7 @@ int runCommand(const std::vector<std::string>& args) {
                             {"drift_without_feedback_mm",
                              QJsonArray{paper::kDriftWithoutFeedbackMm[0],
                                         paper::kDriftWithoutFeedbackMm[1]}}}}};
+  if (!method_option.empty()) report.insert("method", QString::fromStdString(method_name));
   writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
   if (journal) journal->appendEnd();  // every file is written: a resume has nothing left to do
 
