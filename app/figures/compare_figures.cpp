@@ -257,7 +257,8 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
   if (elbow)
     out.save(plot, "fig5b_elbow_stimulation_per_method",
              QString("Elbow flexor vs extensor stimulation in each method's dataset (first seed); "
-                     "points on the axes are samples with a zero component (paper: %1 of %2 for lambda = 0, %3 for lambda = 1)")
+                     "points on the axes are samples with a zero component (paper: %1 of %2 for "
+                     "lambda = 0, %3 for lambda = 1)")
                  .arg(paper::kLambda0DatasetZeroSamples).arg(paper::kBudgetSamples)
                  .arg(paper::kOursDatasetZeroSamples),
              400 * cols, 370 * rows + 40, equal);
