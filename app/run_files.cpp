@@ -1,16 +1,42 @@
 #include "app/run_files.h"
 
+#include "core/project/atomic_file.h"
+#include "core/project/project.h"
+
 #include <QFile>
 #include <QStringList>
+#include <cstdio>
 #include <stdexcept>
 
 namespace eq {
 
 void writeTextFile(const QString& path, const QString& text) {
-  QFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Text))
-    throw std::runtime_error(path.toStdString() + ": cannot be written");
-  f.write(text.toUtf8());
+  writeFileAtomically(path.toStdString(), text.toUtf8());
+}
+
+bool OutputFiles::write(const QString& name, const QByteArray& bytes) {
+  try {
+    writeFileAtomically((dir_ + "/" + name).toStdString(), bytes);
+    return true;
+  } catch (const WriteError& e) {
+    failures_ << QString::fromStdString(e.what());
+    return false;
+  }
+}
+
+bool OutputFiles::saveProject(const QString& name, const Project& project) {
+  try {
+    eq::saveProject(project, (dir_ + "/" + name).toStdString());
+    return true;
+  } catch (const WriteError& e) {
+    failures_ << QString::fromStdString(e.what());
+    return false;
+  }
+}
+
+void OutputFiles::printFailures(const char* command) const {
+  for (const QString& f : failures_)
+    std::fprintf(stderr, "equilibria %s: not written: %s\n", command, f.toStdString().c_str());
 }
 
 QString vecCsv(const Eigen::VectorXd& v) {

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <QJsonArray>
 #include <QString>
+#include <QStringList>
 #include <vector>
 
 #include "core/eval/evaluation.h"
@@ -10,7 +12,32 @@
 
 namespace eq {
 
-/// Writes `text` to `path`; throws std::runtime_error naming the path if it cannot.
+struct Project;
+
+/// The files of one output directory. Every write is atomic (writeFileAtomically) and is tried
+/// even after an earlier one failed: a failure is recorded, not thrown, so that one full disk or
+/// bad path does not throw the rest of a run away (issue 16.2). The run reports failures() and
+/// exits 1.
+class OutputFiles {
+ public:
+  explicit OutputFiles(QString dir) : dir_(std::move(dir)) {}
+  /// Writes DIR/name; false (and recorded) on failure.
+  bool write(const QString& name, const QByteArray& bytes);
+  bool write(const QString& name, const QString& text) { return write(name, text.toUtf8()); }
+  bool saveProject(const QString& name, const Project& project);
+  /// "DIR/name: cannot be written (OS error)", one per failed write, in order.
+  const QStringList& failures() const { return failures_; }
+  QJsonArray failuresJson() const { return QJsonArray::fromStringList(failures_); }
+  /// Prints every failure to stderr, prefixed by `command`.
+  void printFailures(const char* command) const;
+
+ private:
+  QString dir_;
+  QStringList failures_;
+};
+
+/// Writes `text` to `path` atomically (writeFileAtomically); throws WriteError naming the path
+/// and the OS error if it cannot, leaving a previous file intact.
 void writeTextFile(const QString& path, const QString& text);
 /// "v1,v2,..." with 10 significant digits.
 QString vecCsv(const Eigen::VectorXd& v);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/figures/figures.h"
+#include "core/project/atomic_file.h"
 
 namespace eq::figures {
 
@@ -210,10 +211,12 @@ void FigureWriter::save(QCustomPlot& plot, const QString& name, const QString& c
     plot.replot(QCustomPlot::rpImmediateRefresh);
   }
   const QString base = dir_ + "/" + name;
-  if (!plot.savePng(base + ".png", width, height, 1.0, -1, 96))
-    throw std::runtime_error((base + ".png").toStdString() + ": cannot be written");
-  if (!plot.savePdf(base + ".pdf", width, height))
-    throw std::runtime_error((base + ".pdf").toStdString() + ": cannot be written");
+  writeFileAtomically((base + ".png").toStdString(), [&](const std::string& temp) {
+    return plot.savePng(QString::fromStdString(temp), width, height, 1.0, -1, 96);
+  });
+  writeFileAtomically((base + ".pdf").toStdString(), [&](const std::string& temp) {
+    return plot.savePdf(QString::fromStdString(temp), width, height);
+  });
   files_.emplace_back(name, caption);
 }
 
@@ -243,10 +246,7 @@ void FigureWriter::writeIndex(const QString& title) const {
                 .arg(name, caption.toHtmlEscaped());
   html += "</body></html>\n";
   for (const auto& [file, text] : {std::pair<QString, QString>{"README.md", md}, {"index.html", html}}) {
-    QFile f(dir_ + "/" + file);
-    if (!f.open(QIODevice::WriteOnly | QIODevice::Text))
-      throw std::runtime_error((dir_ + "/" + file).toStdString() + ": cannot be written");
-    f.write(text.toUtf8());
+    writeFileAtomically((dir_ + "/" + file).toStdString(), text.toUtf8());
   }
 }
 

@@ -1,6 +1,7 @@
 add_library(eq_project STATIC json_reader.h json_reader.cpp human_arm_json.h human_arm_json.cpp
   pneumatic_arm_json.h pneumatic_arm_json.cpp
-  project.h project.cpp plant_factory.h plant_factory.cpp)
+  project.h project.cpp plant_factory.h plant_factory.cpp atomic_file.h atomic_file.cpp
+  project_checks.h project_checks.cpp)
 add_library(eq::project ALIAS eq_project)
 target_include_directories(eq_project PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(eq_project PUBLIC eq::eval eq::learn eq::plant eq::remote Qt5::Core)
