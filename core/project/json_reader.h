@@ -2,6 +2,7 @@
 // field path, the offending value and the allowed range (DESIGN.md §6).
 #pragma once
 
+#include <QByteArray>
 #include <QJsonArray>
 #include <QJsonObject>
 #include <QString>
@@ -56,6 +57,18 @@ class JsonReader {
   std::string file_, path_;
   std::set<QString> used_;
 };
+
+/// Checks the raw text of a JSON document for what QJsonDocument accepts silently: a key given
+/// twice in one object (QJsonDocument keeps the last), a NUL byte, nesting deeper than
+/// kMaxJsonDepth. Throws ProjectError "file: path.to.key: given twice (...)" or
+/// "file: byte N: ...". Syntax errors are left to QJsonDocument (which names the byte offset).
+void checkJsonText(const QByteArray& text, const std::string& file);
+constexpr int kMaxJsonDepth = 256;
+
+/// `text` for an error message: quoted, control characters (a NUL) escaped as \u00XX, and at
+/// most `max_chars` characters of it (then "..." and the full length), so that a 10 MB value
+/// is not echoed whole.
+std::string quoteForMessage(const std::string& text, size_t max_chars = 80);
 
 QJsonArray toJsonArray(const Eigen::VectorXd& v);
 QJsonArray toJsonArray(const std::vector<int>& v);
