@@ -156,6 +156,13 @@ HumanArmParams humanArmFromJson(JsonReader& plant) {
       if (a0 < 0 || b0 < 0 || a0 >= n || b0 >= n || a0 == b0)
         plant.fail("antagonist_pairs[" + std::to_string(i) + "]",
                    "indices must be two different muscles in [0, " + std::to_string(n - 1) + "]");
+      for (size_t j = 0; j < p.antagonist_pairs.size(); ++j) {
+        const auto& [a1, b1] = p.antagonist_pairs[j];
+        if (a0 == a1 || a0 == b1 || b0 == a1 || b0 == b1)
+          plant.fail("antagonist_pairs[" + std::to_string(i) + "]",
+                     "shares a muscle with antagonist_pairs[" + std::to_string(j) +
+                         "] (each muscle is in at most one pair)");
+      }
       p.antagonist_pairs.emplace_back(a0, b0);
     }
   }

@@ -3,12 +3,13 @@
 #include <QFile>
 #include <functional>
 #include <QJsonDocument>
-#include <QSaveFile>
 #include <QStringList>
 #include <cmath>
 
+#include "core/project/atomic_file.h"
 #include "core/project/human_arm_json.h"
 #include "core/project/pneumatic_arm_json.h"
+#include "core/project/project_checks.h"
 
 namespace eq {
 namespace {
@@ -360,6 +361,10 @@ Project projectFromJson(const QJsonObject& root, const std::string& file) {
     p.history.push_back(e);
   }
   r.finish();
+  if (state.has("network") && !state.has("x0_m"))
+    state.fail("x0_m", "is missing: a trained network predicts around the x0 it was trained at "
+                       "(write the x0_m of its run, or remove state.network to train anew)");
+  validateProject(p, file);
   return p;
 }
 
@@ -406,25 +411,29 @@ QJsonObject projectToJson(const Project& p) {
   return root;
 }
 
+Project parseProject(const QByteArray& text, const std::string& file) {
+  checkJsonText(text, file);  // duplicate keys, NUL bytes: QJsonDocument accepts them silently
+  QJsonParseError err;
+  const QJsonDocument doc = QJsonDocument::fromJson(text, &err);
+  if (err.error != QJsonParseError::NoError)
+    throw ProjectError(file + ": malformed JSON at byte " + std::to_string(err.offset) + ": " +
+                       err.errorString().toStdString());
+  if (!doc.isObject()) throw ProjectError(file + ": the top level must be a JSON object");
+  return projectFromJson(doc.object(), file);
+}
+
 Project loadProject(const std::string& path) {
   QFile f(QString::fromStdString(path));
   if (!f.exists()) throw ProjectError(path + ": file not found");
   if (!f.open(QIODevice::ReadOnly)) throw ProjectError(path + ": cannot be read (" + f.errorString().toStdString() + ")");
-  QJsonParseError err;
-  const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &err);
-  if (err.error != QJsonParseError::NoError)
-    throw ProjectError(path + ": malformed JSON at byte " + std::to_string(err.offset) + ": " +
-                       err.errorString().toStdString());
-  if (!doc.isObject()) throw ProjectError(path + ": the top level must be a JSON object");
-  return projectFromJson(doc.object(), path);
+  const QByteArray text = f.readAll();
+  if (f.error() != QFileDevice::NoError)
+    throw ProjectError(path + ": cannot be read (" + f.errorString().toStdString() + ")");
+  return parseProject(text, path);
 }
 
 void saveProject(const Project& p, const std::string& path) {
-  QSaveFile f(QString::fromStdString(path));
-  if (!f.open(QIODevice::WriteOnly))
-    throw ProjectError(path + ": cannot be written (" + f.errorString().toStdString() + ")");
-  f.write(QJsonDocument(projectToJson(p)).toJson(QJsonDocument::Indented));
-  if (!f.commit()) throw ProjectError(path + ": save failed (" + f.errorString().toStdString() + "); the previous file is unchanged");
+  writeFileAtomically(path, QJsonDocument(projectToJson(p)).toJson(QJsonDocument::Indented));
 }
 
 Project applyOverride(const Project& p, const std::string& assignment, const std::string& file) {

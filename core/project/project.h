@@ -77,11 +77,14 @@ TargetList projectEvaluationGrid(const EvaluationConfig& e, const Eigen::Vector2
 Project projectFromJson(const QJsonObject& root, const std::string& file);
 QJsonObject projectToJson(const Project& p);
 
+/// Parses the text of a project file (what loadProject() reads); `file` names it in errors.
+/// Refuses duplicate keys, NUL bytes (checkJsonText) and malformed JSON with the byte offset.
+Project parseProject(const QByteArray& text, const std::string& file);
 /// Loads a project file. Throws ProjectError for a missing file, malformed JSON (with the
 /// offset), a wrong format name, a newer schema version, or any invalid field.
 Project loadProject(const std::string& path);
-/// Saves atomically (QSaveFile): a failed save leaves the previous file intact.
-/// Throws ProjectError if the file cannot be written.
+/// Saves atomically (writeFileAtomically): a failed save leaves the previous file intact.
+/// Throws WriteError (path and OS error) if the file cannot be written.
 void saveProject(const Project& p, const std::string& path);
 
 /// Applies a "key=value" override with a dotted key of the JSON document

@@ -4,6 +4,7 @@
 #include <QtTest>
 
 #include "core/plant/human_arm_plant.h"
+#include "core/project/atomic_file.h"
 #include "core/project/project.h"
 
 using namespace eq;
@@ -111,7 +112,9 @@ class TestProject : public QObject {
     saveProject(p, path.toStdString());
     const QByteArray before = readAll(path);
     // a directory where the file should go cannot be committed; the good file stays
-    QVERIFY_EXCEPTION_THROWN(saveProject(p, (dir.path() + "/no/such/dir/p.json").toStdString()), ProjectError);
+    // (a write failure, not bad input: WriteError, exit 1)
+    QVERIFY_EXCEPTION_THROWN(saveProject(p, (dir.path() + "/no/such/dir/p.json").toStdString()),
+                             WriteError);
     QCOMPARE(readAll(path), before);
   }
 
