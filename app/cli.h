@@ -19,6 +19,60 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// ---- the command-line tables -------------------------------------------------------------
+// Every subcommand has one CommandSpec. It drives the strict parsing (main() calls checkArgs()
+// before the command runs: unknown options, repeated options, missing or empty values and extra
+// arguments are exit 2), the usage text (`equilibria help [COMMAND]`) and the test that
+// enumerates every option (tests/app/test_cli_options.cpp, via `equilibria help --list-options`).
+//
+// Adding a subcommand takes three steps:
+//   1. in its app/cli_<name>.cpp, at the top:
+//        const CommandSpec kSweepCommand{
+//            "sweep", "PROJECT", 1, 1, "run a grid of settings, one run per point",
+//            sweepCommand, false,
+//            {{"--out", "DIR", "directory for the runs"},
+//             {"--set", "KEY=VALUE", "a project setting (see run)", OptionSpec::kRepeatable},
+//             {"--dry-run", nullptr, "print the points, run nothing"}}};
+//   2. declare it below (`extern const CommandSpec kSweepCommand;`) with its entry function;
+//   3. add `&kSweepCommand` to commands() in app/cli_common.cpp (the order of the usage text).
+// The command itself then reads its options with optionValue() / optionValues() / hasFlag() /
+// integerOption() / numberOption(), all of which may assume checkArgs() has passed.
+
+/// One option of a subcommand: `--name VALUE` (value != nullptr) or the flag `--name`.
+struct OptionSpec {
+  static constexpr bool kRepeatable = true;
+  const char* name;         ///< "--samples"
+  const char* value;        ///< placeholder of its value in the usage ("N"); nullptr: a flag
+  const char* help;         ///< one line of the usage text
+  bool repeatable{false};   ///< may be given more than once (`--set`); otherwise twice is an error
+};
+
+/// One subcommand: name, positional arguments, options, entry point.
+struct CommandSpec {
+  const char* name;                 ///< "run"
+  const char* positionals;          ///< usage of the positional arguments: "PROJECT", "INPUT..."
+  int min_positionals;              ///< fewer is exit 2
+  int max_positionals;              ///< more is exit 2; -1: any number
+  const char* summary;              ///< what the command does, one line
+  int (*run)(const std::vector<std::string>& args);
+  bool needs_gui_application;       ///< a QApplication (widgets, QCustomPlot), not QCoreApplication
+  std::vector<OptionSpec> options;
+};
+
+/// Every subcommand, in the order of the usage text.
+const std::vector<const CommandSpec*>& commands();
+/// The command named `name`, or nullptr.
+const CommandSpec* findCommand(const std::string& name);
+/// Checks `args` (after the subcommand's name) against `spec` and returns its positional
+/// arguments. Throws UsageError for an unknown option, a non-repeatable option given twice, a
+/// missing or empty value, or too few / too many positional arguments.
+std::vector<std::string> checkArgs(const CommandSpec& spec, const std::vector<std::string>& args);
+/// "equilibria run PROJECT [--out DIR] [--samples N] ...".
+std::string synopsis(const CommandSpec& spec);
+
+extern const CommandSpec kSettleCommand, kRunCommand, kReachCommand, kBenchCommand,
+    kCompareCommand, kFiguresCommand, kRobotServerCommand, kEstopCommand, kGuiCommand;
+
 int settleCommand(const std::vector<std::string>& args);
 int runCommand(const std::vector<std::string>& args);
 int reachCommand(const std::vector<std::string>& args);
@@ -41,11 +95,21 @@ int estopCommand(const std::vector<std::string>& args);
 /// The Qt application object for a command: QCoreApplication, or a QApplication (widgets,
 /// QCustomPlot) when `gui` is true; a QApplication without a display uses the offscreen platform.
 std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv, bool gui);
-/// Prints the usage text to stdout.
+/// Prints the usage text to stdout: every command's synopsis and summary.
 void printUsage();
+/// `equilibria help [COMMAND | --list-options]`: the usage, one command's options with their
+/// help, or every option as "command<TAB>option<TAB>flag|value|repeatable" lines (for tests).
+int helpCommand(const std::vector<std::string>& args);
 
 // shared argument helpers
 std::vector<double> parseNumberList(const std::string& text, const std::string& option);
+/// The integer value of `--name` (or `fallback` if absent): all of it must be an integer in
+/// [min, max], else UsageError ("--settles: '3x' is not an integer in [1, 10000000]").
+long long integerOption(const std::vector<std::string>& args, const std::string& name,
+                        long long fallback, long long min, long long max);
+/// The same for one real number in [min, max].
+double numberOption(const std::vector<std::string>& args, const std::string& name,
+                    double fallback, double min, double max);
 /// Value after `--name` (or empty if absent); throws UsageError if the value is missing.
 std::string optionValue(const std::vector<std::string>& args, const std::string& name);
 std::vector<std::string> optionValues(const std::vector<std::string>& args, const std::string& name);

@@ -26,6 +26,19 @@
 #include "core/project/project.h"
 
 namespace eq::cli {
+
+const CommandSpec kCompareCommand{
+    "compare", "PROJECT", 0, 1,
+    "the paper's method comparison (Fig. 6), runs in parallel; --summarize DIR rewrites DIR's "
+    "table and claims from its compare.json",
+    compareCommand, false,
+    {{"--out", "DIR", "output directory"},
+     {"--methods", "M1,M2,...", "of ours, distal, weighted, uniform, lambda0, nonoise"},
+     {"--seeds", "S1,S2,...", "one run per method and seed (default: the project's seed)"},
+     {"--samples", "N", "babbling budget of every run"},
+     {"--jobs", "J", "runs in parallel (default: the number of cores)"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable},
+     {"--summarize", "DIR", "no runs: rewrite DIR's summary from its compare.json"}}};
 namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {

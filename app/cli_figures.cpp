@@ -9,6 +9,17 @@
 #include "app/figures/figures.h"
 
 namespace eq::cli {
+
+const CommandSpec kFiguresCommand{
+    "figures", "INPUT...", 1, -1,
+    "the paper's figures (PNG + PDF) from run or compare directories, report.json, or a project "
+    "(run first)",
+    figuresCommand, true,
+    {{"--out", "DIR", "output directory"},
+     {"--panels", "auto|arm|robot", "which figure set (default auto)"},
+     {"--samples", "N", "for a project input: the babbling budget of its run"},
+     {"--seed", "S", "for a project input: the seed of its run"},
+     {"--set", "KEY=VALUE", "for a project input: a setting of its run", OptionSpec::kRepeatable}}};
 namespace {
 
 enum class InputKind { Run, Compare, Project };

@@ -12,6 +12,22 @@
 #include "core/project/project.h"
 
 namespace eq::cli {
+
+const CommandSpec kRobotServerCommand{
+    "robot-server", "PROJECT", 1, 1,
+    "serve the project's simulated plant over the robot protocol (docs/robot-protocol.md)",
+    robotServerCommand, false,
+    {{"--port", "P", "TCP port (0: any free port)"},
+     {"--host", "H", "address to listen on"},
+     {"--once", nullptr, "serve one controlling client, then exit"},
+     {"--watchdog", "S", "default watchdog in seconds"},
+     {"--inject-fault", "KIND@N", "a simulated fault, for tests"},
+     {"--seed", "S", "the project's seed"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable}}};
+
+const CommandSpec kEstopCommand{
+    "estop", "HOST:PORT", 1, 1, "emergency stop of a robot: zero stimulation, latched",
+    estopCommand, false, {{"--timeout", "S", "give up after S seconds"}}};
 namespace {
 
 std::atomic<bool> g_stop_serving{false};

@@ -16,9 +16,28 @@
 #include "core/learn/babbler.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
+#include "core/project/project_checks.h"
 #include "app/run_files.h"
 
 namespace eq::cli {
+
+const CommandSpec kRunCommand{
+    "run", "PROJECT", 1, 1, "babble, evaluate (grid, circle, stiffness), write a report to DIR",
+    runCommand, false,
+    {{"--out", "DIR", "output directory (created if missing)"},
+     {"--samples", "N", "babbling budget (babbling.samples)"},
+     {"--seed", "S", "the project's seed"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file, e.g. policy.lambda=0",
+      OptionSpec::kRepeatable},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
+
+const CommandSpec kReachCommand{
+    "reach", "TRAINED_PROJECT", 1, 1,
+    "solve the policy of a trained project for x_ref and reach it", reachCommand, false,
+    {{"--target", "X,Y", "the target hand position x_ref in metres"},
+     {"--seed", "S", "the project's seed"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
 
 Project loadWithOverrides(const std::vector<std::string>& args, const std::string& file) {
   Project p = loadProject(file);
@@ -73,6 +92,8 @@ int runCommand(const std::vector<std::string>& args) {
     throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value] "
                      "[--robot host:port]");
   Project project = loadWithOverrides(args, file);
+  const std::string slow = slowRunWarning(project, file);  // hours: say so before starting
+  if (!slow.empty()) std::fprintf(stderr, "equilibria run: %s\n", slow.c_str());
   if (!QDir().mkpath(QString::fromStdString(out))) throw UsageError("--out: cannot create " + out);
   const QString dir = QString::fromStdString(out) + "/";
   const auto t_start = std::chrono::steady_clock::now();
@@ -86,20 +107,23 @@ int runCommand(const std::vector<std::string>& args) {
   // a lost robot or an emergency stop ends the run cleanly: the data so far is saved, exit 1
   auto saveSoFar = [&](const std::string& why) {
     const int m = info.controlCount();
-    writeTextFile(dir + "dataset.csv", datasetCsv(babbler.dataset(), m));
+    OutputFiles files(QString::fromStdString(out));
+    files.write("dataset.csv", datasetCsv(babbler.dataset(), m));
     project.dataset = babbler.dataset();
     if (babbler.initialised()) {
       project.x0_m = babbler.x0();
       project.network = babbler.model().weights();
     }
-    saveProject(project, (dir + "trained-project.json").toStdString());
+    files.saveProject("trained-project.json", project);
     const int n = static_cast<int>(babbler.dataset().samples.size());
-    writeTextFile(dir + "report.json",
+    files.write("report.json",
               QJsonDocument(QJsonObject{{"project", QString::fromStdString(project.name)},
                                         {"status", "failed"},
                                         {"message", QString::fromStdString(why)},
-                                        {"samples", n}})
+                                        {"samples", n},
+                                        {"unwritten_files", files.failuresJson()}})
                   .toJson());
+    files.printFailures("run");
     std::fprintf(stderr, "equilibria run: %s\n", why.c_str());
     std::fprintf(stderr, "equilibria run: the run ended early; the %d samples so far are saved in %s "
                  "(dataset.csv, trained-project.json)\n", n, dir.toStdString().c_str());
@@ -199,9 +223,10 @@ int runCommand(const std::vector<std::string>& args) {
 
   // files
   const int m = info.controlCount();
-  writeTextFile(dir + "dataset.csv", datasetCsv(babbler.dataset(), m));
-  writeTextFile(dir + "error_vs_samples.csv", curve);
-  writeTextFile(dir + "grid.csv", gridCsv(final_grid.reaches, m));
+  OutputFiles files(QString::fromStdString(out));  // a failed write is reported, not thrown
+  files.write("dataset.csv", datasetCsv(babbler.dataset(), m));
+  files.write("error_vs_samples.csv", curve);
+  files.write("grid.csv", gridCsv(final_grid.reaches, m));
   QString pb = "first_sample,last_sample,count,mean_error_mm,sd_error_mm,median_error_mm\n";
   QJsonArray batches_json;
   for (const BatchPrecision& b : batches) {
@@ -212,7 +237,7 @@ int runCommand(const std::vector<std::string>& args) {
                                     {"sd_error_mm", b.sd_error_mm},
                                     {"median_error_mm", b.median_error_mm}});
   }
-  writeTextFile(dir + "precision_per_batch.csv", pb);
+  files.write("precision_per_batch.csv", pb);
   QString st = "muscle,grid_mean_u,training_mean_u\n";
   QJsonArray names_json;
   for (int i = 0; i < m; ++i) {
@@ -221,34 +246,34 @@ int runCommand(const std::vector<std::string>& args) {
               .arg(train_stimulation.size() == m ? train_stimulation[i] : 0.0);
     names_json.append(QString::fromStdString(info.control_names[i]));
   }
-  writeTextFile(dir + "stimulation_per_muscle.csv", st);
+  files.write("stimulation_per_muscle.csv", st);
   QString tt = "index,x_ref_m,y_ref_m\n";
   for (size_t i = 0; i < babbler.trainingTargets().size(); ++i)
     tt += QString("%1,%2,%3\n").arg(i).arg(babbler.trainingTargets()[i].x(), 0, 'g', 10)
               .arg(babbler.trainingTargets()[i].y(), 0, 'g', 10);
-  writeTextFile(dir + "training_targets.csv", tt);
+  files.write("training_targets.csv", tt);
   QString cc = "t_s,x_m,y_m\n";
   for (size_t i = 0; i < circle.hand_m.size(); ++i)
     cc += QString("%1,%2,%3\n").arg(circle.time_s[i]).arg(circle.hand_m[i].x(), 0, 'g', 10).arg(circle.hand_m[i].y(), 0, 'g', 10);
-  writeTextFile(dir + "circle.csv", cc);
+  files.write("circle.csv", cc);
   QString cs = "target,x_ref_m,y_ref_m,x_m,y_m\n";  // the same stimulations held to equilibrium
   for (size_t i = 0; i < circle.static_hand_m.size(); ++i)
     cs += QString("%1,%2,%3,%4,%5\n").arg(i).arg(circle.targets[i].x(), 0, 'g', 10)
               .arg(circle.targets[i].y(), 0, 'g', 10).arg(circle.static_hand_m[i].x(), 0, 'g', 10)
               .arg(circle.static_hand_m[i].y(), 0, 'g', 10);
-  writeTextFile(dir + "circle_static.csv", cs);
+  files.write("circle_static.csv", cs);
   QString sc = "feedback,projection," + csvHeader("u", m) + "," + csvHeader("force_N_", m) + ",x_m,y_m,drift_x_mm,drift_y_mm\n";
   for (const StiffnessRun* run : {&with_fb, &without_fb})
     for (const StiffnessIteration& it : run->iterations)
       sc += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(run->with_feedback ? 1 : 0).arg(it.k).arg(vecCsv(it.u))
                 .arg(vecCsv(it.force_N)).arg(it.x_m.x(), 0, 'g', 10).arg(it.x_m.y(), 0, 'g', 10)
                 .arg(1e3 * it.drift_m.x()).arg(1e3 * it.drift_m.y());
-  writeTextFile(dir + "stiffness.csv", sc);
+  files.write("stiffness.csv", sc);
 
   // the trained project
   project.dataset = babbler.dataset();
   project.network = babbler.model().weights();
-  saveProject(project, (dir + "trained-project.json").toStdString());
+  files.saveProject("trained-project.json", project);
 
   const BabblingTimings& tm = babbler.timings();
   const double flop = 3.0 * 2.0 * babbler.model().forwardMacsPerSample() * double(tm.sample_epochs);
@@ -314,7 +339,11 @@ int runCommand(const std::vector<std::string>& args) {
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},
                             {"circle_error_mm", 8.0}, {"drift_with_feedback_mm", QJsonArray{1, 2}},
                             {"drift_without_feedback_mm", QJsonArray{8, 20}}}}};
-  writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
+  if (!files.failures().isEmpty()) {  // say in the report what is missing
+    report.insert("status", "incomplete");
+    report.insert("unwritten_files", files.failuresJson());
+  }
+  files.write("report.json", QJsonDocument(report).toJson());
 
   const ReachSummary& g = final_grid.summary;
   std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,
@@ -356,6 +385,12 @@ int runCommand(const std::vector<std::string>& args) {
               train_threads == 1 ? "" : "s", tm.policy_s,
               1e3 * median(tm.policy_solve_s), eval_s);
   std::printf("report: %sreport.json\n", dir.toStdString().c_str());
+  if (!files.failures().isEmpty()) {
+    files.printFailures("run");
+    std::fprintf(stderr, "equilibria run: %d file(s) could not be written; the others are in %s\n",
+                 int(files.failures().size()), out.c_str());
+    return 1;
+  }
   return 0;
 }
 

@@ -13,10 +13,23 @@
 #include "core/learn/rng.h"
 #include "core/plant/settle.h"
 #include "core/plant/human_arm_plant.h"
+#include "core/project/atomic_file.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
 
 namespace eq::cli {
+
+const CommandSpec kSettleCommand{
+    "settle", "PROJECT", 1, 1, "settle the plant from rest at u; print the equilibrium",
+    settleCommand, false,
+    {{"--u", "U1,...,UM", "stimulation per muscle in [0, 1] (default: the project's u0)"},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
+
+const CommandSpec kBenchCommand{
+    "bench", "PROJECT", 1, 1, "settle benchmark (median/max wall time per settle)",
+    benchCommand, false,
+    {{"--settles", "N", "number of settles from rest, 1 or more (default 200)"},
+     {"--json", "FILE", "where to write the figures (default bench_settle.json)"}}};
 
 int settleCommand(const std::vector<std::string>& args) {
   const std::string file = positional(args, {"--u", "--robot"});
@@ -61,8 +74,7 @@ int benchCommand(const std::vector<std::string>& args) {
   const std::string file = positional(args, {"--settles", "--json"});
   if (file.empty()) throw UsageError("usage: equilibria bench PROJECT [--settles N] [--json FILE]");
   const Project project = loadProject(file);
-  const std::string n_text = optionValue(args, "--settles");
-  const int n = n_text.empty() ? 200 : std::stoi(n_text);
+  const int n = static_cast<int>(integerOption(args, "--settles", 200, 1, 10000000));
   const std::string json = optionValue(args, "--json").empty() ? "bench_settle.json" : optionValue(args, "--json");
   const std::unique_ptr<Plant> plant_ptr = makePlant(project);
   Plant& plant = *plant_ptr;
@@ -106,8 +118,7 @@ int benchCommand(const std::vector<std::string>& args) {
                 {"median_wall_ms", med}, {"max_wall_ms", mx}, {"median_sim_s", median(sim_s)},
                 {"sim_s_per_wall_s", total_sim / total_wall}, {"median_rhs_evaluations", median(rhs)},
                 {"median_jacobian_evaluations", median(jac)}};
-  QFile f(QString::fromStdString(json));
-  if (f.open(QIODevice::WriteOnly)) f.write(QJsonDocument(o).toJson());
+  writeFileAtomically(json, QJsonDocument(o).toJson());
   std::printf("  written to %s\n", json.c_str());
   return 0;
 }

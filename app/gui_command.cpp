@@ -24,6 +24,17 @@ bool displayAvailable() {
   return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
 }
 
+const CommandSpec kGuiCommand{
+    "gui", "[PROJECT]", 0, 1,
+    "the desktop workbench (default: projects/human-arm.json); --screenshot runs a short tour "
+    "and saves a PNG, no display needed",
+    guiCommand, true,
+    {{"--screenshot", "FILE.png", "run a short scripted tour and save it"},
+     {"--steps", "N", "steps of the tour"},
+     {"--size", "WxH", "window size of the screenshot"},
+     {"--panels", "DIR", "also save every panel here"},
+     {"--hold", "S", "keep the window open S seconds"}}};
+
 #ifndef EQ_HAVE_GUI
 bool guiAvailable() { return false; }
 int guiCommand(const std::vector<std::string>&) {

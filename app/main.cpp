@@ -9,29 +9,6 @@
 #include "app/cli.h"
 #include "core/project/json_reader.h"
 
-namespace {
-
-// one entry per subcommand; `needs_gui_application` commands get a QApplication (QCustomPlot,
-// widgets), the rest a QCoreApplication so they run without any display
-struct Command {
-  const char* name;
-  int (*run)(const std::vector<std::string>&);
-  bool needs_gui_application;
-};
-const Command kCommands[] = {
-    {"settle", eq::cli::settleCommand, false},
-    {"run", eq::cli::runCommand, false},
-    {"reach", eq::cli::reachCommand, false},
-    {"bench", eq::cli::benchCommand, false},
-    {"compare", eq::cli::compareCommand, false},
-    {"figures", eq::cli::figuresCommand, true},
-    {"robot-server", eq::cli::robotServerCommand, false},
-    {"estop", eq::cli::estopCommand, false},
-    {"gui", eq::cli::guiCommand, true},
-};
-
-}  // namespace
-
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   // on a desktop, `equilibria` and `equilibria PROJECT.json` open the workbench
@@ -41,21 +18,24 @@ int main(int argc, char** argv) {
   if (eq::cli::guiAvailable() && eq::cli::displayAvailable() &&
       (args.empty() || (args.size() == 1 && isProjectFile(args[0]))))
     args.insert(args.begin(), "gui");
-  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+  if (args.empty()) {
     eq::cli::printUsage();
-    return args.empty() ? 2 : 0;
+    return 2;
   }
   const std::string command = args[0];
   args.erase(args.begin());
-  const Command* found = nullptr;
-  for (const Command& c : kCommands)
-    if (command == c.name) found = &c;
-  if (!found) {
+  // the command's table (app/cli.h) checks the arguments before anything runs
+  const eq::cli::CommandSpec* found = eq::cli::findCommand(command);
+  const bool help = command == "help" || command == "--help" || command == "-h";
+  if (!found && !help) {
     std::fprintf(stderr, "equilibria: unknown command '%s' (try 'equilibria help')\n", command.c_str());
     return 2;
   }
-  std::unique_ptr<QCoreApplication> app = eq::cli::makeApplication(argc, argv, found->needs_gui_application);
+  std::unique_ptr<QCoreApplication> app =
+      eq::cli::makeApplication(argc, argv, found && found->needs_gui_application);
   try {
+    if (help) return eq::cli::helpCommand(args);
+    eq::cli::checkArgs(*found, args);
     return found->run(args);
   } catch (const eq::cli::UsageError& e) {
     std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());

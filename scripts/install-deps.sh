@@ -7,5 +7,5 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   cmake make g++ qtbase5-dev libqt5svg5-dev libeigen3-dev libnlopt-cxx-dev libsundials-dev \
-  libqcustomplot-dev xvfb xauth imagemagick ca-certificates >/dev/null
+  libqcustomplot-dev clang libclang-rt-14-dev xvfb xauth imagemagick ca-certificates >/dev/null
 echo "dependencies installed"
