@@ -1,5 +1,6 @@
 #include "core/project/json_reader.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -32,6 +33,28 @@ std::string printable(const std::string& text, size_t max_chars) {
   if (shown < text.size())
     out += "... (" + std::to_string(text.size()) + " characters)";
   return out;
+}
+
+// a key as a path segment: plain names and "name[3]" as they are, anything else quoted (a key
+// with spaces, dots or control characters; at most 80 characters of it)
+std::string keySegment(const std::string& key) {
+  size_t i = 0;
+  const auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+  bool plain = !key.empty() && letter(key[0]);
+  for (i = 1; plain && i < key.size() && key[i] != '['; ++i) plain = letter(key[i]) || digit(key[i]);
+  while (plain && i < key.size()) {  // "[digits]" suffixes
+    if (key[i] != '[') plain = false;
+    size_t j = i + 1;
+    while (j < key.size() && digit(key[j])) ++j;
+    plain = plain && j > i + 1 && j < key.size() && key[j] == ']';
+    i = j + 1;
+  }
+  if (plain) return key;
+  std::string shown = printable(key.substr(0, 80), 80);
+  for (char& c : shown)
+    if (c == '\'') c = '"';
+  return "'" + shown + (key.size() > 80 ? "...'" : "'");
 }
 
 // A scanner over the raw JSON text that only follows the structure: keys per object (to find
@@ -109,7 +132,7 @@ class JsonTextScanner {
         if (i_ >= t_.size() || t_[i_] != '"') throw Stop{};
         const int key_offset = i_;
         const QString key = string();
-        const std::string name = printable(key.toStdString(), 80);
+        const std::string name = keySegment(key.toStdString());
         const std::string where = path.empty() ? name : path + "." + name;
         if (!keys.insert(key).second)
           fail(where, "given twice in one object (second at byte " + std::to_string(key_offset) +
@@ -185,7 +208,7 @@ JsonReader::JsonReader(QJsonObject object, std::string file, std::string path)
     : object_(std::move(object)), file_(std::move(file)), path_(std::move(path)) {}
 
 std::string JsonReader::where(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
+  return path_.empty() ? keySegment(key) : path_ + "." + keySegment(key);
 }
 
 void JsonReader::fail(const std::string& key, const std::string& problem) const {

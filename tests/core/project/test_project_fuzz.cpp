@@ -43,7 +43,7 @@ QByteArray mutate(QByteArray t, Rng& rng) {
         break;
       }
       case 3: {  // a number replaced by a nasty value
-        const QRegularExpression number("-?[0-9][0-9.eE+-]*");
+        static const QRegularExpression number("-?[0-9][0-9.eE+-]*");
         const QRegularExpressionMatch m = number.match(QString::fromLatin1(t), at);
         if (m.hasMatch())
           t.replace(m.capturedStart(), m.capturedLength(),
@@ -82,8 +82,9 @@ class TestProjectFuzz : public QObject {
     const QStringList files = QDir(EQ_PROJECTS_DIR).entryList({"*.json"}, QDir::Files);
     QVERIFY(files.size() >= 4);
     // "file: a.b[3].c: ...", "file: byte N: ...", "file: malformed JSON at byte N: ..."
-    const QRegularExpression field(R"(^[A-Za-z_][A-Za-z0-9_]*(\[\d+\])*(\.[^.:\s]+(\[\d+\])*)*)"
-                                   R"(( / [a-z_.]+)?: )");
+    // a path segment is a name with [index] suffixes, or an odd key quoted: 'a b'
+    const QString segment = R"((?:[A-Za-z_][A-Za-z0-9_]*|'[^']*')(?:\[\d+\])*)";
+    const QRegularExpression field("^" + segment + "(?:\\." + segment + ")*(?: / [a-z_.]+)?: ");
     const QRegularExpression offset(R"(^(byte \d+: |malformed JSON at byte \d+: ))");
     int mutants = 0, accepted = 0, named_field = 0, named_offset = 0, whole_document = 0;
     const auto t0 = std::chrono::steady_clock::now();
