@@ -1,5 +1,5 @@
-# libFuzzer target for the project loader: only with clang in the sanitizer build, where
-# `-fsanitize=fuzzer` exists. The loader library gets coverage instrumentation so that the
+# libFuzzer target for the project loader (scripts/fuzz.sh): only in a clang sanitizer build,
+# where `-fsanitize=fuzzer` exists. The loader library gets coverage instrumentation so that the
 # fuzzer is guided by the loader's branches, not only by this file's.
 if(EQ_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_executable(fuzz_project_loader fuzz_project_loader.cpp)

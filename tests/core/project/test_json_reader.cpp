@@ -70,7 +70,7 @@ class TestJsonReader : public QObject {
     // "\u0000" is valid JSON; the key reaches finish() as an unknown field
     JsonReader r = reader("{\"ab\\u0000cd\": 1}");
     const QString e = errorOf([&] { r.finish(); });
-    QVERIFY2(e.contains("section.ab\\u0000cd: unknown field"), qPrintable(e));
+    QVERIFY2(e.contains("section.'ab\\u0000cd': unknown field"), qPrintable(e));
     QVERIFY(!e.contains(QChar(0)));
   }
   void duplicateKeysAreRefusedWithTheirPath() {

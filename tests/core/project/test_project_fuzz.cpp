@@ -128,6 +128,34 @@ class TestProjectFuzz : public QObject {
     QCOMPARE(accepted + named_field + named_offset + whole_document, mutants);
     QVERIFY(named_field > mutants / 10);  // the mutants reach the field checks, not only the parser
   }
+  void everyDuplicatedKeyLineIsRefusedNamingTheKey() {
+    // QJsonDocument keeps the last of two equal keys; the loader must refuse them (issue 16.4)
+    int lines = 0;
+    for (const QString& name : QDir(EQ_PROJECTS_DIR).entryList({"*.json"}, QDir::Files)) {
+      QFile f(QString(EQ_PROJECTS_DIR) + "/" + name);
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      const QList<QByteArray> original = f.readAll().split('\n');
+      const QRegularExpression key_line(R"(^\s*"([A-Za-z0-9_]+)":\s*[^{\[]*,\s*$)");
+      for (int i = 0; i < original.size(); ++i) {
+        const QRegularExpressionMatch m = key_line.match(QString::fromUtf8(original[i]));
+        if (!m.hasMatch()) continue;  // scalar "key": value, lines only
+        QList<QByteArray> copy = original;
+        copy.insert(i + 1, original[i]);
+        ++lines;
+        try {
+          parseProject(copy.join('\n'), "dup.json");
+          QFAIL(qPrintable(name + ": line " + QString::number(i + 1) + " twice was accepted"));
+        } catch (const ProjectError& e) {
+          const QString message = e.what();
+          QVERIFY2(message.startsWith("dup.json: ") &&
+                       message.contains(m.captured(1) + ": given twice in one object"),
+                   e.what());
+        }
+      }
+    }
+    std::printf("duplicated key lines refused: %d\n", lines);
+    QVERIFY(lines > 100);
+  }
 };
 
 QTEST_APPLESS_MAIN(TestProjectFuzz)
