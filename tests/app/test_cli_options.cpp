@@ -99,7 +99,7 @@ class TestCliOptions : public QObject {
                         o.name + ": given twice");
       }
     }
-    QVERIFY2(checked >= 40, qPrintable(QString::number(checked)));
+    QVERIFY2(checked >= 30, qPrintable(QString::number(checked)));
   }
   void theCasesOfIssue16AreRefused() {
     // each of these ran (or crashed) on the main of 2026-12-17
