@@ -60,6 +60,7 @@ class TestProject : public QObject {
     s.x = Eigen::Vector2d(0.4, -0.1234567890123);
     s.x_ref = s.x;
     p.dataset.samples.push_back(s);
+    p.babbling.model.mlp.hidden_sizes = {3};  // the network below must fit the model
     MlpWeights w;
     w.W = {Eigen::MatrixXf::Random(3, 6), Eigen::MatrixXf::Random(2, 3)};
     w.b = {Eigen::VectorXf::Random(3), Eigen::VectorXf::Random(2)};

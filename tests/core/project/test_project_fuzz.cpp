@@ -135,7 +135,7 @@ class TestProjectFuzz : public QObject {
       QFile f(QString(EQ_PROJECTS_DIR) + "/" + name);
       QVERIFY(f.open(QIODevice::ReadOnly));
       const QList<QByteArray> original = f.readAll().split('\n');
-      const QRegularExpression key_line(R"(^\s*"([A-Za-z0-9_]+)":\s*[^{\[]*,\s*$)");
+      const QRegularExpression key_line(R"re(^\s*"([A-Za-z0-9_]+)":\s*[^{}\[\]]*,\s*$)re");
       for (int i = 0; i < original.size(); ++i) {
         const QRegularExpressionMatch m = key_line.match(QString::fromUtf8(original[i]));
         if (!m.hasMatch()) continue;  // scalar "key": value, lines only
