@@ -5,13 +5,16 @@
 #include <exception>
 
 #include "app/cli.h"
+#include "core/project/json_reader.h"
 
 namespace eq::cli {
 
 const std::vector<const CommandSpec*>& commands() {
   static const std::vector<const CommandSpec*> all{
-      &kSettleCommand, &kRunCommand,         &kReachCommand, &kBenchCommand, &kCompareCommand,
-      &kFiguresCommand, &kRobotServerCommand, &kEstopCommand, &kGuiCommand};
+      &kSettleCommand,      &kRunCommand,        &kReachCommand,    &kStiffenCommand,
+      &kTrackCommand,       &kBenchCommand,      &kCompareCommand,  &kSweepCommand,
+      &kSweepTaskCommand,   &kSweepStatusCommand, &kCollectCommand, &kFiguresCommand,
+      &kRobotServerCommand, &kEstopCommand,      &kGuiCommand};
   return all;
 }
 
@@ -187,6 +190,25 @@ std::string positional(const std::vector<std::string>& args,
     return args[i];
   }
   return {};
+}
+
+int runReportingErrors(const std::string& command, int (*run)(const std::vector<std::string>&),
+                       const std::vector<std::string>& args) {
+  try {
+    return run(args);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const ProjectError& e) {
+    std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "equilibria %s: invalid setting: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "equilibria %s: failed: %s\n", command.c_str(), e.what());
+    return 1;
+  }
 }
 
 }  // namespace eq::cli

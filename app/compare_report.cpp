@@ -10,24 +10,36 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/eval/paper_results.h"
+
 namespace eq::cli {
 namespace {
 
 /// The paper's numbers for a method (Sec. V-A, Fig. 6), as text for the table.
 struct PaperValues {
-  const char* error_mm;
-  const char* stimulation;
-  const char* zero_solutions;
-  const char* dataset_zero;
+  QString error_mm;
+  QString stimulation;
+  QString zero_solutions;
+  QString dataset_zero;
 };
+QString ofGrid(int n) { return QString("%1 of %2").arg(n).arg(paper::kGridTargets); }
+QString ofBudget(int n) { return QString("%1 of %2").arg(n).arg(paper::kBudgetSamples); }
 PaperValues paperValues(Method m) {
   switch (m) {
-    case Method::Ours: return {"1.6 +- 1.1", "1x (reference)", "0 of 36", "133 of 1200"};
+    case Method::Ours:
+      return {QString("%1 +- %2").arg(paper::kGridMeanErrorMm).arg(paper::kGridSdErrorMm),
+              "1x (reference)", ofGrid(paper::kGridZeroComponentSolutions),
+              ofBudget(paper::kOursDatasetZeroSamples)};
     case Method::DistalTeacher: return {"> ours (Fig. 6)", "~4x ours", "-", "-"};
     case Method::DistalReachedOnly: return {"-", "-", "-", "-"};
     case Method::WeightedInverse: return {"~6x ours", "~2x ours", "-", "-"};
-    case Method::UniformBabbling: return {"87.8 +- 48.3", "-", "-", "-"};
-    case Method::Lambda0: return {"12", "lowest", "30 of 36", "910 of 1200"};
+    case Method::UniformBabbling:
+      return {QString("%1 +- %2").arg(paper::kUniformMeanErrorMm).arg(paper::kUniformSdErrorMm),
+              "-", "-", "-"};
+    case Method::Lambda0:
+      return {QString::number(paper::kLambda0MeanErrorMm), "lowest",
+              ofGrid(paper::kLambda0ZeroComponentSolutions),
+              ofBudget(paper::kLambda0DatasetZeroSamples)};
     case Method::NoNoise: return {"-", "-", "-", "-"};
   }
   return {"-", "-", "-", "-"};
@@ -92,33 +104,53 @@ ReachSummary reachSummaryFromJson(const QJsonObject& o) {
 }
 }  // namespace
 
+CompareRun compareRunFromJson(const QJsonObject& o) {
+  CompareRun r;
+  r.method = parseMethod(o.value("method").toString().toStdString());
+  r.seed = static_cast<std::uint64_t>(o.value("seed").toDouble());
+  r.dir = o.value("dir").toString();
+  r.ok = o.value("ok").toBool();
+  r.failure = o.value("failure").toString().toStdString();
+  r.samples = o.value("samples").toInt();
+  r.failed_samples = o.value("failed_samples").toInt();
+  r.usable_samples = o.value("usable_samples").toInt();
+  r.dataset_zero_component = o.value("dataset_zero_component").toInt();
+  r.final_grid = reachSummaryFromJson(o.value("grid").toObject());
+  for (const QJsonValue& c : o.value("error_vs_samples").toArray())
+    r.curve.push_back({c.toObject().value("samples").toInt(), reachSummaryFromJson(c.toObject())});
+  const QJsonObject t = o.value("timing").toObject();
+  r.wall_s = t.value("wall_s").toDouble();
+  r.cpu_s = t.value("cpu_s").toDouble();
+  r.simulate_s = t.value("simulation_s").toDouble();
+  r.train_s = t.value("training_s").toDouble();
+  r.policy_s = t.value("policy_s").toDouble();
+  r.evaluation_s = t.value("evaluation_s").toDouble();
+  return r;
+}
+
 std::vector<CompareRun> compareRunsFromJson(const QJsonObject& report) {
   std::vector<CompareRun> runs;
-  for (const QJsonValue& v : report.value("runs").toArray()) {
-    const QJsonObject o = v.toObject();
-    CompareRun r;
-    r.method = parseMethod(o.value("method").toString().toStdString());
-    r.seed = static_cast<std::uint64_t>(o.value("seed").toDouble());
-    r.dir = o.value("dir").toString();
-    r.ok = o.value("ok").toBool();
-    r.failure = o.value("failure").toString().toStdString();
-    r.samples = o.value("samples").toInt();
-    r.failed_samples = o.value("failed_samples").toInt();
-    r.usable_samples = o.value("usable_samples").toInt();
-    r.dataset_zero_component = o.value("dataset_zero_component").toInt();
-    r.final_grid = reachSummaryFromJson(o.value("grid").toObject());
-    for (const QJsonValue& c : o.value("error_vs_samples").toArray())
-      r.curve.push_back({c.toObject().value("samples").toInt(), reachSummaryFromJson(c.toObject())});
-    const QJsonObject t = o.value("timing").toObject();
-    r.wall_s = t.value("wall_s").toDouble();
-    r.cpu_s = t.value("cpu_s").toDouble();
-    r.simulate_s = t.value("simulation_s").toDouble();
-    r.train_s = t.value("training_s").toDouble();
-    r.policy_s = t.value("policy_s").toDouble();
-    r.evaluation_s = t.value("evaluation_s").toDouble();
-    runs.push_back(r);
-  }
+  for (const QJsonValue& v : report.value("runs").toArray()) runs.push_back(compareRunFromJson(v.toObject()));
   return runs;
+}
+
+QJsonObject compareRunJson(const CompareRun& r) {
+  QJsonArray curve;
+  for (const CurvePoint& c : r.curve) {
+    QJsonObject o = reachSummaryJson(c.grid);
+    o.insert("samples", c.samples);
+    curve.append(o);
+  }
+  return QJsonObject{
+      {"method", QString::fromStdString(describeMethod(r.method).name)},
+      {"seed", static_cast<double>(r.seed)}, {"dir", r.dir},
+      {"ok", r.ok}, {"failure", QString::fromStdString(r.failure)}, {"samples", r.samples},
+      {"failed_samples", r.failed_samples}, {"usable_samples", r.usable_samples},
+      {"dataset_zero_component", r.dataset_zero_component}, {"grid", reachSummaryJson(r.final_grid)},
+      {"error_vs_samples", curve},
+      {"timing", QJsonObject{{"wall_s", r.wall_s}, {"cpu_s", r.cpu_s}, {"simulation_s", r.simulate_s},
+                             {"training_s", r.train_s}, {"policy_s", r.policy_s},
+                             {"evaluation_s", r.evaluation_s}}}};
 }
 
 QString writeCompareReport(const QString& dir, const CompareSetup& setup,
@@ -191,14 +223,18 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
                               .arg(s->stim_mean() / u, 0, 'f', 2).arg(paperValues(m).stimulation)});
     if (const MethodSummary* s = find(Method::UniformBabbling))
       checks.push_back({"uniform babbling is far worse (> 10x ours)", s->error_mean() > 10 * e,
-                        QString("%1 mm vs %2 mm (paper 87.8 vs 1.6)").arg(s->error_mean(), 0, 'f', 1).arg(e, 0, 'f', 2)});
+                        QString("%1 mm vs %2 mm (paper %3 vs %4)").arg(s->error_mean(), 0, 'f', 1).arg(e, 0, 'f', 2)
+                            .arg(paper::kUniformMeanErrorMm).arg(paper::kGridMeanErrorMm)});
     if (const MethodSummary* s = find(Method::Lambda0)) {
       checks.push_back({"lambda = 0 is clearly worse than lambda = 1 (> 2x the error)", s->error_mean() > 2 * e,
-                        QString("%1 mm vs %2 mm (paper 12 vs 1.6)").arg(s->error_mean(), 0, 'f', 2).arg(e, 0, 'f', 2)});
+                        QString("%1 mm vs %2 mm (paper %3 vs %4)").arg(s->error_mean(), 0, 'f', 2).arg(e, 0, 'f', 2)
+                            .arg(paper::kLambda0MeanErrorMm).arg(paper::kGridMeanErrorMm)});
       checks.push_back({"lambda = 0 has more zero-stimulation solutions than lambda = 1",
                         mean(s->zero) > mean(ours->zero),
-                        QString("%1 vs %2 of %3 (paper 30 vs 0 of 36)").arg(mean(s->zero), 0, 'f', 1)
-                            .arg(mean(ours->zero), 0, 'f', 1).arg(ours->grid_targets)});
+                        QString("%1 vs %2 of %3 (paper %4 vs %5 of %6)").arg(mean(s->zero), 0, 'f', 1)
+                            .arg(mean(ours->zero), 0, 'f', 1).arg(ours->grid_targets)
+                            .arg(paper::kLambda0ZeroComponentSolutions)
+                            .arg(paper::kGridZeroComponentSolutions).arg(paper::kGridTargets)});
       checks.push_back({"lambda = 0 has the lowest mean stimulation", [&] {
                           for (const MethodSummary& o : summary)
                             if (o.runs > 0 && &o != s && o.stim_mean() <= s->stim_mean()) return false;
@@ -284,11 +320,18 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
                               {"zero_component_solutions", pv.zero_solutions},
                               {"dataset_zero_component", pv.dataset_zero}}}});
   }
-  md += "\nPaper (Sec. V-A): ours 1.6 +- 1.1 mm after 1200 samples; weighted regression ~6x less accurate "
-        "with ~2x the stimulation; distal teacher ~4x the stimulation; uniform babbling 87.8 +- 48.3 mm; "
-        "lambda = 0 12 mm, the lowest stimulation, 30 of 36 solutions with a zero component (lambda = 1: "
-        "none); dataset 910 (lambda = 0) vs 133 (lambda = 1) of 1200 samples with a zero component. "
-        "A component counts as zero below 1e-3. Grid errors include the reaches that did not settle within "
+  md += QString("\nPaper (Sec. V-A): ours %1 +- %2 mm after %3 samples; weighted regression ~6x less "
+                "accurate with ~2x the stimulation; distal teacher ~4x the stimulation; uniform "
+                "babbling %4 +- %5 mm; lambda = 0 %6 mm, the lowest stimulation, %7 of %8 solutions "
+                "with a zero component (lambda = 1: none); dataset %9 (lambda = 0) vs %10 "
+                "(lambda = 1) of %3 samples with a zero component. ")
+            .arg(paper::kGridMeanErrorMm).arg(paper::kGridSdErrorMm).arg(paper::kBudgetSamples)
+            .arg(paper::kUniformMeanErrorMm).arg(paper::kUniformSdErrorMm)
+            .arg(paper::kLambda0MeanErrorMm).arg(paper::kLambda0ZeroComponentSolutions)
+            .arg(paper::kGridTargets).arg(paper::kLambda0DatasetZeroSamples)
+            .arg(paper::kOursDatasetZeroSamples);
+  md +=
+      "A component counts as zero below 1e-3. Grid errors include the reaches that did not settle within "
         "the settle timeout (hand position at the timeout); 'unsettled reaches' counts them (mean per run).\n\n"
         "## The paper's claims on these runs\n\n";
   QJsonArray checks_json;
@@ -307,25 +350,11 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
   QJsonArray runs_json, curve_rows;
   QString curve_csv = "method,seed,samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
   for (const CompareRun& r : runs) {
-    QJsonArray curve;
-    for (const CurvePoint& c : r.curve) {
-      QJsonObject o = reachSummaryJson(c.grid);
-      o.insert("samples", c.samples);
-      curve.append(o);
+    for (const CurvePoint& c : r.curve)
       curve_csv += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(QString::fromStdString(describeMethod(r.method).name))
                        .arg(r.seed).arg(c.samples).arg(c.grid.mean_error_mm).arg(c.grid.sd_error_mm)
                        .arg(c.grid.max_error_mm).arg(c.grid.mean_stimulation).arg(c.grid.zero_component_count);
-    }
-    runs_json.append(QJsonObject{
-        {"method", QString::fromStdString(describeMethod(r.method).name)},
-        {"seed", static_cast<double>(r.seed)}, {"dir", r.dir},
-        {"ok", r.ok}, {"failure", QString::fromStdString(r.failure)}, {"samples", r.samples},
-        {"failed_samples", r.failed_samples}, {"usable_samples", r.usable_samples},
-        {"dataset_zero_component", r.dataset_zero_component}, {"grid", reachSummaryJson(r.final_grid)},
-        {"error_vs_samples", curve},
-        {"timing", QJsonObject{{"wall_s", r.wall_s}, {"cpu_s", r.cpu_s}, {"simulation_s", r.simulate_s},
-                               {"training_s", r.train_s}, {"policy_s", r.policy_s},
-                               {"evaluation_s", r.evaluation_s}}}});
+    runs_json.append(compareRunJson(r));
   }
   QJsonArray method_names, seed_values;
   for (Method m : setup.methods) method_names.append(QString::fromStdString(describeMethod(m).name));

@@ -1,13 +1,11 @@
 // equilibria: the workbench executable. Subcommands run headless (DESIGN.md §7).
 #include <QCoreApplication>
 #include <cstdio>
-#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/cli.h"
-#include "core/project/json_reader.h"
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -33,21 +31,12 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<QCoreApplication> app =
       eq::cli::makeApplication(argc, argv, found && found->needs_gui_application);
+  if (help) return eq::cli::runReportingErrors(command, eq::cli::helpCommand, args);
   try {
-    if (help) return eq::cli::helpCommand(args);
-    eq::cli::checkArgs(*found, args);
-    return found->run(args);
+    eq::cli::checkArgs(*found, args);  // before anything runs
   } catch (const eq::cli::UsageError& e) {
     std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
     return 2;
-  } catch (const eq::ProjectError& e) {
-    std::fprintf(stderr, "equilibria %s: %s\n", command.c_str(), e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "equilibria %s: invalid setting: %s\n", command.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "equilibria %s: failed: %s\n", command.c_str(), e.what());
-    return 1;
   }
+  return eq::cli::runReportingErrors(command, found->run, args);
 }

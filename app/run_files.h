@@ -25,6 +25,8 @@ class OutputFiles {
   bool write(const QString& name, const QByteArray& bytes);
   bool write(const QString& name, const QString& text) { return write(name, text.toUtf8()); }
   bool saveProject(const QString& name, const Project& project);
+  /// A failure of a write made elsewhere (a WriteError's message), reported with the others.
+  void recordFailure(const QString& message) { failures_ << message; }
   /// "DIR/name: cannot be written (OS error)", one per failed write, in order.
   const QStringList& failures() const { return failures_; }
   QJsonArray failuresJson() const { return QJsonArray::fromStringList(failures_); }

@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "core/learn/forward_model.h"
+#include "core/learn/jacobian_tools.h"
 #include "core/learn/policy.h"
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 #include "core/learn/target_paths.h"
 #include "core/plant/plant.h"
 #include "core/plant/settle.h"
@@ -28,7 +29,7 @@ struct ReachResult {
 /// Summary of a set of reaches (errors in mm as the paper reports them).
 struct ReachSummary {
   int count{0};
-  int failed{0};                 ///< reaches that did not settle (excluded from the errors)
+  int failed{0};                 ///< reaches that did not settle within the timeout
   double mean_error_mm{0.0}, sd_error_mm{0.0}, max_error_mm{0.0}, median_error_mm{0.0};
   double mean_stimulation{0.0};  ///< mean over reaches and muscles of u
   int zero_component_count{0};   ///< solutions with at least one u_i < zero_threshold
@@ -37,6 +38,7 @@ struct ReachSummary {
 
 struct GridEvaluation {
   std::vector<ReachResult> reaches;  ///< in the order reached
+  /// summariseAllReaches: the one summary rule of every grid (run, compare, workbench).
   ReachSummary summary;
 };
 
@@ -52,10 +54,13 @@ using PolicyFn = std::function<PolicyResult(const Eigen::Vector2d& x_ref)>;
 /// evaluateGrid with any policy; the eq. 4 overload above is this one with solvePolicy.
 GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetList& targets,
                             const SettleOptions& settle, bool from_rest, std::uint64_t seed);
+/// Errors over the settled reaches only (`failed` counts the others): a building block, not the
+/// summary of a grid.
 ReachSummary summariseReaches(const std::vector<ReachResult>& reaches);
 /// The summary of a grid over all its reaches: one that did not settle within the timeout counts
-/// with the hand where the timeout left it (excluding it would favour the policies that fail);
-/// `failed` still counts them. The method comparison ranks methods by this.
+/// with the hand where the timeout left it (excluding it would reward a policy for sending the
+/// arm where it never comes to rest); `failed` still counts them. evaluateGrid fills
+/// GridEvaluation::summary with this, so run, compare and the workbench use this one rule.
 ReachSummary summariseAllReaches(const GridEvaluation& grid);
 
 /// Circle following (paper Fig. 4b): the static policy for each target, switched at equal
@@ -85,6 +90,19 @@ CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eige
                                 double radius_m, int count, double duration_s,
                                 const SettleOptions& settle, double sample_interval_s = 0.005);
 
+/// Drift control of the eq. 14 walk (beyond the paper; off in the paper's rows): after each
+/// projection, eq. 8 feedback steps until the hand is back within threshold_m of x_ref, and a
+/// nullspace step that shrinks where a projection moved the hand (the learned Jacobian is off
+/// there) and grows back, up to the nominal step, where it did not.
+struct DriftControl {
+  bool enabled{false};
+  double threshold_m{0.0005};      ///< inner feedback until |x - x_ref| is below this
+  int max_inner_steps{10};         ///< inner feedback steps per projection at most
+  double max_move_m{0.0005};       ///< wanted hand move of one projection (sets the step)
+  double min_step_fraction{0.02};  ///< the step never falls below this fraction of nominal
+  double initial_step_fraction{0.25};  ///< the walk starts careful and grows by 1.25 a step
+};
+
 /// Stiffness modulation (eq. 14) at x_ref from u = pi(x_ref).
 struct StiffnessModulationConfig {
   Eigen::Vector2d x_ref_m{0.5, 0.0};
@@ -94,6 +112,7 @@ struct StiffnessModulationConfig {
   int projections{200};
   std::vector<int> measure_at{0, 100, 200};  ///< projections at which stiffness is measured
   StiffnessOptions stiffness;
+  DriftControl drift_control;
 };
 struct StiffnessIteration {
   int k{0};
@@ -108,12 +127,57 @@ struct StiffnessRun {
   std::vector<std::pair<int, StiffnessResult>> ellipses;
   double max_drift_mm{0.0};      ///< max |x - x_ref| after the first iteration
   Eigen::Vector2d final_drift_mm{Eigen::Vector2d::Zero()};
+  /// Drift control only: inner feedback steps taken, and the max drift over every settled
+  /// state (also before the inner steps corrected it), which max_drift_mm then equals.
+  int inner_steps{0};
+  double mean_step_fraction{1.0};  ///< mean nullspace step over the nominal one
   bool ok{false};
   std::string message;
 };
-StiffnessRun evaluateStiffnessModulation(Plant& plant, const ForwardModel& model,
+StiffnessRun evaluateStiffnessModulation(Plant& plant, const DifferentiableMap& model,
                                          const PolicyConfig& policy,
                                          const StiffnessModulationConfig& cfg,
                                          const SettleOptions& settle, bool with_feedback);
+
+/// The eq. 14 walk one projection at a time (evaluateStiffnessModulation and stiffness on
+/// command, tracking.h, share it). start() solves u = pi(x_ref) and settles from rest (with
+/// drift control, then corrects the hand onto x_ref by eq. 8 steps).
+class NullspaceWalk {
+ public:
+  NullspaceWalk(Plant& plant, const DifferentiableMap& model, const PolicyConfig& policy,
+                const StiffnessModulationConfig& cfg, const SettleOptions& settle,
+                bool with_feedback);
+  bool start();
+  /// One projection (with cfg.drift_control: and its inner feedback steps); false on failure.
+  bool project(int k);
+  const StiffnessIteration& current() const { return current_; }
+  /// Size of the last projection's change of u (0 when the bounds left no room).
+  double lastChange() const { return last_change_; }
+  int innerSteps() const { return inner_steps_; }
+  double stepFraction() const {
+    return cfg_.nullspace_step > 0.0 ? step_ / cfg_.nullspace_step : 1.0;
+  }
+  /// Largest |x - x_ref| [m] over every settled state after start (drift control), or over the
+  /// projections' states (paper).
+  double maxDrift_m() const { return max_drift_m_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  bool settleAt(const Eigen::VectorXd& u, int k);
+  bool correct(int k);  ///< drift control's inner eq. 8 steps
+  Plant& plant_;
+  const DifferentiableMap& model_;
+  const PolicyConfig& policy_;
+  const StiffnessModulationConfig& cfg_;
+  const SettleOptions& settle_;
+  bool with_feedback_;
+  StimulationBounds bounds_;
+  Eigen::VectorXd u_;
+  Eigen::Vector2d x_m_{Eigen::Vector2d::Zero()};
+  StiffnessIteration current_;
+  double step_{0.0}, last_change_{0.0}, max_drift_m_{0.0};
+  int inner_steps_{0};
+  std::string message_;
+};
 
 }  // namespace eq

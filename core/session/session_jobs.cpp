@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/eval/tracking.h"
 #include "core/learn/jacobian_tools.h"
 #include "core/session/session_state.h"
 #include "core/session/session_worker.h"
@@ -101,6 +102,41 @@ void SessionWorker::reach(const ReachRequest& rq) {
   idle();
 }
 
+void SessionWorker::stiffenOnCommand(const NullspaceRequest& rq, const Eigen::Vector2d& x_ref) {
+  Session& s = *session_;
+  StiffnessModulationConfig walk = s.project.evaluation.stiffness;
+  walk.x_ref_m = x_ref;
+  walk.delta_a = rq.delta_a;
+  walk.feedback_gain = rq.feedback_gain;
+  walk.nullspace_step = rq.nullspace_step;
+  walk.drift_control.enabled = true;
+  StiffenRequest request = s.project.evaluation.stiffen;
+  request.min_stiffness_N_per_m = rq.min_stiffness_N_per_m;
+  request.scale = 0.0;
+  const StiffenResult r = stiffenToRequest(*s.plant, s.babbler->model(), s.project.babbling.policy,
+                                           walk, request, s.project.babbling.settle);
+  s.nullspace_valid = false;  // the walk took its own path from pi(x_ref)
+  NullspaceState ns;
+  ns.x_ref_m = x_ref;
+  ns.requested = request.max_projections;
+  ns.plant = s.plant->snapshot();
+  if (r.ok) {
+    const StiffenStep& last = r.path.back();
+    ns.projections = last.projections;
+    ns.u = last.u;
+    ns.x_m = ns.plant.hand_m;
+    ns.drift_mm = last.drift_mm;
+    ns.stiffness = std::make_shared<const StiffnessResult>(last.stiffness);
+    ns.stiffen_outcome = r.stop_reason;
+  } else {
+    ns.stiffen_outcome = r.message;
+  }
+  ns.done = true;
+  endJob();
+  emit nullspaceChanged(ns);
+  idle();
+}
+
 void SessionWorker::postNullspace(const NullspaceRequest& request) {
   {
     std::lock_guard<std::mutex> lock(nullspace_mutex_);
@@ -136,6 +172,10 @@ void SessionWorker::processNullspace() {
     s.target = x_ref;
     s.base_u = solvePolicy(s.babbler->model(), x_ref, pc).u;
     s.nullspace_valid = false;
+  }
+  if (rq.min_stiffness_N_per_m > 0.0) {
+    stiffenOnCommand(rq, x_ref);
+    return;
   }
   // continue from the last state when only more projections of the same kind are asked for
   const bool same = s.nullspace_valid && s.nullspace_delta.size() == m &&
@@ -205,18 +245,12 @@ void SessionWorker::processNullspace() {
 
 // ---------------------------------------------------------------- evaluations
 
-GridEvaluation SessionWorker::runGrid() {
-  Session& s = *session_;
-  const Project& p = s.project;
-  return eq::evaluateGrid(*s.plant, s.babbler->model(), p.babbling.policy, s.grid,
-                          p.babbling.settle, p.evaluation.grid_from_rest,
-                          Rng::deriveSeed(p.seed, 7));
-}
+GridEvaluation SessionWorker::runGrid() { return session_->engine->evaluateGridNow(); }
 
 void SessionWorker::evaluateGrid() {
   if (!session_ || shutdown_.load()) return;
   setStatus(RunStatus::Activity::Evaluating,
-            QString("grid evaluation (%1 targets)").arg(session_->grid.size()));
+            QString("grid evaluation (%1 targets)").arg(session_->engine->grid().size()));
   beginJob();
   EvaluationSnapshot ev;
   ev.kind = EvaluationSnapshot::Kind::Grid;
@@ -239,6 +273,10 @@ void SessionWorker::evaluateCircle() {
   if (!session_ || shutdown_.load()) return;
   Session& s = *session_;
   const EvaluationConfig& e = s.project.evaluation;
+  if (!e.circle_enabled) {
+    emit failed("circle evaluation is off in this project (evaluation.circle_enabled)");
+    return;
+  }
   setStatus(RunStatus::Activity::Evaluating,
             QString("circle: %1 targets in %2 s").arg(e.circle_targets).arg(e.circle_duration_s));
   beginJob();
@@ -252,8 +290,15 @@ void SessionWorker::evaluateCircle() {
   ev.message = QString::fromStdString(ev.circle.message);
   endJob();
   s.nullspace_valid = false;
-  if (ev.ok) emit evaluationDone(ev);
-  else if (!shutdown_.load()) emit failed("circle evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  if (ev.ok) {
+    appendHistory({ev.samples, "circle", 0, 0, 0,
+                   QString("mean distance from the circle %1 mm (held to equilibrium %2 mm)")
+                       .arg(ev.circle.mean_path_error_mm, 0, 'f', 2)
+                       .arg(ev.circle.static_path_error_mm, 0, 'f', 2).toStdString()});
+    emit evaluationDone(ev);
+  } else if (!shutdown_.load()) {
+    emit failed("circle evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  }
   emit plantChanged(s.plant->snapshot());
   idle();
 }
@@ -262,6 +307,10 @@ void SessionWorker::evaluateStiffness() {
   if (!session_ || shutdown_.load()) return;
   Session& s = *session_;
   const StiffnessModulationConfig& c = s.project.evaluation.stiffness;
+  if (!s.project.evaluation.stiffness_enabled) {
+    emit failed("stiffness evaluation is off in this project (evaluation.stiffness_enabled)");
+    return;
+  }
   setStatus(RunStatus::Activity::Evaluating,
             QString("stiffness modulation: %1 projections with and without feedback")
                 .arg(c.projections), 0, 2);
@@ -281,8 +330,24 @@ void SessionWorker::evaluateStiffness() {
   ev.message = QString::fromStdString(ev.with_feedback.message + ev.without_feedback.message);
   endJob();
   s.nullspace_valid = false;
-  if (ev.ok) emit evaluationDone(ev);
-  else if (!shutdown_.load()) emit failed("stiffness evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  if (ev.ok) {
+    QString note = QString("hand drift %1 mm with feedback, %2 mm without")
+                       .arg(ev.with_feedback.max_drift_mm, 0, 'f', 2)
+                       .arg(ev.without_feedback.max_drift_mm, 0, 'f', 2);
+    const auto& ellipses = ev.with_feedback.ellipses;
+    if (ellipses.size() >= 2 && ellipses.front().second.ok && ellipses.back().second.ok)
+      note += QString("; stiffness %1 / %2 N/m at %3 projections, %4 / %5 at %6")
+                  .arg(ellipses.front().second.eigenvalues_N_per_m[0], 0, 'f', 0)
+                  .arg(ellipses.front().second.eigenvalues_N_per_m[1], 0, 'f', 0)
+                  .arg(ellipses.front().first)
+                  .arg(ellipses.back().second.eigenvalues_N_per_m[0], 0, 'f', 0)
+                  .arg(ellipses.back().second.eigenvalues_N_per_m[1], 0, 'f', 0)
+                  .arg(ellipses.back().first);
+    appendHistory({ev.samples, "stiffness", 0, 0, 0, note.toStdString()});
+    emit evaluationDone(ev);
+  } else if (!shutdown_.load()) {
+    emit failed("stiffness evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
+  }
   emit plantChanged(s.plant->snapshot());
   idle();
 }

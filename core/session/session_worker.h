@@ -52,6 +52,8 @@ class SessionWorker : public QObject {
   void runSteps(int steps);
   void pauseRun();
   void resumeRun();
+  /// Ends a paused run (a cancel while paused): the status goes back to idle.
+  void endPausedRun();
   /// A new learner with the current settings (dataset and network dropped).
   void resetLearner();
   /// Applies one setting (dotted key, see setting_fields.h) from the next step on.
@@ -85,6 +87,8 @@ class SessionWorker : public QObject {
   struct Session;
   void babbleNext();
   void processNullspace();
+  /// Stiffness on command (NullspaceRequest::min_stiffness_N_per_m) at x_ref.
+  void stiffenOnCommand(const NullspaceRequest& request, const Eigen::Vector2d& x_ref);
   void install(std::unique_ptr<Session> session, const QString& path, bool after_reset = false);
   std::unique_ptr<Session> buildSession(Project project, QString* error);
   void setStatus(RunStatus::Activity activity, const QString& text, int done = 0, int total = 0,
