@@ -7,7 +7,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QProcess>
-#include <QSaveFile>
 #include <QSysInfo>
 #include <QStringList>
 #include <cerrno>
@@ -18,6 +17,7 @@
 #include <stdexcept>
 
 #include "app/cli.h"
+#include "core/project/atomic_file.h"
 #include "core/project/json_reader.h"
 #include "core/project/project.h"
 
@@ -71,10 +71,9 @@ bool taskProcessAlive(qint64 pid) {
 }
 
 /// Tasks and sweep-status read sweep.json and task.json while others write them: never torn.
+/// (One writer for every file: core/project/atomic_file.h, with the path and the OS error.)
 void writeAtomically(const QString& path, const QByteArray& bytes) {
-  QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly) || f.write(bytes) < 0 || !f.commit())
-    throw std::runtime_error(path.toStdString() + ": cannot be written");
+  writeFileAtomically(path.toStdString(), bytes);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "core/learn/rng.h"
+#include "core/base/rng.h"
 #include "core/project/project.h"
 
 using namespace eq;
