@@ -256,8 +256,8 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
   for (size_t i = runs.size(); i < panels.size(); ++i) panels[i]->setVisible(false);
   if (elbow)
     out.save(plot, "fig5b_elbow_stimulation_per_method",
-             "Elbow flexor vs extensor stimulation in each method's dataset (first seed); points on the axes "
-             QString("are samples with a zero component (paper: %1 of %2 for lambda = 0, %3 for lambda = 1)")
+             QString("Elbow flexor vs extensor stimulation in each method's dataset (first seed); "
+                     "points on the axes are samples with a zero component (paper: %1 of %2 for lambda = 0, %3 for lambda = 1)")
                  .arg(paper::kLambda0DatasetZeroSamples).arg(paper::kBudgetSamples)
                  .arg(paper::kOursDatasetZeroSamples),
              400 * cols, 370 * rows + 40, equal);
