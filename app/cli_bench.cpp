@@ -100,6 +100,15 @@ struct Row {
 
 }  // namespace
 
+const CommandSpec kBenchCommand{
+    "bench", "PROJECT", 1, 1,
+    "issue 11's speed table: training, SQP, phi + Jacobian, settle, beside the peer's",
+    benchCommand, false,
+    {{"--quick", nullptr, "fewer repeats and targets (under 2 minutes)"},
+     {"--settles", "N", "number of settles from rest, 1 or more (default 200, --quick 40)"},
+     {"--json", "FILE", "where to write the table (default bench.json)"},
+     {"--no-peer", nullptr, "do not run the Python peer benchmark"}}};
+
 int benchCommand(const std::vector<std::string>& args) {
   const std::string file = positional(args, {"--settles", "--json"});
   if (file.empty())
@@ -108,7 +117,8 @@ int benchCommand(const std::vector<std::string>& args) {
   const bool quick = hasFlag(args, "--quick");
   const Project project = loadProject(file);
   const std::string n_text = optionValue(args, "--settles");
-  const int settles = n_text.empty() ? (quick ? 40 : 200) : std::stoi(n_text);
+  const int settles = n_text.empty() ? (quick ? 40 : 200)
+                                     : static_cast<int>(integerOption(args, "--settles", 200, 1, 10000000));
   const std::string json = optionValue(args, "--json").empty() ? "bench.json"
                                                                 : optionValue(args, "--json");
   const int repeats = quick ? 1 : 3, targets = quick ? 100 : 300, fit_epochs = quick ? 20 : 60;

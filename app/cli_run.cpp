@@ -23,12 +23,34 @@
 #include "core/learn/baselines.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
+#include "core/project/atomic_file.h"
+#include "core/project/project_checks.h"
 #include "core/run/experiment_engine.h"
 #include "core/run/run_journal.h"
 #include "app/run_files.h"
 #include "app/run_manifest.h"
 
 namespace eq::cli {
+
+const CommandSpec kRunCommand{
+    "run", "PROJECT", 1, 1, "babble, evaluate (grid, circle, stiffness), write a report to DIR",
+    runCommand, false,
+    {{"--out", "DIR", "output directory (created if missing)"},
+     {"--samples", "N", "babbling budget (babbling.samples)"},
+     {"--seed", "S", "the project's seed"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file, e.g. policy.lambda=0",
+      OptionSpec::kRepeatable},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"},
+     {"--resume", nullptr, "continue the run in DIR from its journal"},
+     {"--method", "M", "ours, distal, weighted, uniform, lambda0 or nonoise (default ours)"}}};
+
+const CommandSpec kReachCommand{
+    "reach", "TRAINED_PROJECT", 1, 1,
+    "solve the policy of a trained project for x_ref and reach it", reachCommand, false,
+    {{"--target", "X,Y", "the target hand position x_ref in metres"},
+     {"--seed", "S", "the project's seed"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
 
 Project loadWithOverrides(const std::vector<std::string>& args, const std::string& file) {
   Project p = loadProject(file);
@@ -127,6 +149,8 @@ int runCommand(const std::vector<std::string>& args) {
                      "[--robot host:port] [--resume] "
                      "[--method ours|distal|weighted|uniform|lambda0|nonoise]");
   Project project = loadWithOverrides(args, file);
+  const std::string slow = slowRunWarning(project, file);  // hours: say so before starting
+  if (!slow.empty()) std::fprintf(stderr, "equilibria run: %s\n", slow.c_str());
   // --method: another babbling strategy of the paper's comparison (core/learn/baselines.h);
   // lambda0 and nonoise are settings, so the trained project records them
   const std::string method_option = optionValue(args, "--method");
@@ -220,22 +244,25 @@ int runCommand(const std::vector<std::string>& args) {
   // a stop signal the same way, exit 130 (SIGINT) or 143 (SIGTERM)
   auto saveSoFar = [&](const std::string& why, const char* status = "failed") {
     const int m = info.controlCount();
-    writeTextFile(dir + "dataset.csv", datasetCsv(babbler.dataset(), m));
+    OutputFiles files(QString::fromStdString(out));
+    files.write("dataset.csv", datasetCsv(babbler.dataset(), m));
     project.dataset = babbler.dataset();
     if (babbler.initialised()) {
       project.x0_m = babbler.x0();
       project.network = babbler.model().weights();
     }
     appendCurveToHistory();
-    saveProject(project, (dir + "trained-project.json").toStdString());
+    files.saveProject("trained-project.json", project);
     const int n = static_cast<int>(babbler.dataset().samples.size());
-    writeTextFile(dir + "report.json",
+    files.write("report.json",
               QJsonDocument(QJsonObject{{"project", QString::fromStdString(project.name)},
                                         {"status", status},
                                         {"message", QString::fromStdString(why)},
                                         {"samples", n},
-                                        {"resume", QString::fromStdString(resume_command)}})
+                                        {"resume", QString::fromStdString(resume_command)},
+                                        {"unwritten_files", files.failuresJson()}})
                   .toJson());
+    files.printFailures("run");
     std::fprintf(stderr, "equilibria run: %s\n", why.c_str());
     std::fprintf(stderr, "equilibria run: the run ended early; the %d samples so far are saved in %s "
                  "(dataset.csv, trained-project.json, %s)\n", n, dir.toStdString().c_str(),
@@ -326,9 +353,10 @@ int runCommand(const std::vector<std::string>& args) {
 
   // files
   const int m = info.controlCount();
-  writeTextFile(dir + "dataset.csv", datasetCsv(babbler.dataset(), m));
-  writeTextFile(dir + "error_vs_samples.csv", curve);
-  writeTextFile(dir + "grid.csv", gridCsv(final_grid.reaches, m));
+  OutputFiles files(QString::fromStdString(out));  // a failed write is reported, not thrown
+  files.write("dataset.csv", datasetCsv(babbler.dataset(), m));
+  files.write("error_vs_samples.csv", curve);
+  files.write("grid.csv", gridCsv(final_grid.reaches, m));
   QString pb = "first_sample,last_sample,count,mean_error_mm,sd_error_mm,median_error_mm\n";
   QJsonArray batches_json;
   for (const BatchPrecision& b : batches) {
@@ -339,7 +367,7 @@ int runCommand(const std::vector<std::string>& args) {
                                     {"sd_error_mm", b.sd_error_mm},
                                     {"median_error_mm", b.median_error_mm}});
   }
-  writeTextFile(dir + "precision_per_batch.csv", pb);
+  files.write("precision_per_batch.csv", pb);
   QString st = "muscle,grid_mean_u,training_mean_u\n";
   QJsonArray names_json;
   for (int i = 0; i < m; ++i) {
@@ -348,35 +376,39 @@ int runCommand(const std::vector<std::string>& args) {
               .arg(train_stimulation.size() == m ? train_stimulation[i] : 0.0);
     names_json.append(QString::fromStdString(info.control_names[i]));
   }
-  writeTextFile(dir + "stimulation_per_muscle.csv", st);
+  files.write("stimulation_per_muscle.csv", st);
   QString tt = "index,x_ref_m,y_ref_m\n";
   for (size_t i = 0; i < babbler.trainingTargets().size(); ++i)
     tt += QString("%1,%2,%3\n").arg(i).arg(babbler.trainingTargets()[i].x(), 0, 'g', 10)
               .arg(babbler.trainingTargets()[i].y(), 0, 'g', 10);
-  writeTextFile(dir + "training_targets.csv", tt);
+  files.write("training_targets.csv", tt);
   QString cc = "t_s,x_m,y_m\n";
   for (size_t i = 0; i < circle.hand_m.size(); ++i)
     cc += QString("%1,%2,%3\n").arg(circle.time_s[i]).arg(circle.hand_m[i].x(), 0, 'g', 10).arg(circle.hand_m[i].y(), 0, 'g', 10);
-  writeTextFile(dir + "circle.csv", cc);
+  files.write("circle.csv", cc);
   QString cs = "target,x_ref_m,y_ref_m,x_m,y_m\n";  // the same stimulations held to equilibrium
   for (size_t i = 0; i < circle.static_hand_m.size(); ++i)
     cs += QString("%1,%2,%3,%4,%5\n").arg(i).arg(circle.targets[i].x(), 0, 'g', 10)
               .arg(circle.targets[i].y(), 0, 'g', 10).arg(circle.static_hand_m[i].x(), 0, 'g', 10)
               .arg(circle.static_hand_m[i].y(), 0, 'g', 10);
-  writeTextFile(dir + "circle_static.csv", cs);
+  files.write("circle_static.csv", cs);
   QString sc = "feedback,projection," + csvHeader("u", m) + "," + csvHeader("force_N_", m) + ",x_m,y_m,drift_x_mm,drift_y_mm\n";
   for (const StiffnessRun* run : {&with_fb, &without_fb})
     for (const StiffnessIteration& it : run->iterations)
       sc += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(run->with_feedback ? 1 : 0).arg(it.k).arg(vecCsv(it.u))
                 .arg(vecCsv(it.force_N)).arg(it.x_m.x(), 0, 'g', 10).arg(it.x_m.y(), 0, 'g', 10)
                 .arg(1e3 * it.drift_m.x()).arg(1e3 * it.drift_m.y());
-  writeTextFile(dir + "stiffness.csv", sc);
-  writeBeyondFiles(beyond, dir);
+  files.write("stiffness.csv", sc);
+  try {
+    writeBeyondFiles(beyond, dir);
+  } catch (const WriteError& e) {
+    files.recordFailure(QString::fromStdString(e.what()));
+  }
 
   // the trained project
   project.dataset = babbler.dataset();
   project.network = babbler.model().weights();
-  saveProject(project, (dir + "trained-project.json").toStdString());
+  files.saveProject("trained-project.json", project);
 
   const BabblingTimings& tm = babbler.timings();
   const double flop = 3.0 * 2.0 * babbler.model().forwardMacsPerSample() * double(tm.sample_epochs);
@@ -454,8 +486,13 @@ int runCommand(const std::vector<std::string>& args) {
                              QJsonArray{paper::kDriftWithoutFeedbackMm[0],
                                         paper::kDriftWithoutFeedbackMm[1]}}}}};
   if (!method_option.empty()) report.insert("method", QString::fromStdString(method_name));
-  writeTextFile(dir + "report.json", QJsonDocument(report).toJson());
-  if (journal) journal->appendEnd();  // every file is written: a resume has nothing left to do
+  if (!files.failures().isEmpty()) {  // say in the report what is missing
+    report.insert("status", "incomplete");
+    report.insert("unwritten_files", files.failuresJson());
+  }
+  files.write("report.json", QJsonDocument(report).toJson());
+  // every file is written: a resume has nothing left to do (after a failed write it rewrites)
+  if (journal && files.failures().isEmpty()) journal->appendEnd();
   writeRunManifest(dir, {"run", args, file, train_threads});
 
   const ReachSummary& g = final_eval.grid_summary;
@@ -504,6 +541,12 @@ int runCommand(const std::vector<std::string>& args) {
               train_threads == 1 ? "" : "s", tm.policy_s,
               1e3 * median(tm.policy_solve_s), eval_s);
   std::printf("report: %sreport.json\n", dir.toStdString().c_str());
+  if (!files.failures().isEmpty()) {
+    files.printFailures("run");
+    std::fprintf(stderr, "equilibria run: %d file(s) could not be written; the others are in %s\n",
+                 int(files.failures().size()), out.c_str());
+    return 1;
+  }
   return 0;
 }
 

@@ -13,10 +13,17 @@
 #include "core/base/rng.h"
 #include "core/plant/settle.h"
 #include "core/plant/human_arm_plant.h"
+#include "core/project/atomic_file.h"
 #include "core/project/plant_factory.h"
 #include "core/project/project.h"
 
 namespace eq::cli {
+
+const CommandSpec kSettleCommand{
+    "settle", "PROJECT", 1, 1, "settle the plant from rest at u; print the equilibrium",
+    settleCommand, false,
+    {{"--u", "U1,...,UM", "stimulation per muscle in [0, 1] (default: the project's u0)"},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
 
 int settleCommand(const std::vector<std::string>& args) {
   const std::string file = positional(args, {"--u", "--robot"});

@@ -84,6 +84,26 @@ void writeBeyondFiles(const BeyondThePaper& b, const QString& dir) {
 }
 
 namespace cli {
+
+const CommandSpec kStiffenCommand{
+    "stiffen", "TRAINED_PROJECT", 1, 1,
+    "co-contract a trained project's arm until the measured hand stiffness meets the request "
+    "(drift-free eq. 14)",
+    stiffenCommand, false,
+    {{"--target", "X,Y", "hand position to hold (default: the stiffness x_ref)"},
+     {"--min-stiffness", "N_PER_M", "smallest eigenvalue to reach"},
+     {"--scale", "S", "scale the stiffness by S"},
+     {"--seed", "S", "the project's seed"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
+
+const CommandSpec kTrackCommand{
+    "track", "TRAINED_PROJECT", 1, 1, "circle error of the static and the tracking mode",
+    trackCommand, false,
+    {{"--durations", "S1,S2,...", "circle durations in seconds (default 1,2,5,10,20)"},
+     {"--seed", "S", "the project's seed"},
+     {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable},
+     {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
 namespace {
 
 struct Trained {

@@ -22,6 +22,32 @@
 #include "core/project/project.h"
 
 namespace eq::cli {
+
+const CommandSpec kSweepCommand{
+    "sweep", "PROJECT|DIR", 1, 1,
+    "many runs, one process each, here or on Slurm; DIR --resubmit-failed runs the failed and "
+    "missing runs of a sweep again",
+    sweepCommand, false,
+    {{"--out", "DIR", "directory of the sweep"},
+     {"--vary", "KEY=V1,V2|FROM:TO:STEP", "a setting to vary", OptionSpec::kRepeatable},
+     {"--methods", "M1,M2,...", "babbling methods (see run --method)"},
+     {"--seeds", "1-10", "seeds of every point"},
+     {"--samples", "N", "babbling budget of every run"},
+     {"--set", "KEY=VALUE", "a setting of every run", OptionSpec::kRepeatable},
+     {"--backend", "local|slurm", "where the runs go (default local)"},
+     {"--jobs", "J", "local runs in parallel"},
+     {"--partition", "P", "slurm partition"},
+     {"--time", "T", "slurm time limit per run"},
+     {"--cpus-per-task", "C", "slurm CPUs per run"},
+     {"--mem", "M", "slurm memory per run"},
+     {"--sbatch-arg", "ARG", "extra sbatch argument", OptionSpec::kRepeatable},
+     {"--executable", "FILE", "the equilibria binary the runs use"},
+     {"--dry-run", nullptr, "write the plan (and the sbatch script), run nothing"},
+     {"--resubmit-failed", nullptr, "with DIR: run the failed and missing runs again"}}};
+
+const CommandSpec kSweepTaskCommand{
+    "sweep-task", "DIR", 1, 1, "run (or resume) run I of a sweep (a worker's job)",
+    sweepTaskCommand, false, {{"--index", "I", "the run's index in the sweep plan"}}};
 namespace {
 
 QString nowIso() { return QDateTime::currentDateTimeUtc().toString(Qt::ISODate); }

@@ -19,6 +19,14 @@
 #include "core/project/project.h"
 
 namespace eq::cli {
+
+const CommandSpec kSweepStatusCommand{
+    "sweep-status", "DIR", 1, 1, "done / running / failed / not started per run of a sweep",
+    sweepStatusCommand, false, {}};
+
+const CommandSpec kCollectCommand{
+    "collect", "DIR", 1, 1, "tables, figures and runs.csv of a (partial) sweep", collectCommand,
+    true, {{"--out", "SUMMARY_DIR", "where to write them (default DIR/collect)"}}};
 namespace {
 
 std::string directoryArg(const std::vector<std::string>& args, const char* usage) {

@@ -64,6 +64,12 @@ std::vector<std::string> jsonStrings(const QJsonArray& a) {
 
 }  // namespace
 
+const CommandSpec kVerifyCommand{
+    "verify", "RUN_DIR", 1, 1,
+    "re-run a run or compare from its manifest.json: 'same bits' or the first difference",
+    verifyCommand, false,
+    {{"--keep", "DIR", "keep the re-run in DIR (default: a temporary directory)"}}};
+
 int verifyCommand(const std::vector<std::string>& args) {
   const std::string dir_text = positional(args, {"--keep"});
   if (dir_text.empty()) throw UsageError("usage: equilibria verify RUN_DIR [--keep DIR]");

@@ -4,6 +4,7 @@
 #include <QtTest>
 
 #include "core/plant/human_arm_plant.h"
+#include "core/project/atomic_file.h"
 #include "core/project/project.h"
 
 using namespace eq;
@@ -59,6 +60,7 @@ class TestProject : public QObject {
     s.x = Eigen::Vector2d(0.4, -0.1234567890123);
     s.x_ref = s.x;
     p.dataset.samples.push_back(s);
+    p.babbling.model.mlp.hidden_sizes = {3};  // the network below must fit the model
     MlpWeights w;
     w.W = {Eigen::MatrixXf::Random(3, 6), Eigen::MatrixXf::Random(2, 3)};
     w.b = {Eigen::VectorXf::Random(3), Eigen::VectorXf::Random(2)};
@@ -111,7 +113,9 @@ class TestProject : public QObject {
     saveProject(p, path.toStdString());
     const QByteArray before = readAll(path);
     // a directory where the file should go cannot be committed; the good file stays
-    QVERIFY_EXCEPTION_THROWN(saveProject(p, (dir.path() + "/no/such/dir/p.json").toStdString()), ProjectError);
+    // (a write failure, not bad input: WriteError, exit 1)
+    QVERIFY_EXCEPTION_THROWN(saveProject(p, (dir.path() + "/no/such/dir/p.json").toStdString()),
+                             WriteError);
     QCOMPARE(readAll(path), before);
   }
 
