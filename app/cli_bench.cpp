@@ -15,6 +15,7 @@
 
 #include "app/bench_problem.h"
 #include "app/cli.h"
+#include "core/project/atomic_file.h"
 #include "core/learn/policy.h"
 #include "core/project/project.h"
 
@@ -220,9 +221,7 @@ int benchCommand(const std::vector<std::string>& args) {
                       {"load_average_before", QString::fromStdString(load_before)},
                       {"load_average_after", QString::fromStdString(loadAverage())},
                       {"wall_s", total_s}};
-  QFile f(QString::fromStdString(json));
-  if (!f.open(QIODevice::WriteOnly)) throw UsageError("--json: cannot write " + json);
-  f.write(QJsonDocument(o).toJson());
+  writeFileAtomically(json, QJsonDocument(o).toJson());  // WriteError: exit 1 with the path
   std::printf("written to %s\n", json.c_str());
   return 0;
 }
