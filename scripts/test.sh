@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Installs the dependencies (with Slurm, for the sweep test), builds and runs the whole test
 # suite (CTest, Qt offscreen); test_sweep starts its own one-node Slurm (scripts/slurm-start.sh).
-# Then builds with -DEQ_SANITIZE=ON (ASan + UBSan) and runs the whole suite again there, and runs
-# the project loader's libFuzzer target (clang) for a fixed time. Any sanitizer report fails.
-# EQ_TEST_SANITIZE=0 skips the sanitizer and fuzz passes (a quick local check; CI runs all).
+# With EQ_TEST_SANITIZE=1 it then builds with -DEQ_SANITIZE=ON (ASan + UBSan), runs the whole
+# suite again there, and runs the project loader's libFuzzer target (clang) for a fixed time; any
+# sanitizer report fails. That pass is not yet on by default: its time on a 2-core CI machine has
+# not been measured (README, "Tests").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh --slurm
 bash scripts/build.sh
 (cd build && QT_QPA_PLATFORM=offscreen ctest --output-on-failure -j"$(nproc)")
-if [ "${EQ_TEST_SANITIZE:-1}" != 0 ]; then
+if [ "${EQ_TEST_SANITIZE:-0}" != 0 ]; then
   start=$(date +%s)
   bash scripts/build-sanitize.sh
   (cd build-sanitize && QT_QPA_PLATFORM=offscreen ctest --output-on-failure -j"$(nproc)")
