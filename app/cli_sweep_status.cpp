@@ -28,7 +28,7 @@ std::string directoryArg(const std::vector<std::string>& args, const char* usage
 }
 
 /// A finished run as compare_report sees it: its report.json in the shape of a compare.json run
-/// (compareRunsFromJson parses it), with the dataset counts from dataset.csv.
+/// (compareRunFromJson parses it), with the dataset counts from dataset.csv.
 CompareRun compareRunOf(const QString& dir, const SweepRun& run, const QString& rel_dir) {
   const QString run_dir = dir + "/" + run.dir();
   const QJsonObject report = figures::readJson(run_dir + "/report.json");
@@ -57,7 +57,7 @@ CompareRun compareRunOf(const QString& dir, const SweepRun& run, const QString& 
                              {"training_s", timing.value("training_s")},
                              {"policy_s", timing.value("policy_s")},
                              {"evaluation_s", timing.value("evaluation_s")}}}};
-  return compareRunsFromJson(QJsonObject{{"runs", QJsonArray{as_compare}}}).front();
+  return compareRunFromJson(as_compare);
 }
 
 QString csvField(QString s) {
