@@ -1,6 +1,8 @@
 // `equilibria sweep` and `equilibria sweep-task`: many runs over settings, methods and seeds,
 // each an ordinary `equilibria run` in its own process and directory DIR/runs/<id>/, handed to
 // a pool of local worker processes or to Slurm as a job array (app/cli_sweep_slurm.cpp).
+#include <unistd.h>
+
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
@@ -13,7 +15,6 @@
 #include <cstdio>
 #include <memory>
 #include <thread>
-#include <unistd.h>
 
 #include "app/cli.h"
 #include "app/cli_sweep_plan.h"
@@ -104,7 +105,8 @@ int runLocal(const SweepPlan& plan, const QString& dir, const std::vector<int>& 
       }
       const SweepRun& run = plan.runs[running[w].index];
       const QString run_dir = dir + "/" + run.dir();
-      const bool crashed = p.exitStatus() == QProcess::CrashExit || p.error() == QProcess::FailedToStart;
+      const bool crashed =
+          p.exitStatus() == QProcess::CrashExit || p.error() == QProcess::FailedToStart;
       const int code = crashed ? -1 : p.exitCode();
       // a worker that died without saying so (killed, crashed): record it for sweep-status
       QJsonObject task = readTaskState(run_dir);
@@ -112,17 +114,18 @@ int runLocal(const SweepPlan& plan, const QString& dir, const std::vector<int>& 
         task.insert("state", "finished");
         task.insert("exit_code", code);
         task.insert("finished", nowIso());
-        task.insert("message", crashed ? "the worker process was killed or crashed (" +
-                                             p.errorString() + ")"
-                                       : QString("exit code %1").arg(code));
+        task.insert("message",
+                    crashed ? "the worker process was killed or crashed (" + p.errorString() + ")"
+                            : QString("exit code %1").arg(code));
         writeTaskState(run_dir, task);
       }
       ++finished;
       if (code != 0) ++failed;
       std::fprintf(stderr, "sweep: [%d/%zu] %s %s after %.1f s%s\n", finished, todo.size(),
                    run.id.c_str(), code == 0 ? "done" : "FAILED", seconds(running[w].started),
-                   code == 0 ? "" : qPrintable(" (" + task.value("message").toString() +
-                                               "; log: " + run_dir + "/task.log)"));
+                   code == 0 ? ""
+                             : qPrintable(" (" + task.value("message").toString() +
+                                          "; log: " + run_dir + "/task.log)"));
       running.erase(running.begin() + static_cast<long>(w));
     }
   }
@@ -135,8 +138,9 @@ int runLocal(const SweepPlan& plan, const QString& dir, const std::vector<int>& 
 
 int sweepCommand(const std::vector<std::string>& args) {
   const std::vector<std::string> value_options{
-      "--out", "--vary", "--methods", "--seeds", "--samples", "--set", "--backend", "--jobs",
-      "--partition", "--time", "--cpus-per-task", "--mem", "--sbatch-arg", "--executable"};
+      "--out",           "--vary",    "--methods",    "--seeds",     "--samples",
+      "--set",           "--backend", "--jobs",       "--partition", "--time",
+      "--cpus-per-task", "--mem",     "--sbatch-arg", "--executable"};
   const std::string input = positional(args, value_options);
   const bool resubmit = hasFlag(args, "--resubmit-failed");
   if (input.empty() || (!resubmit && optionValue(args, "--out").empty()))
@@ -158,9 +162,11 @@ int sweepCommand(const std::vector<std::string>& args) {
     if (QFileInfo::exists(dir + "/sweep.json")) {  // the same sweep again continues it
       const SweepPlan old = loadSweepPlan(dir);
       bool same = old.runs.size() == plan.runs.size();
-      for (size_t i = 0; same && i < plan.runs.size(); ++i) same = old.runs[i].id == plan.runs[i].id;
+      for (size_t i = 0; same && i < plan.runs.size(); ++i)
+        same = old.runs[i].id == plan.runs[i].id;
       if (!same)
-        throw UsageError("--out: " + dir.toStdString() + " holds a different sweep (sweep.json); "
+        throw UsageError("--out: " + dir.toStdString() +
+                         " holds a different sweep (sweep.json); "
                          "use another directory, or 'equilibria sweep DIR --resubmit-failed'");
       plan.submissions = old.submissions;
     }
@@ -182,14 +188,18 @@ int sweepCommand(const std::vector<std::string>& args) {
   int done = 0, busy = 0;
   for (const SweepRun& r : plan.runs) {
     const RunStatus s = readRunStatus(dir, r, queue[r.index]);
-    if (s.state == RunState::Done) ++done;
-    else if (s.state == RunState::Running || s.state == RunState::Queued) ++busy;
-    else todo.push_back(r.index);
+    if (s.state == RunState::Done)
+      ++done;
+    else if (s.state == RunState::Running || s.state == RunState::Queued)
+      ++busy;
+    else
+      todo.push_back(r.index);
   }
-  std::fprintf(stderr, "sweep: %zu runs (%zu setting(s) x %zu method(s) x %zu seed(s)) in %s; "
+  std::fprintf(stderr,
+               "sweep: %zu runs (%zu setting(s) x %zu method(s) x %zu seed(s)) in %s; "
                "%d done, %d running or queued, %zu to run\n",
-               plan.runs.size(), plan.runs.size() / std::max<size_t>(1, plan.methods.size() *
-                                                                          plan.seeds.size()),
+               plan.runs.size(),
+               plan.runs.size() / std::max<size_t>(1, plan.methods.size() * plan.seeds.size()),
                plan.methods.size(), plan.seeds.size(), dir.toStdString().c_str(), done, busy,
                todo.size());
   saveSweepPlan(plan, dir);
@@ -217,9 +227,10 @@ int sweepCommand(const std::vector<std::string>& args) {
   }
   const int failed = runLocal(plan, dir, todo, std::min<int>(jobs, static_cast<int>(todo.size())));
   if (failed > 0)
-    std::fprintf(stderr, "sweep: %d run(s) failed; 'equilibria sweep-status %s' lists them, "
-                 "'equilibria sweep %s --resubmit-failed' runs them again\n", failed,
-                 dir.toStdString().c_str(), dir.toStdString().c_str());
+    std::fprintf(stderr,
+                 "sweep: %d run(s) failed; 'equilibria sweep-status %s' lists them, "
+                 "'equilibria sweep %s --resubmit-failed' runs them again\n",
+                 failed, dir.toStdString().c_str(), dir.toStdString().c_str());
   return failed > 0 ? 1 : 0;
 }
 
@@ -239,8 +250,10 @@ int sweepTaskCommand(const std::vector<std::string>& args) {
   const QString run_dir = dir + "/" + run.dir();
   QJsonObject task = readTaskState(run_dir);
   const int attempt = task.value("attempt").toInt() + 1;
-  task = QJsonObject{{"state", "running"}, {"pid", static_cast<double>(::getpid())},
-                     {"host", QSysInfo::machineHostName()}, {"started", nowIso()},
+  task = QJsonObject{{"state", "running"},
+                     {"pid", static_cast<double>(::getpid())},
+                     {"host", QSysInfo::machineHostName()},
+                     {"started", nowIso()},
                      {"attempt", attempt}};
   if (qEnvironmentVariableIsSet("SLURM_ARRAY_JOB_ID"))
     task.insert("slurm_job", qEnvironmentVariable("SLURM_ARRAY_JOB_ID") + "_" +
@@ -264,7 +277,8 @@ int sweepTaskCommand(const std::vector<std::string>& args) {
   task.insert("state", "finished");
   task.insert("exit_code", code);
   task.insert("finished", nowIso());
-  task.insert("message", code == 0 ? QString("ok") : QString("equilibria run exited with %1").arg(code));
+  task.insert("message",
+              code == 0 ? QString("ok") : QString("equilibria run exited with %1").arg(code));
   writeTaskState(run_dir, task);
   return code;
 }

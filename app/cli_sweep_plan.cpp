@@ -8,8 +8,8 @@
 #include <QJsonDocument>
 #include <QProcess>
 #include <QSaveFile>
-#include <QSysInfo>
 #include <QStringList>
+#include <QSysInfo>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -81,8 +81,7 @@ void writeAtomically(const QString& path, const QByteArray& bytes) {
 
 QString SweepRun::settingLabel() const {
   QStringList parts;
-  for (const auto& [key, value] : setting)
-    parts << QString::fromStdString(key + "=" + value);
+  for (const auto& [key, value] : setting) parts << QString::fromStdString(key + "=" + value);
   return parts.join(", ");
 }
 
@@ -125,7 +124,8 @@ std::vector<std::uint64_t> parseSeedList(const std::string& text) {
     bool ok = false;
     const qulonglong v = s.trimmed().toULongLong(&ok);
     if (!ok)
-      throw UsageError("--seeds: '" + s.toStdString() + "' is not a non-negative integer "
+      throw UsageError("--seeds: '" + s.toStdString() +
+                       "' is not a non-negative integer "
                        "(expected e.g. 1-10 or 1,3,5)");
     return static_cast<std::uint64_t>(v);
   };
@@ -179,14 +179,15 @@ void buildSweepRuns(SweepPlan& plan, const QString& dir) {
                                    {"project", projectToJson(p)}};
         const QByteArray hash = QCryptographicHash::hash(
             QJsonDocument(settings).toJson(QJsonDocument::Compact), QCryptographicHash::Sha256);
-        run.id = method + "-seed" + std::to_string(seed) + "-" +
-                 hash.toHex().left(10).toStdString();
+        run.id =
+            method + "-seed" + std::to_string(seed) + "-" + hash.toHex().left(10).toStdString();
         if (!ids.insert(run.id).second)
           throw UsageError("the sweep has the same run twice (" + run.settingLabel().toStdString() +
                            ", method " + method + ", seed " + std::to_string(seed) +
                            "): remove the duplicate value");
         const QString run_dir = dir + "/" + run.dir();
-        if (!QDir().mkpath(run_dir)) throw UsageError("--out: cannot create " + run_dir.toStdString());
+        if (!QDir().mkpath(run_dir))
+          throw UsageError("--out: cannot create " + run_dir.toStdString());
         if (!QFile::exists(run_dir + "/project.json"))
           saveProject(p, (run_dir + "/project.json").toStdString());
         plan.runs.push_back(std::move(run));
@@ -206,29 +207,36 @@ void buildSweepRuns(SweepPlan& plan, const QString& dir) {
 void saveSweepPlan(const SweepPlan& plan, const QString& dir) {
   QJsonArray axes, runs, submissions, seeds;
   for (const SweepAxis& a : plan.axes)
-    axes.append(QJsonObject{{"key", QString::fromStdString(a.key)}, {"values", stringArray(a.values)}});
+    axes.append(
+        QJsonObject{{"key", QString::fromStdString(a.key)}, {"values", stringArray(a.values)}});
   for (std::uint64_t s : plan.seeds) seeds.append(static_cast<double>(s));
   for (const SweepRun& r : plan.runs) {
     QJsonObject setting;
     for (const auto& [key, value] : r.setting)
       setting.insert(QString::fromStdString(key), QString::fromStdString(value));
-    runs.append(QJsonObject{{"index", r.index}, {"id", QString::fromStdString(r.id)},
+    runs.append(QJsonObject{{"index", r.index},
+                            {"id", QString::fromStdString(r.id)},
                             {"method", QString::fromStdString(r.method)},
-                            {"seed", static_cast<double>(r.seed)}, {"setting", setting},
-                            {"overrides", stringArray(r.overrides)}, {"dir", r.dir()}});
+                            {"seed", static_cast<double>(r.seed)},
+                            {"setting", setting},
+                            {"overrides", stringArray(r.overrides)},
+                            {"dir", r.dir()}});
   }
   for (const SweepSubmission& s : plan.submissions)
     submissions.append(QJsonObject{{"job_id", QString::fromStdString(s.job_id)},
                                    {"array", QString::fromStdString(s.array)}});
-  const QJsonObject root{
-      {"format", "equilibria-sweep"}, {"version", 1},
-      {"project_file", QString::fromStdString(plan.project_file)},
-      {"project", QString::fromStdString(plan.project_name)},
-      {"common_overrides", stringArray(plan.common_overrides)}, {"axes", axes},
-      {"methods", stringArray(plan.methods)}, {"seeds", seeds},
-      {"backend", QString::fromStdString(plan.backend)},
-      {"executable", QString::fromStdString(plan.executable)},
-      {"slurm_submissions", submissions}, {"runs", runs}};
+  const QJsonObject root{{"format", "equilibria-sweep"},
+                         {"version", 1},
+                         {"project_file", QString::fromStdString(plan.project_file)},
+                         {"project", QString::fromStdString(plan.project_name)},
+                         {"common_overrides", stringArray(plan.common_overrides)},
+                         {"axes", axes},
+                         {"methods", stringArray(plan.methods)},
+                         {"seeds", seeds},
+                         {"backend", QString::fromStdString(plan.backend)},
+                         {"executable", QString::fromStdString(plan.executable)},
+                         {"slurm_submissions", submissions},
+                         {"runs", runs}};
   writeAtomically(dir + "/sweep.json", QJsonDocument(root).toJson());
 }
 
@@ -266,7 +274,8 @@ SweepPlan loadSweepPlan(const QString& dir) {
     // the axis order of sweep.json, not the JSON object's sorted keys
     const QJsonObject setting = o.value("setting").toObject();
     for (const SweepAxis& a : plan.axes)
-      r.setting.emplace_back(a.key, setting.value(QString::fromStdString(a.key)).toString().toStdString());
+      r.setting.emplace_back(a.key,
+                             setting.value(QString::fromStdString(a.key)).toString().toStdString());
     if (r.id.empty() || r.index != static_cast<int>(plan.runs.size()))
       throw UsageError(path.toStdString() + ": runs[" + std::to_string(plan.runs.size()) +
                        "]: missing id or index out of order");
@@ -277,11 +286,16 @@ SweepPlan loadSweepPlan(const QString& dir) {
 
 const char* runStateName(RunState s) {
   switch (s) {
-    case RunState::NotStarted: return "not started";
-    case RunState::Queued: return "queued";
-    case RunState::Running: return "running";
-    case RunState::Done: return "done";
-    case RunState::Failed: return "failed";
+    case RunState::NotStarted:
+      return "not started";
+    case RunState::Queued:
+      return "queued";
+    case RunState::Running:
+      return "running";
+    case RunState::Done:
+      return "done";
+    case RunState::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -311,7 +325,8 @@ RunStatus readRunStatus(const QString& dir, const SweepRun& run, const std::stri
   if (status == "ok") return {RunState::Done, ""};
   if (!queue_state.empty()) return {RunState::Queued, "Slurm: " + queue_state};
   if (!report.isEmpty())
-    return {RunState::Failed, status.toStdString() + ": " + report.value("message").toString().toStdString()};
+    return {RunState::Failed,
+            status.toStdString() + ": " + report.value("message").toString().toStdString()};
   const QString state = task.value("state").toString();
   if (state == "finished")
     return {RunState::Failed, task.value("message").toString().toStdString()};

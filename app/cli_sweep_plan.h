@@ -19,8 +19,8 @@ struct SweepAxis {
 
 /// One run of a sweep.
 struct SweepRun {
-  int index{0};     ///< position in sweep.json (the Slurm array task id)
-  std::string id;   ///< "<method>-seed<S>-<hash>": hash of the exact effective settings
+  int index{0};    ///< position in sweep.json (the Slurm array task id)
+  std::string id;  ///< "<method>-seed<S>-<hash>": hash of the exact effective settings
   std::string method{"ours"};
   std::uint64_t seed{1};
   /// The varied settings of this run (axis key, value), in axis order.
@@ -48,7 +48,7 @@ struct SweepPlan {
   std::vector<std::uint64_t> seeds;
   std::vector<SweepRun> runs;
   std::string backend{"local"};
-  std::string executable;  ///< the equilibria binary the tasks run
+  std::string executable;                    ///< the equilibria binary the tasks run
   std::vector<SweepSubmission> submissions;  ///< Slurm job ids, oldest first
 };
 

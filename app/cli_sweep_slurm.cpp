@@ -52,10 +52,12 @@ std::string arraySpec(const std::vector<int>& indices) {
 
 QString sbatchScript(const SweepPlan& plan, const QString& dir, const SlurmOptions& options) {
   QString s = "#!/bin/bash\n";
-  s += QString("# Equilibria sweep, %1 runs of %2\n"
-               "# (written by 'equilibria sweep --backend slurm'): one array task per run;\n"
-               "# a task sent again resumes its run from the run's journal.\n")
-           .arg(plan.runs.size()).arg(QString::fromStdString(plan.project_name));
+  s += QString(
+           "# Equilibria sweep, %1 runs of %2\n"
+           "# (written by 'equilibria sweep --backend slurm'): one array task per run;\n"
+           "# a task sent again resumes its run from the run's journal.\n")
+           .arg(plan.runs.size())
+           .arg(QString::fromStdString(plan.project_name));
   s += "#SBATCH --job-name=eq-sweep\n";
   s += QString("#SBATCH --array=0-%1\n").arg(plan.runs.size() - 1);
   if (!options.partition.empty())
@@ -78,16 +80,18 @@ int submitToSlurm(SweepPlan& plan, const QString& dir, const std::vector<int>& t
   const std::string array = arraySpec(todo);
   if (options.dry_run) {
     std::printf("%s", sbatchScript(plan, dir, options).toStdString().c_str());
-    std::fprintf(stderr, "sweep: wrote %s/sweep.sbatch (dry run); submit with: sbatch "
-                 "--array=%s %s/sweep.sbatch\n", dir.toStdString().c_str(), array.c_str(),
-                 dir.toStdString().c_str());
+    std::fprintf(stderr,
+                 "sweep: wrote %s/sweep.sbatch (dry run); submit with: sbatch "
+                 "--array=%s %s/sweep.sbatch\n",
+                 dir.toStdString().c_str(), array.c_str(), dir.toStdString().c_str());
     return 0;
   }
   QProcess sbatch;
-  sbatch.start("sbatch", {"--parsable", "--array=" + QString::fromStdString(array),
-                          dir + "/sweep.sbatch"});
+  sbatch.start("sbatch",
+               {"--parsable", "--array=" + QString::fromStdString(array), dir + "/sweep.sbatch"});
   if (!sbatch.waitForStarted(10000)) {
-    std::fprintf(stderr, "sweep: cannot run sbatch (%s): is Slurm installed here? "
+    std::fprintf(stderr,
+                 "sweep: cannot run sbatch (%s): is Slurm installed here? "
                  "(scripts/slurm-start.sh starts a one-machine cluster)\n",
                  sbatch.errorString().toStdString().c_str());
     return 1;
@@ -102,9 +106,10 @@ int submitToSlurm(SweepPlan& plan, const QString& dir, const std::vector<int>& t
   const std::string job_id = out.split(';').front().toStdString();  // "JOBID[;CLUSTER]"
   plan.submissions.push_back({job_id, array});
   std::printf("%s\n", job_id.c_str());
-  std::fprintf(stderr, "sweep: submitted job %s (array %s, %zu task(s)); follow it with "
-               "'equilibria sweep-status %s'\n", job_id.c_str(), array.c_str(), todo.size(),
-               dir.toStdString().c_str());
+  std::fprintf(stderr,
+               "sweep: submitted job %s (array %s, %zu task(s)); follow it with "
+               "'equilibria sweep-status %s'\n",
+               job_id.c_str(), array.c_str(), todo.size(), dir.toStdString().c_str());
   return 0;
 }
 

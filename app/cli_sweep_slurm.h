@@ -12,12 +12,12 @@ namespace eq::cli {
 
 /// The job array's resources (sbatch options of the same names).
 struct SlurmOptions {
-  std::string partition;            ///< empty: the cluster's default partition
-  std::string time{"02:00:00"};     ///< per task; a 1200-sample human-arm run takes ~2 min
-  int cpus_per_task{1};             ///< a run trains on one thread
-  std::string mem{"2G"};            ///< per task
-  std::vector<std::string> extra;   ///< --sbatch-arg, one #SBATCH line each
-  bool dry_run{false};              ///< write sweep.sbatch, do not submit
+  std::string partition;           ///< empty: the cluster's default partition
+  std::string time{"02:00:00"};    ///< per task; a 1200-sample human-arm run takes ~2 min
+  int cpus_per_task{1};            ///< a run trains on one thread
+  std::string mem{"2G"};           ///< per task
+  std::vector<std::string> extra;  ///< --sbatch-arg, one #SBATCH line each
+  bool dry_run{false};             ///< write sweep.sbatch, do not submit
 };
 /// Throws UsageError for a bad --cpus-per-task.
 SlurmOptions slurmOptionsFromArgs(const std::vector<std::string>& args);

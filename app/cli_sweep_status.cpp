@@ -41,16 +41,22 @@ CompareRun compareRunOf(const QString& dir, const SweepRun& run, const QString& 
     if (usable_col < 0 || row[usable_col] == 0) continue;
     ++usable;
     bool has_zero = false;
-    for (int i = 0; i < m; ++i) has_zero = has_zero || row[dataset.col(QString("u%1").arg(i + 1))] < zero_threshold;
+    for (int i = 0; i < m; ++i)
+      has_zero = has_zero || row[dataset.col(QString("u%1").arg(i + 1))] < zero_threshold;
     zero += has_zero ? 1 : 0;
   }
   const QJsonObject timing = report.value("timing").toObject();
   const QJsonObject as_compare{
-      {"method", QString::fromStdString(run.method)}, {"seed", static_cast<double>(run.seed)},
-      {"dir", rel_dir}, {"ok", report.value("status").toString() == "ok"},
-      {"failure", report.value("message")}, {"samples", report.value("samples")},
-      {"failed_samples", report.value("failed_samples")}, {"usable_samples", usable},
-      {"dataset_zero_component", zero}, {"grid", report.value("grid")},
+      {"method", QString::fromStdString(run.method)},
+      {"seed", static_cast<double>(run.seed)},
+      {"dir", rel_dir},
+      {"ok", report.value("status").toString() == "ok"},
+      {"failure", report.value("message")},
+      {"samples", report.value("samples")},
+      {"failed_samples", report.value("failed_samples")},
+      {"usable_samples", usable},
+      {"dataset_zero_component", zero},
+      {"grid", report.value("grid")},
       {"error_vs_samples", report.value("error_vs_samples")},
       {"timing", QJsonObject{{"wall_s", timing.value("total_s")},
                              {"simulation_s", timing.value("simulation_s")},
@@ -61,15 +67,16 @@ CompareRun compareRunOf(const QString& dir, const SweepRun& run, const QString& 
 }
 
 QString csvField(QString s) {
-  if (s.contains(',') || s.contains('"') || s.contains('\n')) s = '"' + s.replace('"', "\"\"") + '"';
+  if (s.contains(',') || s.contains('"') || s.contains('\n'))
+    s = '"' + s.replace('"', "\"\"") + '"';
   return s;
 }
 
 }  // namespace
 
 int sweepStatusCommand(const std::vector<std::string>& args) {
-  const QString dir = QString::fromStdString(
-      directoryArg(args, "usage: equilibria sweep-status DIR"));
+  const QString dir =
+      QString::fromStdString(directoryArg(args, "usage: equilibria sweep-status DIR"));
   const SweepPlan plan = loadSweepPlan(dir);
   const std::vector<std::string> queue = slurmQueueStates(plan);
   std::map<RunState, int> count;
@@ -78,7 +85,8 @@ int sweepStatusCommand(const std::vector<std::string>& args) {
     const RunStatus s = readRunStatus(dir, r, queue[r.index]);
     ++count[s.state];
     QString detail = r.settingLabel();
-    if (!s.message.empty()) detail += (detail.isEmpty() ? "" : " | ") + QString::fromStdString(s.message);
+    if (!s.message.empty())
+      detail += (detail.isEmpty() ? "" : " | ") + QString::fromStdString(s.message);
     std::printf("%-5d %-32s %-11s %s\n", r.index, r.id.c_str(), runStateName(s.state),
                 detail.toStdString().c_str());
   }
@@ -93,31 +101,37 @@ int collectCommand(const std::vector<std::string>& args) {
       directoryArg(args, "usage: equilibria collect DIR [--out SUMMARY_DIR]"));
   const SweepPlan plan = loadSweepPlan(dir);
   const QString out = optionValue(args, "--out").empty()
-                          ? dir + "/collect" : QString::fromStdString(optionValue(args, "--out"));
+                          ? dir + "/collect"
+                          : QString::fromStdString(optionValue(args, "--out"));
   if (!QDir().mkpath(out)) throw UsageError("--out: cannot create " + out.toStdString());
   const std::vector<std::string> queue = slurmQueueStates(plan);
 
   // one row per run (no timings: two sweeps of the same settings give the same file)
   QString csv = "index,id,method,seed";
   for (const SweepAxis& a : plan.axes) csv += "," + csvField(QString::fromStdString(a.key));
-  csv += ",state,samples,failed_samples,grid_mean_error_mm,grid_sd_error_mm,grid_median_error_mm,"
-         "grid_max_error_mm,grid_mean_stimulation,grid_zero_component_solutions,grid_unsettled,"
-         "message\n";
+  csv +=
+      ",state,samples,failed_samples,grid_mean_error_mm,grid_sd_error_mm,grid_median_error_mm,"
+      "grid_max_error_mm,grid_mean_stimulation,grid_zero_component_solutions,grid_unsettled,"
+      "message\n";
   std::vector<RunStatus> status;
   QStringList missing, failed;
   QJsonArray failed_json;
   for (const SweepRun& r : plan.runs) {
     status.push_back(readRunStatus(dir, r, queue[r.index]));
     const RunStatus& s = status.back();
-    csv += QString("%1,%2,%3,%4").arg(r.index).arg(QString::fromStdString(r.id))
-               .arg(QString::fromStdString(r.method)).arg(r.seed);
+    csv += QString("%1,%2,%3,%4")
+               .arg(r.index)
+               .arg(QString::fromStdString(r.id))
+               .arg(QString::fromStdString(r.method))
+               .arg(r.seed);
     for (const auto& kv : r.setting) csv += "," + csvField(QString::fromStdString(kv.second));
     csv += "," + QString(runStateName(s.state));
     if (s.state == RunState::Done) {
       const QJsonObject report = figures::readJson(dir + "/" + r.dir() + "/report.json");
       const QJsonObject g = report.value("grid").toObject();
       csv += QString(",%1,%2,%3,%4,%5,%6,%7,%8,%9,")
-                 .arg(report.value("samples").toInt()).arg(report.value("failed_samples").toInt())
+                 .arg(report.value("samples").toInt())
+                 .arg(report.value("failed_samples").toInt())
                  .arg(g.value("mean_error_mm").toDouble(), 0, 'g', 17)
                  .arg(g.value("sd_error_mm").toDouble(), 0, 'g', 17)
                  .arg(g.value("median_error_mm").toDouble(), 0, 'g', 17)
@@ -127,8 +141,10 @@ int collectCommand(const std::vector<std::string>& args) {
                  .arg(g.value("failed").toInt());
     } else {
       csv += ",,,,,,,,,," + csvField(QString::fromStdString(s.message));
-      const QString line = QString("%1 (%2%3%4)").arg(QString::fromStdString(r.id))
-                               .arg(r.settingLabel()).arg(r.setting.empty() ? "" : ", ")
+      const QString line = QString("%1 (%2%3%4)")
+                               .arg(QString::fromStdString(r.id))
+                               .arg(r.settingLabel())
+                               .arg(r.setting.empty() ? "" : ", ")
                                .arg(runStateName(s.state));
       if (s.state == RunState::Failed) {
         failed << line + ": " + QString::fromStdString(s.message);
@@ -153,13 +169,20 @@ int collectCommand(const std::vector<std::string>& args) {
   for (const std::string& m : plan.methods) methods.push_back(parseMethod(m));
   int done = 0;
   for (const RunStatus& s : status) done += s.state == RunState::Done ? 1 : 0;
-  QString md = QString("# Sweep: %1\n\n%2 of %3 runs finished (%4 setting(s) x %5 method(s) x %6 "
-                       "seed(s)); %7 failed, %8 not finished. One row per run: runs.csv.\n\n")
-                   .arg(QString::fromStdString(plan.project_name)).arg(done).arg(plan.runs.size())
-                   .arg(labels.size()).arg(plan.methods.size()).arg(plan.seeds.size())
-                   .arg(failed.size()).arg(missing.size());
+  QString md = QString(
+                   "# Sweep: %1\n\n%2 of %3 runs finished (%4 setting(s) x %5 method(s) x %6 "
+                   "seed(s)); %7 failed, %8 not finished. One row per run: runs.csv.\n\n")
+                   .arg(QString::fromStdString(plan.project_name))
+                   .arg(done)
+                   .arg(plan.runs.size())
+                   .arg(labels.size())
+                   .arg(plan.methods.size())
+                   .arg(plan.seeds.size())
+                   .arg(failed.size())
+                   .arg(missing.size());
   if (!failed.isEmpty()) md += "## Failed runs\n\n- " + failed.join("\n- ") + "\n\n";
-  if (!missing.isEmpty()) md += "## Missing runs (not finished yet)\n\n- " + missing.join("\n- ") + "\n\n";
+  if (!missing.isEmpty())
+    md += "## Missing runs (not finished yet)\n\n- " + missing.join("\n- ") + "\n\n";
   QJsonArray settings_json;
   for (size_t k = 0; k < labels.size(); ++k) {
     const QString sub = QString("setting-%1").arg(k + 1);
@@ -167,9 +190,11 @@ int collectCommand(const std::vector<std::string>& args) {
     for (int i : by_setting[labels[k]])
       if (status[i].state == RunState::Done)
         runs.push_back(compareRunOf(dir, plan.runs[i], "../../" + plan.runs[i].dir()));
-    settings_json.append(QJsonObject{{"setting", labels[k]}, {"dir", sub},
-                                     {"finished_runs", static_cast<int>(runs.size())}});
-    md += QString("## Setting %1: %2\n\n").arg(k + 1).arg(labels[k].isEmpty() ? "(as in the project)" : labels[k]);
+    settings_json.append(QJsonObject{
+        {"setting", labels[k]}, {"dir", sub}, {"finished_runs", static_cast<int>(runs.size())}});
+    md += QString("## Setting %1: %2\n\n")
+              .arg(k + 1)
+              .arg(labels[k].isEmpty() ? "(as in the project)" : labels[k]);
     if (runs.empty()) {
       md += "No finished run yet.\n\n";
       continue;
@@ -181,7 +206,8 @@ int collectCommand(const std::vector<std::string>& args) {
     QDir().mkpath(out + "/" + sub);
     double runs_wall_s = 0.0;  // one process per run: the report's "wall time" is their sum
     for (const CompareRun& r : runs) runs_wall_s += r.wall_s;
-    const CompareSetup setup{plan.project_file, base, methods, plan.seeds, 1, runs_wall_s, overrides};
+    const CompareSetup setup{plan.project_file, base,     methods, plan.seeds, 1,
+                             runs_wall_s,       overrides};
     const QString table = writeCompareReport(out + "/" + sub, setup, runs);
     md += QString("Files: %1/ (compare.json, summary.csv, figures/)\n\n").arg(sub) +
           table.mid(table.indexOf('\n') + 1) + "\n";
@@ -189,21 +215,27 @@ int collectCommand(const std::vector<std::string>& args) {
     QDir().mkpath(out + "/" + sub + "/figures");
     figures::compareFigures({out + "/" + sub, figures::readJson(out + "/" + sub + "/compare.json")},
                             writer);
-    writer.writeIndex(QString("Sweep %1, %2").arg(QString::fromStdString(plan.project_name))
+    writer.writeIndex(QString("Sweep %1, %2")
+                          .arg(QString::fromStdString(plan.project_name))
                           .arg(labels[k].isEmpty() ? "as in the project" : labels[k]));
   }
   writeTextFile(out + "/summary.md", md);
   writeTextFile(out + "/collect.json",
                 QJsonDocument(QJsonObject{{"format", "equilibria-sweep-collect"},
                                           {"runs", static_cast<int>(plan.runs.size())},
-                                          {"finished", done}, {"failed", failed_json},
+                                          {"finished", done},
+                                          {"failed", failed_json},
                                           {"missing", static_cast<int>(missing.size())},
-                                          {"settings", settings_json}}).toJson());
+                                          {"settings", settings_json}})
+                    .toJson());
   std::printf("%s", md.toStdString().c_str());
-  std::printf("files: %s/{summary.md,runs.csv,collect.json,setting-*/}\n", out.toStdString().c_str());
+  std::printf("files: %s/{summary.md,runs.csv,collect.json,setting-*/}\n",
+              out.toStdString().c_str());
   if (done < static_cast<int>(plan.runs.size()))
-    std::fprintf(stderr, "collect: %zu of %zu runs are missing or failed (listed above); the "
-                 "summary covers the %d finished\n", plan.runs.size() - done, plan.runs.size(), done);
+    std::fprintf(stderr,
+                 "collect: %zu of %zu runs are missing or failed (listed above); the "
+                 "summary covers the %d finished\n",
+                 plan.runs.size() - done, plan.runs.size(), done);
   return 0;
 }
 

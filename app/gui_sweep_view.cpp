@@ -52,11 +52,13 @@ bool MainWindow::openSweepDirectory(const QString& dir, QString* error) {
   // the collected summary: DIR/collect, or a collect directory itself
   QString collected = dir + "/collect";
   if (!QFile::exists(collected + "/collect.json")) collected = dir;
-  const QJsonObject collect = QJsonDocument::fromJson(readAll(collected + "/collect.json")).object();
+  const QJsonObject collect =
+      QJsonDocument::fromJson(readAll(collected + "/collect.json")).object();
   if (collect.value("format").toString() != "equilibria-sweep-collect") {
     if (error)
       *error = tr("%1 has no collected sweep (collect/collect.json). The workbench only reads a "
-                  "sweep: run 'equilibria collect %1' first.").arg(dir);
+                  "sweep: run 'equilibria collect %1' first.")
+                   .arg(dir);
     return false;
   }
   // one bar per (setting, method): "K:method", the setting in the label
@@ -98,17 +100,22 @@ bool MainWindow::openSweepDirectory(const QString& dir, QString* error) {
   QString md = QString::fromUtf8(readAll(collected + "/summary.md"));
   for (const QJsonValue& v : collect.value("settings").toArray()) {
     const QString sub = v.toObject().value("dir").toString();
-    const QStringList pngs = QDir(collected + "/" + sub + "/figures").entryList({"*.png"}, QDir::Files, QDir::Name);
-    if (!pngs.isEmpty()) md += QString("\n\n## Figures of %1 (%2)\n\n").arg(sub, v.toObject().value("setting").toString());
+    const QStringList pngs =
+        QDir(collected + "/" + sub + "/figures").entryList({"*.png"}, QDir::Files, QDir::Name);
+    if (!pngs.isEmpty())
+      md += QString("\n\n## Figures of %1 (%2)\n\n")
+                .arg(sub, v.toObject().value("setting").toString());
     for (const QString& png : pngs) md += QString("![%1](%2/figures/%1)\n\n").arg(png, sub);
   }
   browser->setSearchPaths({collected});
   browser->setMarkdown(md);
   sweep_dir_ = dir;
   statusBar()->showMessage(tr("sweep %1: %2 of %3 runs finished, %4 setting(s) (read-only)")
-                               .arg(dir).arg(collect.value("finished").toInt())
+                               .arg(dir)
+                               .arg(collect.value("finished").toInt())
                                .arg(collect.value("runs").toInt())
-                               .arg(collect.value("settings").toArray().size()), 20000);
+                               .arg(collect.value("settings").toArray().size()),
+                           20000);
   return true;
 }
 

@@ -17,7 +17,8 @@ fi
 
 for cmd in slurmctld slurmd munged munge sinfo sbatch squeue; do
   if ! command -v "$cmd" >/dev/null 2>&1 && [ ! -x "/usr/sbin/$cmd" ]; then
-    echo "slurm-start: $cmd not found; install with: apt-get install slurmctld slurmd slurm-client munge" >&2
+    echo "slurm-start: $cmd not found; install with:" \
+      "apt-get install slurmctld slurmd slurm-client munge" >&2
     exit 3
   fi
 done
@@ -72,7 +73,8 @@ MailProg=/bin/true
 ReturnToService=2
 MinJobAge=600
 KillWait=10
-NodeName=localhost NodeAddr=127.0.0.1 Sockets=1 CoresPerSocket=${CORES} ThreadsPerCore=1 RealMemory=${MEM_MB} State=UNKNOWN
+NodeName=localhost NodeAddr=127.0.0.1 Sockets=1 CoresPerSocket=${CORES} ThreadsPerCore=1 \
+  RealMemory=${MEM_MB} State=UNKNOWN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$D/slurm.conf"

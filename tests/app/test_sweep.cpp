@@ -24,19 +24,33 @@ const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
 const QString kScripts = EQ_PROJECTS_DIR "/../scripts";
 
 // small runs: 40 samples, the grid at 20 and 40, no circle or stiffness evaluation
-const QStringList kSweepArgs{kFast, "--samples", "40", "--set", "evaluation.evaluate_every=20",
-                             "--set", "evaluation.circle_enabled=false",
-                             "--set", "evaluation.stiffness_enabled=false",
-                             "--vary", "policy.lambda=0.5,1",
-                             "--vary", "babbling.noise.sigma1=0.033,0.067", "--seeds", "1-2"};
+const QStringList kSweepArgs{kFast,
+                             "--samples",
+                             "40",
+                             "--set",
+                             "evaluation.evaluate_every=20",
+                             "--set",
+                             "evaluation.circle_enabled=false",
+                             "--set",
+                             "evaluation.stiffness_enabled=false",
+                             "--vary",
+                             "policy.lambda=0.5,1",
+                             "--vary",
+                             "babbling.noise.sigma1=0.033,0.067",
+                             "--seeds",
+                             "1-2"};
 
 QByteArray readFile(const QString& path) {
   QFile f(path);
   return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
-QJsonObject readJson(const QString& path) { return QJsonDocument::fromJson(readFile(path)).object(); }
+QJsonObject readJson(const QString& path) {
+  return QJsonDocument::fromJson(readFile(path)).object();
+}
 
-QJsonArray sweepRuns(const QString& dir) { return readJson(dir + "/sweep.json").value("runs").toArray(); }
+QJsonArray sweepRuns(const QString& dir) {
+  return readJson(dir + "/sweep.json").value("runs").toArray();
+}
 
 /// Every run's dataset.csv and grid.csv are the same bytes in both sweeps.
 void compareRunFiles(const QString& a, const QString& b) {
@@ -44,7 +58,9 @@ void compareRunFiles(const QString& a, const QString& b) {
   QCOMPARE(runs.size(), sweepRuns(b).size());
   for (const QJsonValue& v : runs) {
     const QString rel = v.toObject().value("dir").toString();
-    QCOMPARE(sweepRuns(b).at(v.toObject().value("index").toInt()).toObject().value("dir").toString(), rel);
+    QCOMPARE(
+        sweepRuns(b).at(v.toObject().value("index").toInt()).toObject().value("dir").toString(),
+        rel);
     for (const char* f : {"dataset.csv", "grid.csv", "error_vs_samples.csv"}) {
       const QByteArray x = readFile(a + "/" + rel + "/" + f);
       QVERIFY2(!x.isEmpty(), qPrintable(a + "/" + rel + "/" + f));
@@ -62,7 +78,8 @@ qint64 waitForRunningTask(const QString& dir, int timeout_ms, QString* run_dir) 
       const QString rd = dir + "/" + v.toObject().value("dir").toString();
       const QJsonObject task = readJson(rd + "/task.json");
       if (task.value("state").toString() != "running") continue;
-      if (!readFile(rd + "/task.log").contains("[   20/40]") || QFile::exists(rd + "/report.json")) continue;
+      if (!readFile(rd + "/task.log").contains("[   20/40]") || QFile::exists(rd + "/report.json"))
+        continue;
       *run_dir = rd;
       return static_cast<qint64>(task.value("pid").toDouble());
     }
@@ -81,15 +98,15 @@ class TestSweep : public QObject {
  private slots:
   void planHasStableIdsFromTheEffectiveSettings() {
     const QString a = tmp_.path() + "/plan-a", b = tmp_.path() + "/plan-b";
-    Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs + QStringList{"--out", a, "--dry-run"});
+    Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs +
+                                      QStringList{"--out", a, "--dry-run"});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     // the same settings given in another order (axes swapped) give the same set of ids
-    r = eq_test::runEquilibria({"sweep", kFast, "--seeds", "1,2", "--samples", "40",
-                                "--vary", "babbling.noise.sigma1=0.033,0.067",
-                                "--vary", "policy.lambda=0.5:1:0.5",
-                                "--set", "evaluation.stiffness_enabled=false",
-                                "--set", "evaluation.circle_enabled=false",
-                                "--set", "evaluation.evaluate_every=20", "--out", b, "--dry-run"});
+    r = eq_test::runEquilibria(
+        {"sweep", kFast, "--seeds", "1,2", "--samples", "40", "--vary",
+         "babbling.noise.sigma1=0.033,0.067", "--vary", "policy.lambda=0.5:1:0.5", "--set",
+         "evaluation.stiffness_enabled=false", "--set", "evaluation.circle_enabled=false", "--set",
+         "evaluation.evaluate_every=20", "--out", b, "--dry-run"});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QSet<QString> ids_a, ids_b;
     for (const QJsonValue& v : sweepRuns(a)) ids_a.insert(v.toObject().value("id").toString());
@@ -109,16 +126,20 @@ class TestSweep : public QObject {
       QCOMPARE(p.value("babbling").toObject().value("samples").toInt(), 40);
     }
     // a different setting gives a different id
-    r = eq_test::runEquilibria({"sweep", kFast, "--samples", "41", "--out", tmp_.path() + "/plan-c", "--dry-run"});
+    r = eq_test::runEquilibria(
+        {"sweep", kFast, "--samples", "41", "--out", tmp_.path() + "/plan-c", "--dry-run"});
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QVERIFY(!ids_a.contains(sweepRuns(tmp_.path() + "/plan-c").at(0).toObject().value("id").toString()));
+    QVERIFY(!ids_a.contains(
+        sweepRuns(tmp_.path() + "/plan-c").at(0).toObject().value("id").toString()));
   }
 
   void badInputIsAUsageError() {
-    Result r = eq_test::runEquilibria({"sweep", kFast, "--out", tmp_.path() + "/bad", "--vary", "policy.lambda"});
+    Result r = eq_test::runEquilibria(
+        {"sweep", kFast, "--out", tmp_.path() + "/bad", "--vary", "policy.lambda"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains("--vary policy.lambda"), qPrintable(r.err));
-    r = eq_test::runEquilibria({"sweep", kFast, "--out", tmp_.path() + "/bad", "--vary", "policy.lambda=-1"});
+    r = eq_test::runEquilibria(
+        {"sweep", kFast, "--out", tmp_.path() + "/bad", "--vary", "policy.lambda=-1"});
     QCOMPARE(r.code, 2);  // the project's own validation names the field and range
     QVERIFY2(r.err.contains("lambda"), qPrintable(r.err));
     r = eq_test::runEquilibria({"sweep", kFast, "--out", tmp_.path() + "/bad", "--seeds", "3-1"});
@@ -132,7 +153,8 @@ class TestSweep : public QObject {
     clean_ = tmp_.path() + "/clean";
     QElapsedTimer t;
     t.start();
-    Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs + QStringList{"--out", clean_, "--jobs", "2"});
+    Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs +
+                                      QStringList{"--out", clean_, "--jobs", "2"});
     qInfo("clean 2x2x2 sweep took %.1f s", t.elapsed() / 1000.0);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     r = eq_test::runEquilibria({"sweep-status", clean_});
@@ -142,12 +164,17 @@ class TestSweep : public QObject {
     QVERIFY2(r.out.contains("8 of 8 runs finished"), qPrintable(r.out));
     const QList<QByteArray> rows = readFile(clean_ + "/collect/runs.csv").trimmed().split('\n');
     QCOMPARE(rows.size(), 9);
-    for (int i = 1; i < rows.size(); ++i) QVERIFY2(rows[i].contains(",done,40,"), rows[i].constData());
+    for (int i = 1; i < rows.size(); ++i)
+      QVERIFY2(rows[i].contains(",done,40,"), rows[i].constData());
     for (int k = 1; k <= 4; ++k) {  // one compare table per setting, 2 seeds each
       const QJsonObject cmp = readJson(clean_ + QString("/collect/setting-%1/compare.json").arg(k));
       QCOMPARE(cmp.value("summary").toArray().at(0).toObject().value("runs").toInt(), 2);
-      QVERIFY(QFile::exists(clean_ + QString("/collect/setting-%1/figures/fig6a_error_vs_samples.png").arg(k)) ||
-              !QDir(clean_ + QString("/collect/setting-%1/figures").arg(k)).entryList({"*.png"}).isEmpty());
+      QVERIFY(
+          QFile::exists(clean_ +
+                        QString("/collect/setting-%1/figures/fig6a_error_vs_samples.png").arg(k)) ||
+          !QDir(clean_ + QString("/collect/setting-%1/figures").arg(k))
+               .entryList({"*.png"})
+               .isEmpty());
     }
     // independent truth: run 0 is what `equilibria run` computes with the same settings
     const QJsonObject run0 = sweepRuns(clean_).at(0).toObject();
@@ -157,14 +184,17 @@ class TestSweep : public QObject {
     r = eq_test::runEquilibria(args);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     for (const char* f : {"dataset.csv", "grid.csv"})
-      QVERIFY2(readFile(plain + "/" + f) == readFile(clean_ + "/" + run0.value("dir").toString() + "/" + f), f);
+      QVERIFY2(readFile(plain + "/" + f) ==
+                   readFile(clean_ + "/" + run0.value("dir").toString() + "/" + f),
+               f);
   }
 
   void killedWorkerIsResubmittedAndCollectEqualsACleanSweep() {
     QVERIFY(!clean_.isEmpty());
     const QString dir = tmp_.path() + "/killed";
     QProcess sweep;
-    sweep.start(EQ_BINARY_DIR "/app/equilibria", QStringList{"sweep"} + kSweepArgs + QStringList{"--out", dir, "--jobs", "2"});
+    sweep.start(EQ_BINARY_DIR "/app/equilibria",
+                QStringList{"sweep"} + kSweepArgs + QStringList{"--out", dir, "--jobs", "2"});
     QVERIFY(sweep.waitForStarted());
     QString killed_dir;
     const qint64 pid = waitForRunningTask(dir, 120000, &killed_dir);
@@ -224,18 +254,20 @@ class TestSweep : public QObject {
     auto waitUntilQueueEmpty = [&](const QString& job) {
       QElapsedTimer t;
       t.start();
-      while (t.elapsed() < 240000 && !slurm("squeue", {"-h", "-j", job}).isEmpty()) QThread::msleep(200);
+      while (t.elapsed() < 240000 && !slurm("squeue", {"-h", "-j", job}).isEmpty())
+        QThread::msleep(200);
       return slurm("squeue", {"-h", "-j", job}).isEmpty();
     };
 
     const QString dir = tmp_.path() + "/slurm";
-    Result r = eq_test::runEquilibria(QStringList{"sweep"} + kSweepArgs +
-                                          QStringList{"--out", dir, "--backend", "slurm", "--mem", "300M",
-                                                      "--time", "00:10:00"},
-                                      60000, env);
+    Result r = eq_test::runEquilibria(
+        QStringList{"sweep"} + kSweepArgs +
+            QStringList{"--out", dir, "--backend", "slurm", "--mem", "300M", "--time", "00:10:00"},
+        60000, env);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QString job = r.out.trimmed();
-    QVERIFY2(QFile::exists(dir + "/sweep.sbatch") && readFile(dir + "/sweep.sbatch").contains("--array=0-7"),
+    QVERIFY2(QFile::exists(dir + "/sweep.sbatch") &&
+                 readFile(dir + "/sweep.sbatch").contains("--array=0-7"),
              qPrintable(job));
     // cancel one array task while it babbles
     QString cancelled_dir;
@@ -264,8 +296,14 @@ class TestSweep : public QObject {
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QString job2 = r.out.trimmed();
     QVERIFY2(job2 != job && !job2.isEmpty(), qPrintable(r.out));
-    QVERIFY2(readJson(dir + "/sweep.json").value("slurm_submissions").toArray().last().toObject()
-                 .value("array").toString() == QString::number(task), "resubmitted the wrong tasks");
+    QVERIFY2(readJson(dir + "/sweep.json")
+                     .value("slurm_submissions")
+                     .toArray()
+                     .last()
+                     .toObject()
+                     .value("array")
+                     .toString() == QString::number(task),
+             "resubmitted the wrong tasks");
     QVERIFY2(waitUntilQueueEmpty(job2), "the resubmitted task did not finish");
     r = eq_test::runEquilibria({"collect", dir}, 120000, env);
     QVERIFY2(r.code == 0, qPrintable(r.err));

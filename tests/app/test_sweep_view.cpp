@@ -39,9 +39,11 @@ class TestSweepView : public QObject {
               "missing": 1, "settings": [{"setting": "policy.lambda=0", "dir": "setting-1"},
                                          {"setting": "policy.lambda=1", "dir": "setting-2"}]})");
     write(c + "/setting-1/summary.csv",
-          kHeader + "ours,2,4.25,0.5,1,0.044,0.01,1,36,36,700,1200,14.5,0,0\n"
-                    "uniform,2,190,40,50,0.081,0.01,1.8,0.5,36,10,1200,290,1,0\n");
-    write(c + "/setting-2/summary.csv", kHeader + "ours,1,0.9,0,0.4,0.074,0,1,0,36,86,1200,3.2,0,0\n");
+          kHeader +
+              "ours,2,4.25,0.5,1,0.044,0.01,1,36,36,700,1200,14.5,0,0\n"
+              "uniform,2,190,40,50,0.081,0.01,1.8,0.5,36,10,1200,290,1,0\n");
+    write(c + "/setting-2/summary.csv",
+          kHeader + "ours,1,0.9,0,0.4,0.074,0,1,0,36,86,1200,3.2,0,0\n");
     write(c + "/summary.md", "# Sweep: the test sweep\n\n5 of 6 runs finished\n");
   }
 
@@ -53,9 +55,12 @@ class TestSweepView : public QObject {
     QCOMPARE(w.comparisonPlot()->methodCount(), 3);
     const QString csv = w.comparisonPlot()->csv();
     // setting 1, ours: mean 4.25 mm, sd over seeds 0.5 mm, stimulation 0.044
-    QVERIFY2(csv.contains("1:ours,\"policy.lambda=0 ours\",1,1200,4.25,0.5,0,0,0.044,"), qPrintable(csv));
-    QVERIFY2(csv.contains("1:uniform,\"policy.lambda=0 uniform\",1,1200,190,40,0,0,0.081,"), qPrintable(csv));
-    QVERIFY2(csv.contains("2:ours,\"policy.lambda=1 ours\",1,1200,0.9,0,0,0,0.074,"), qPrintable(csv));
+    QVERIFY2(csv.contains("1:ours,\"policy.lambda=0 ours\",1,1200,4.25,0.5,0,0,0.044,"),
+             qPrintable(csv));
+    QVERIFY2(csv.contains("1:uniform,\"policy.lambda=0 uniform\",1,1200,190,40,0,0,0.081,"),
+             qPrintable(csv));
+    QVERIFY2(csv.contains("2:ours,\"policy.lambda=1 ours\",1,1200,0.9,0,0,0,0.074,"),
+             qPrintable(csv));
     auto* table = w.findChild<QTextBrowser*>("sweep_table");
     QVERIFY(table);
     QVERIFY(table->toPlainText().contains("Sweep: the test sweep"));
