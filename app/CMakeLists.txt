@@ -1,5 +1,5 @@
 add_executable(equilibria main.cpp cli.h application.cpp cli_common.cpp cli_settle.cpp cli_run.cpp
-  cli_robot.cpp)
+  cli_robot.cpp cli_stiffen.cpp beyond_report.h)
 # sweeps: one process per run, locally or as a Slurm job array, and their collected summary
 target_sources(equilibria PRIVATE cli_sweep_plan.h cli_sweep_plan.cpp cli_sweep.cpp
   cli_sweep_slurm.h cli_sweep_slurm.cpp cli_sweep_status.cpp)
@@ -7,7 +7,7 @@ target_sources(equilibria PRIVATE cli_sweep_plan.h cli_sweep_plan.cpp cli_sweep.
 target_sources(equilibria PRIVATE cli_compare.cpp compare_report.h compare_report.cpp run_files.h run_files.cpp cli_figures.cpp
   figures/figures.h
   figures/figure_io.cpp figures/run_figures.cpp figures/stiffness_figures.cpp
-  figures/robot_figures.cpp figures/compare_figures.cpp)
+  figures/robot_figures.cpp figures/compare_figures.cpp figures/tracking_figures.cpp)
 target_link_libraries(equilibria PRIVATE QCustomPlot::QCustomPlot Qt5::PrintSupport)
 target_include_directories(equilibria PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(equilibria PRIVATE eq::run eq::project eq::eval eq::learn eq::plant eq::remote Qt5::Core

@@ -18,6 +18,11 @@ void printUsage() {
       "      [--method ours|distal|weighted|uniform|lambda0|nonoise]\n"
       "                                    babble, evaluate (grid, circle, stiffness), write a report\n"
       "  reach PROJECT --target x,y        solve the policy of a trained project and reach x_ref\n"
+      "  stiffen PROJECT [--target x,y] (--min-stiffness N_PER_M | --scale S)\n"
+      "                                    co-contract a trained project's arm until the measured\n"
+      "                                    hand stiffness meets the request (drift-free eq. 14)\n"
+      "  track PROJECT [--durations 1,2,5,10,20]\n"
+      "                                    circle error of the static and the tracking mode\n"
       "  bench PROJECT [--settles N] [--json FILE]\n"
       "                                    settle benchmark (median/max wall time per settle)\n"
       "  compare PROJECT --out DIR [--methods ours,distal,weighted,uniform,lambda0,nonoise]\n"
@@ -42,7 +47,9 @@ void printUsage() {
       "  gui [PROJECT] [--screenshot FILE [--steps N] [--size WxH] [--panels DIR] [--hold S]]\n"
       "                                    the desktop workbench (default: projects/human-arm.json);\n"
       "                                    --screenshot runs a short tour and saves a PNG, no display\n"
-      "                                    needed. With a display, 'equilibria' alone opens it.\n"
+      "                                    needed; --shots DIR [--shot-prefix P] also saves each\n"
+      "                                    stage (startup, babbling, reach, circle, stiffness).\n"
+      "                                    With a display, 'equilibria' alone opens it.\n"
       "  help                              this text\n\n"
       "Exit codes: 0 ok, 1 run failed, 2 bad input.\n");
 }

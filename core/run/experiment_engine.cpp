@@ -220,6 +220,18 @@ FinalEvaluations ExperimentEngine::evaluateFinal() {
     f.stiffness_without_feedback = evaluateStiffnessModulation(
         plant_, babbler().model(), c.policy, evaluation_.stiffness, c.settle, false);
   }
+  if (learner_.method() == Method::Ours && plant_.fault().ok()) {
+    CircleSpec circle;
+    circle.center_m = babbler().x0();
+    circle.radius_m = evaluation_.circle_radius_m;
+    circle.targets = evaluation_.circle_targets;
+    circle.duration_s = evaluation_.circle_duration_s;
+    f.beyond = evaluateBeyondThePaper(plant_, babbler().model(), c.policy, c.settle, circle,
+                                      evaluation_.circle_enabled, evaluation_.stiffness,
+                                      evaluation_.stiffness_enabled &&
+                                          evaluation_.drift_free_enabled,
+                                      evaluation_.tracking);
+  }
   f.evaluation_s = secondsSince(t0);
   return f;
 }

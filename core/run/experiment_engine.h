@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/eval/evaluation.h"
+#include "core/eval/tracking.h"
 #include "core/learn/babbler.h"
 #include "core/learn/baselines.h"
 #include "core/project/project.h"
@@ -60,6 +61,9 @@ struct FinalEvaluations {
   CircleEvaluation circle;
   bool stiffness_run{false};
   StiffnessRun stiffness_with_feedback, stiffness_without_feedback;
+  /// Beyond the paper (core/eval/tracking.h), method `ours` only: the drift-free nullspace run,
+  /// the tracking circle and the circle error vs duration of both modes.
+  BeyondThePaper beyond;
   double evaluation_s{0.0};    ///< wall time of the circle and stiffness evaluations [s]
 };
 
