@@ -470,9 +470,10 @@ int runCommand(const std::vector<std::string>& args) {
                              {"training_sample_epochs_per_s", tm.sample_epochs / std::max(tm.train_s, 1e-9)},
                              {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9},
                              {"training_kernels", ForwardModel::trainingKernels()},
-                             {"training_threads", train_threads}}},
+                             {"training_threads", train_threads},
+                             // a wall-clock figure: with the timings, not in "journal"
+                             {"journal_write_s", journal ? journal->write_s() : 0.0}}},
       {"journal", QJsonObject{{"file", journal ? kJournalFileName : ""},
-                              {"write_s", journal ? journal->write_s() : 0.0},
                               {"bytes", journal ? static_cast<double>(journal->bytes()) : 0.0},
                               {"replayed_samples", recorded ? static_cast<double>(
                                                                   recorded->samples.size()) : 0.0},
