@@ -42,7 +42,8 @@ const CommandSpec kCompareCommand{
      {"--samples", "N", "babbling budget of every run"},
      {"--jobs", "J", "runs in parallel (default: the number of cores)"},
      {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable},
-     {"--summarize", "DIR", "no runs: rewrite DIR's summary from its compare.json"}}};
+     {"--summarize", "DIR", "no runs: rewrite DIR's summary from its compare.json"},
+     {"--resume", nullptr, "continue the unfinished runs in DIR from their journals"}}};
 namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {

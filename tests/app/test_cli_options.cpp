@@ -121,9 +121,10 @@ class TestCliOptions : public QObject {
   }
   void goodArgumentsStillRun() {
     QTemporaryDir dir;
-    const Result r = run({"bench", kArm, "--settles", "2", "--json", dir.path() + "/b.json"});
+    // (bench now measures the whole speed table, minutes: settle stands for the strict parser)
+    const Result r = run({"settle", kArm, "--u", "0.23,0.1,0.1,0.1,0.2,0.1"});
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QVERIFY(QFile::exists(dir.path() + "/b.json"));
+    QVERIFY2(r.out.contains("hand position"), qPrintable(r.out));
   }
 };
 

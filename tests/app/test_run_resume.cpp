@@ -79,15 +79,21 @@ class TestRunResume : public QObject {
         QProcess p;
         p.start(kBinary, runArgs(killed.path(), seed, attempt > 0));
         QVERIFY(p.waitForStarted());
-        // every third kill while a grid evaluation runs, the others after a random delay
+        // every third kill while a grid evaluation runs, the others after a random number of new
+        // samples (progress, not wall time: the schedule holds on a fast or a loaded machine)
+        // plus a random few milliseconds, so that kills land in settling, training and writes
         const bool at_grid = seed_kills < 7 && seed_kills % 3 == 1;
-        const int delay_ms = 150 + static_cast<int>(random.bounded(1200));
-        QElapsedTimer clock;
-        clock.start();
+        const int start_samples = journalState(journal).samples;
+        const int new_samples = 1 + static_cast<int>(random.bounded(5));
+        const int extra_ms = static_cast<int>(random.bounded(40));
         bool killed_it = false;
-        while (seed_kills < 7 && !p.waitForFinished(5)) {
-          const bool grid_now = at_grid && journalState(journal).grid_pending;
-          if (grid_now || (!at_grid && clock.elapsed() >= delay_ms)) {
+        while (seed_kills < 7 && !p.waitForFinished(2)) {
+          const JournalState now = journalState(journal);
+          const bool grid_now = at_grid && now.grid_pending;
+          const bool due = at_grid ? grid_now || now.samples >= start_samples + 25
+                                   : now.samples >= start_samples + new_samples;
+          if (due) {
+            if (!grid_now) QThread::msleep(static_cast<unsigned long>(extra_ms));
             p.kill();  // SIGKILL
             p.waitForFinished();
             killed_it = true;
@@ -96,7 +102,8 @@ class TestRunResume : public QObject {
           }
         }
         if (!killed_it) {
-          QVERIFY(p.waitForFinished(300000));
+          // it may have finished inside the loop above (waitForFinished is false once it has)
+          QVERIFY(p.state() == QProcess::NotRunning || p.waitForFinished(300000));
           QVERIFY2(p.exitCode() == 0, p.readAllStandardError().constData());
           break;
         }
