@@ -13,6 +13,7 @@
 
 #include "core/plant/robot_socket.h"
 #include "core/project/project.h"
+#include "tests/support/robot_server_process.h"
 #include "tests/support/run_equilibria.h"
 
 namespace {
@@ -25,39 +26,10 @@ Result run(const QStringList& args, int timeout_ms = 120000) {
   return eq_test::runEquilibria(args, timeout_ms);
 }
 
-// `equilibria robot-server` on a free port; the port is read from its first line
-class Server {
+// `equilibria robot-server` on a free port (tests/support/robot_server_process.h)
+class Server : public eq_test::RobotServerProcess {
  public:
-  explicit Server(const QStringList& extra = {}) {
-    process_.start(kBinary, QStringList{"robot-server", kFast, "--port", "0"} + extra);
-    QElapsedTimer t;
-    t.start();
-    QString out;
-    const QRegularExpression re("on 127\\.0\\.0\\.1:(\\d+)");
-    while (t.elapsed() < 10000) {
-      process_.waitForReadyRead(100);
-      out += process_.readAllStandardOutput();
-      const QRegularExpressionMatch m = re.match(out);
-      if (m.hasMatch()) {
-        port_ = m.captured(1).toInt();
-        return;
-      }
-    }
-  }
-  ~Server() {
-    if (process_.state() != QProcess::NotRunning) {
-      process_.terminate();
-      if (!process_.waitForFinished(3000)) process_.kill();
-      process_.waitForFinished(3000);
-    }
-  }
-  QString address() const { return "127.0.0.1:" + QString::number(port_); }
-  int port() const { return port_; }
-  QProcess& process() { return process_; }
-
- private:
-  QProcess process_;
-  int port_{0};
+  explicit Server(const QStringList& extra = {}) : RobotServerProcess(kBinary, kFast, extra) {}
 };
 
 // the run options every loopback test uses: bit-identical ramps, short timeouts

@@ -39,6 +39,7 @@ class RobotServerProcess {
   RobotServerProcess& operator=(const RobotServerProcess&) = delete;
   QString address() const { return "127.0.0.1:" + QString::number(port_); }
   int port() const { return port_; }
+  QProcess& process() { return process_; }
 
  private:
   QProcess process_;
