@@ -186,7 +186,19 @@ TrackingResult evaluateTracking(Plant& plant, const DifferentiableMap& model,
     }
     // the command for the middle of this interval, led by the arm's lag
     const double t_mid = t_cmd + 0.5 * control_dt;
-    Eigen::Vector2d lead = r.lead_s.cwiseProduct(path.velocity(t_mid));
+    // The lag inverse x + T x' is trusted only while omega T <= 1 (omega: the path's local
+    // angular rate): beyond it the command outruns the path by more than sqrt(2) of its own
+    // excursion and leaves the region the model was trained on (the 1 s and 2 s circles diverged
+    // to 99 mm with the full lead). Straight paths (omega = 0) keep the full lead.
+    const Eigen::Vector2d v = path.velocity(t_mid);
+    const double turn_rate_per_s =
+        v.norm() > 0.0
+            ? (path.velocity(t_mid + control_dt) - path.velocity(t_mid - control_dt)).norm() /
+                  (2.0 * control_dt * v.norm())
+            : 0.0;
+    Eigen::Vector2d lead_s = r.lead_s;
+    if (turn_rate_per_s > 0.0) lead_s = lead_s.cwiseMin(1.0 / turn_rate_per_s);
+    Eigen::Vector2d lead = lead_s.cwiseProduct(v);
     if (lead.norm() > kMaxLeadOffset_m) lead *= kMaxLeadOffset_m / lead.norm();
     const Eigen::Vector2d x_cmd = path.at(t_mid) + lead;
     const Eigen::VectorXd u_ff = solvePolicy(model, x_cmd, policy).u;
