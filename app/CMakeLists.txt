@@ -1,4 +1,5 @@
 add_executable(equilibria main.cpp cli.h application.cpp cli_common.cpp cli_settle.cpp cli_run.cpp
+  cli_signals.h cli_signals.cpp
   cli_robot.cpp cli_stiffen.cpp beyond_report.h)
 # sweeps: one process per run, locally or as a Slurm job array, and their collected summary
 target_sources(equilibria PRIVATE cli_sweep_plan.h cli_sweep_plan.cpp cli_sweep.cpp

@@ -4,6 +4,7 @@
 // the paper's values beside ours. Runs go in parallel, one plant per worker thread.
 #include <QDir>
 #include <QFile>
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QStringList>
@@ -19,6 +20,7 @@
 #include <thread>
 
 #include "app/cli.h"
+#include "app/cli_signals.h"
 #include "app/run_manifest.h"
 #include "app/compare_report.h"
 #include "app/run_files.h"
@@ -70,8 +72,10 @@ int costRank(Method m) {
 
 /// Babbles one method with one seed on its own plant and writes its files into `abs_dir`, with
 /// a journal there; `resume`: continues the journal's run, or returns a finished run's result.
+/// A stop signal (cli_signals.h) ends the run after the sample in flight: `*interrupted` is
+/// set, the journal holds every sample so far, and no result file is written.
 CompareRun runOne(const Project& project, Method method, const QString& abs_dir, bool resume,
-                 const std::function<void(const std::string&)>& log) {
+                 const std::function<void(const std::string&)>& log, bool* interrupted) {
   CompareRun res;
   res.method = method;
   res.seed = project.seed;
@@ -116,7 +120,8 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
   const Babbler& babbler = engine.babbler();
   engine.runToEnd([&](const EngineStep& step) {
     if (!step.report.usable) ++res.failed_samples;
-    if (!step.evaluated) return true;
+    // a stop signal: this sample is journaled; the run stops before the next one
+    if (!step.evaluated) return !StopSignals::requested();
     const ReachSummary& s = step.summary;
     char line[256];
     std::snprintf(line, sizeof line,
@@ -125,8 +130,15 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
                   s.mean_error_mm, s.sd_error_mm, s.mean_stimulation, s.zero_component_count,
                   s.failed, secondsSince(t0));
     log(line);
-    return true;
+    return !StopSignals::requested();
   });
+  if (!engine.finished() && StopSignals::requested()) {
+    *interrupted = true;
+    res.samples = static_cast<int>(babbler.dataset().samples.size());
+    log("[" + tag + "] " + StopSignals::description() + " at " + std::to_string(res.samples) +
+        " samples; the journal holds them");
+    return res;
+  }
   const GridEvaluation last = engine.evaluateGridNow();
   res.samples = static_cast<int>(babbler.dataset().samples.size());
   res.curve = engine.curve();
@@ -268,12 +280,21 @@ int compareCommand(const std::vector<std::string>& args) {
     std::lock_guard<std::mutex> lock(log_mutex);
     std::fprintf(stderr, "%s\n", line.c_str());
   };
+  // SIGINT / SIGTERM: every worker finishes its sample in flight, no new run starts, and
+  // report.json says "interrupted" with the command that resumes (a second signal: at once)
+  const StopSignals stop_signals;
+  std::vector<char> interrupted(queue.size(), 0), started(queue.size(), 0);
   const auto t_start = std::chrono::steady_clock::now();
   auto worker = [&] {
     for (size_t i = next++; i < queue.size(); i = next++) {
+      if (StopSignals::requested()) break;
+      started[i] = 1;
       try {
+        bool stopped = false;
         results[i] = runOne(queue[i].project, queue[i].method, dir + "/" + queue[i].rel_dir,
-                            resume, log);
+                            resume, log, &stopped);
+        interrupted[i] = stopped ? 1 : 0;
+        if (stopped) continue;
         results[i].dir = queue[i].rel_dir;
         if (!results[i].ok) errors[i] = results[i].failure;
       } catch (const std::exception& e) {
@@ -286,6 +307,38 @@ int compareCommand(const std::vector<std::string>& args) {
   for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   const double wall_s = secondsSince(t_start);
+  const QString report_path = dir + "/report.json";
+  if (StopSignals::requested()) {
+    std::string resume_command = "equilibria compare";
+    for (const std::string& a : args) resume_command += " " + a;
+    if (!resume) resume_command += " --resume";
+    QJsonArray runs_json;
+    int finished = 0;
+    for (size_t i = 0; i < queue.size(); ++i) {
+      const bool done = started[i] && !interrupted[i] && errors[i].empty() && results[i].ok;
+      finished += done ? 1 : 0;
+      runs_json.append(QJsonObject{
+          {"dir", queue[i].rel_dir},
+          {"status", !started[i] ? "not started" : interrupted[i] ? "interrupted"
+                     : done ? "finished" : "failed"},
+          {"samples", started[i] ? results[i].samples : 0}});
+    }
+    const std::string why = StopSignals::description();
+    writeTextFile(report_path,
+                  QJsonDocument(QJsonObject{{"command", "compare"},
+                                            {"status", "interrupted"},
+                                            {"message", QString::fromStdString(why)},
+                                            {"resume", QString::fromStdString(resume_command)},
+                                            {"runs", runs_json}})
+                      .toJson());
+    std::fprintf(stderr, "compare: %s; %d of %zu runs finished, the others' journals hold their "
+                 "samples (%s/runs/*/journal.eqj)\n", why.c_str(), finished, queue.size(),
+                 out.c_str());
+    std::fprintf(stderr, "compare: to continue it: %s\n", resume_command.c_str());
+    return StopSignals::exitCode();
+  }
+  // a finished comparison: the report of an earlier interrupted attempt is out of date
+  QFile::remove(report_path);
 
   std::vector<CompareRun> runs(queue.size());
   for (size_t i = 0; i < queue.size(); ++i) {

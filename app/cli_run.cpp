@@ -16,6 +16,7 @@
 
 #include "app/beyond_report.h"
 #include "app/cli.h"
+#include "app/cli_signals.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/paper_results.h"
 #include "core/eval/training_metrics.h"
@@ -92,44 +93,6 @@ PaperGrid paperGrid(const Project& p) {
   // the pneumatic robot (and a remote robot)
   return {paper::kRobotGridMeanErrorMm, paper::kRobotGridSdErrorMm, "-"};
 }
-
-// SIGINT / SIGTERM: the first finishes the sample in flight and stops cleanly (journal,
-// report.json "interrupted", exit 130 / 143); a second one stops at once (the journal holds
-// every sample up to the one in flight, each record synced).
-std::atomic<int> g_stop_signal{0};
-
-extern "C" void onStopSignal(int signal_number) {
-  if (g_stop_signal.load() != 0) {
-    std::signal(signal_number, SIG_DFL);
-    std::raise(signal_number);
-    return;
-  }
-  g_stop_signal.store(signal_number);
-}
-
-/// Installs the handlers for the life of a run and restores the previous ones.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal.store(0);
-    struct sigaction action {};
-    action.sa_handler = onStopSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previous_int_);
-    sigaction(SIGTERM, &action, &previous_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &previous_int_, nullptr);
-    sigaction(SIGTERM, &previous_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-  static int received() { return g_stop_signal.load(); }
-
- private:
-  struct sigaction previous_int_ {};
-  struct sigaction previous_term_ {};
-};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -268,14 +231,10 @@ int runCommand(const std::vector<std::string>& args) {
                  "(dataset.csv, trained-project.json, %s)\n", n, dir.toStdString().c_str(),
                  kJournalFileName);
     std::fprintf(stderr, "equilibria run: to continue it: %s\n", resume_command.c_str());
-    const int signal_number = StopSignals::received();
-    if (signal_number == 0) return 1;
-    return signal_number == SIGTERM ? 143 : 130;
+    return StopSignals::requested() ? StopSignals::exitCode() : 1;
   };
-  auto stopRequested = [] { return StopSignals::received() != 0; };
-  auto stoppedBy = [] {
-    return std::string("stopped by ") + (StopSignals::received() == SIGTERM ? "SIGTERM" : "SIGINT");
-  };
+  auto stopRequested = [] { return StopSignals::requested(); };
+  auto stoppedBy = [] { return StopSignals::description(); };
   std::string failure;
   if (!engine.initialise(&failure)) {
     if (!plant.fault().ok()) return saveSoFar(plant.fault().message);

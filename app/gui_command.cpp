@@ -88,6 +88,8 @@ int guiCommand(const std::vector<std::string>& args) {
   if (!screenshot.empty()) {
     const int steps = steps_text.empty() ? 120 : std::stoi(steps_text);
     window.setPromptOnClose(false);
+    // a scripted tour is not the user's work: no journal beside the project, no recovery offer
+    window.session()->setJournaling(false);
     const std::string hold = optionValue(args, "--hold");
     tour = std::make_unique<eq::ScreenshotTour>(&window, QString::fromStdString(screenshot), steps,
                                                 hold.empty() ? 0.0 : std::stod(hold));

@@ -2,6 +2,7 @@
 // closing with unsaved changes, the manual and the About box.
 #include <QCloseEvent>
 #include <QCoreApplication>
+#include <QDateTime>
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDir>
@@ -9,6 +10,7 @@
 #include <QFileInfo>
 #include <QMenu>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTextBrowser>
@@ -29,11 +31,13 @@ void MainWindow::openProject(const QString& path) {
 }
 
 void MainWindow::newFromTemplate(const QString& template_path) {
-  if (dirty_ && prompt_on_close_ &&
+  const bool asked = dirty_ && prompt_on_close_;
+  if (asked &&
       QMessageBox::question(this, tr("Unsaved changes"),
                             tr("Discard the unsaved changes of %1?").arg(project_name_)) != QMessageBox::Yes)
     return;
   host_->cancel();
+  leaveSession(asked);
   pending_template_ = true;
   host_->openProject(template_path);
 }
@@ -41,13 +45,50 @@ void MainWindow::newFromTemplate(const QString& template_path) {
 void MainWindow::saveProjectAs(const QString& path) { host_->saveProject(QFileInfo(path).absoluteFilePath()); }
 
 void MainWindow::openDialog() {
-  if (dirty_ && prompt_on_close_ &&
+  const bool asked = dirty_ && prompt_on_close_;
+  if (asked &&
       QMessageBox::question(this, tr("Unsaved changes"),
                             tr("Discard the unsaved changes of %1?").arg(project_name_)) != QMessageBox::Yes)
     return;
   const QString dir = path_.isEmpty() ? projectsDir() : QFileInfo(path_).absolutePath();
   const QString path = QFileDialog::getOpenFileName(this, tr("Open project"), dir, tr(kFilter));
-  if (!path.isEmpty()) openProject(path);
+  if (path.isEmpty()) return;
+  leaveSession(asked);
+  openProject(path);
+}
+
+void MainWindow::leaveSession(bool discarded) {
+  // unsaved work the user was not asked about keeps its journal (offered again on opening)
+  if (discarded || !dirty_) host_->discardJournal();
+}
+
+void MainWindow::offerRecovery(const RecoveryOffer& offer) {
+  const QString file = QFileInfo(offer.project_path).fileName();
+  auto* box = new QMessageBox(QMessageBox::Question, tr("Recover the interrupted session?"),
+                              tr("The last session of %1 was interrupted before it was saved.")
+                                  .arg(file),
+                              QMessageBox::NoButton, this);
+  box->setObjectName("recovery");
+  box->setInformativeText(
+      tr("Its journal holds %1 samples (the saved project %2), last written %3.\n\n"
+         "Recover replays the journal: the dataset, the network and the error curve as they were "
+         "(this retrains on every sample, like the run did). Otherwise the saved project opens "
+         "and the journal is kept aside as a .declined file.")
+          .arg(offer.journal_samples).arg(offer.project_samples)
+          .arg(QDateTime::fromString(offer.journal_time, Qt::ISODate).toString("yyyy-MM-dd HH:mm:ss")));
+  box->setDetailedText(tr("Journal: %1").arg(offer.journal_path));
+  QPushButton* recover = box->addButton(tr("Recover"), QMessageBox::AcceptRole);
+  box->addButton(tr("Open the saved project"), QMessageBox::RejectRole);
+  box->setDefaultButton(recover);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  connect(box, &QMessageBox::finished, this, [this, box, recover, offer] {
+    if (box->clickedButton() == recover)
+      host_->recoverJournal(offer.journal_path, offer.project_path);
+    else
+      host_->setJournalAside(offer.journal_path);
+  });
+  box->open();  // window-modal, the event loop (and the worker's status) keep running
+  emit recoveryOffered(offer);
 }
 
 bool MainWindow::save() {
@@ -158,6 +199,9 @@ void MainWindow::closeEvent(QCloseEvent* event) {
       return event->ignore();
     }
   }
+  // saved or discarded: nothing is left to recover (unsaved work not asked about keeps its journal)
+  if ((!dirty_ || (prompt_on_close_ && !close_after_save_)) && host_->worker())
+    host_->worker()->discardJournalAtExit();
   QSettings settings;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState());

@@ -56,6 +56,9 @@ void MainWindow::connectSession() {
     last_error_ = message;
     statusBar()->showMessage(message, 10000);
   });
+  connect(w, &SessionWorker::notice, this,
+          [this](const QString& message) { statusBar()->showMessage(message, 15000); });
+  connect(w, &SessionWorker::recoveryAvailable, this, &MainWindow::offerRecovery);
   connect(w, &SessionWorker::loadFailed, this, [this](const QString& path, const QString& message) {
     pending_template_ = false;
     last_error_ = message;
@@ -176,7 +179,7 @@ void MainWindow::showSession(const SessionSnapshot& s) {
   reach_->setModelState(samples_, history_dependent_plant_);
   updateEvaluationActions(s.settings);
   if (!s.after_reset) undo_->clear();  // a reset keeps the edits undoable
-  dirty_ = s.after_reset;
+  dirty_ = s.after_reset || s.recovered;  // a recovered session is not saved yet
   updateTitle();  // the file's name, also when the modified flag did not change
   // a first-time user: what to do first
   const QString hint = samples_ < ReachPanel::kFewSamples

@@ -83,6 +83,9 @@ class MainWindow : public QMainWindow {
   /// The last phase of a reach was shown (the animation ended).
   void reachShown(const eq::ReachPhase& phase);
   void projectSaved(const QString& path);
+  /// An opened project had an interrupted session; the recovery question is shown (a
+  /// QMessageBox named "recovery": Recover / Open the saved project).
+  void recoveryOffered(const eq::RecoveryOffer& offer);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -126,6 +129,11 @@ class MainWindow : public QMainWindow {
   void showManual();
   void openSweepDialog();  // gui_sweep_view.cpp
   void showError(const QString& title, const QString& message);
+  /// Asks whether to recover an interrupted session (non-modal; the answer goes to the worker).
+  void offerRecovery(const RecoveryOffer& offer);
+  /// The open session is left (another project, a template): its journal goes when the user
+  /// discarded its changes or it has none.
+  void leaveSession(bool discarded);
 
   SessionHost* host_{nullptr};
   ReachPlayer* player_{nullptr};

@@ -206,6 +206,7 @@ JournalContents readJournal(const std::string& path) {
                                  ", this build reads version " + std::to_string(kJournalVersion));
       j.settings = record.value("settings").toObject();
       j.method = record.value("method").toString().toStdString();
+      j.base = record.value("base").toObject();
       have_header = true;
     } else if (type == "sample") {
       const int index = record.value("index").toInt(-1);
@@ -226,6 +227,9 @@ JournalContents readJournal(const std::string& path) {
     } else if (type == "grid") {
       j.curve.emplace_back(record.value("samples").toInt(),
                            parseSummary(record.value("summary").toObject(), where));
+    } else if (type == "edit") {
+      j.edits.push_back({record.value("samples").toInt(), record.value("key").toString(),
+                         record.value("value")});
     } else if (type == "end") {
       j.finished = true;
     } else {
@@ -239,15 +243,17 @@ JournalContents readJournal(const std::string& path) {
 }
 
 JournalWriter::JournalWriter(const std::string& path, const QJsonObject& settings,
-                             const std::string& method)
+                             const std::string& method, const QJsonObject& base)
     : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) ioError(path, "cannot create the journal");
-  appendRecord({{"type", "header"},
-                {"format", kJournalFormat},
-                {"version", kJournalVersion},
-                {"method", QString::fromStdString(method)},
-                {"settings", settings}});
+  QJsonObject header{{"type", "header"},
+                     {"format", kJournalFormat},
+                     {"version", kJournalVersion},
+                     {"method", QString::fromStdString(method)},
+                     {"settings", settings}};
+  if (!base.isEmpty()) header.insert("base", base);
+  appendRecord(header);
   // the new file's directory entry must survive a power cut too
   const std::string dir =
       path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
@@ -354,6 +360,10 @@ void JournalWriter::appendSample(int index, const Sample& s) {
 
 void JournalWriter::appendCurvePoint(int samples, const ReachSummary& summary) {
   appendRecord({{"type", "grid"}, {"samples", samples}, {"summary", summaryRecord(summary)}});
+}
+
+void JournalWriter::appendEdit(int samples, const QString& key, const QJsonValue& value) {
+  appendRecord({{"type", "edit"}, {"samples", samples}, {"key", key}, {"value", value}});
 }
 
 void JournalWriter::appendEnd() {

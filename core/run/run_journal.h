@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 #include <QJsonObject>
+#include <QJsonValue>
+#include <QString>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -28,6 +30,14 @@ constexpr const char* kJournalFileName = "journal.eqj";
 /// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320) of `size` bytes.
 std::uint32_t crc32(const char* data, std::size_t size);
 
+/// A setting edited while the run went (the workbench's journal): `key` (dotted, see
+/// core/session/setting_fields.h) took `value` when the dataset held `samples` samples.
+struct JournalEdit {
+  int samples{0};
+  QString key;
+  QJsonValue value;
+};
+
 /// What a journal holds once read: the settings it was started with, the samples and curve
 /// points in order, and whether the run finished.
 struct JournalContents {
@@ -35,6 +45,10 @@ struct JournalContents {
   std::string method{"ours"};
   std::vector<Sample> samples;      ///< index 0: the u0 sample
   std::vector<std::pair<int, ReachSummary>> curve;  ///< (dataset size, grid summary)
+  /// The workbench's journal: the project document (with its state) the session started from,
+  /// and the settings edited since, in order. Empty for the CLI's journals.
+  QJsonObject base;
+  std::vector<JournalEdit> edits;
   bool finished{false};             ///< an "end" record: the run and its files are complete
   bool has_header{true};            ///< false: the file is empty or its header torn (a kill
                                     ///< right at the start): nothing was recorded
@@ -61,8 +75,10 @@ JournalContents readJournal(const std::string& path);
 /// sample in flight too. Not thread-safe: one thread appends.
 class JournalWriter {
  public:
-  /// Creates `path` (replacing any file there) with a header record.
-  JournalWriter(const std::string& path, const QJsonObject& settings, const std::string& method);
+  /// Creates `path` (replacing any file there) with a header record. `base`: the project
+  /// document a workbench session started from (header field `base`; empty: none).
+  JournalWriter(const std::string& path, const QJsonObject& settings, const std::string& method,
+                const QJsonObject& base = {});
   /// Opens an existing journal to append, cutting it to `valid_bytes` (drops a torn tail).
   JournalWriter(const std::string& path, std::int64_t valid_bytes);
   JournalWriter(const JournalWriter&) = delete;
@@ -74,6 +90,8 @@ class JournalWriter {
   void waitDurable();
   void appendSample(int index, const Sample& sample);
   void appendCurvePoint(int samples, const ReachSummary& summary);
+  /// A setting edited between samples (the workbench), at dataset size `samples`.
+  void appendEdit(int samples, const QString& key, const QJsonValue& value);
   /// The run and its output files are complete (durable when it returns).
   void appendEnd();
   /// Wall time the caller spent in writes and waiting for syncs so far [s] (what the journal

@@ -4,6 +4,7 @@ add_library(eq_session STATIC
   guarded_plant.h guarded_plant.cpp
   setting_fields.h setting_fields.cpp
   session_worker.h session_state.h session_worker.cpp session_jobs.cpp session_compare.cpp
+  session_recovery.cpp
   session_host.h session_host.cpp
   reach_player.h reach_player.cpp)
 add_library(eq::session ALIAS eq_session)

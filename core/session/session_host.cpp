@@ -76,4 +76,17 @@ void SessionHost::evaluateStiffness() {
   post([w = worker_] { w->evaluateStiffness(); });
 }
 
+void SessionHost::recoverJournal(const QString& journal_path, const QString& project_path) {
+  post([w = worker_, journal_path, project_path] { w->recoverJournal(journal_path, project_path); });
+}
+void SessionHost::setJournalAside(const QString& journal_path) {
+  post([w = worker_, journal_path] { w->setJournalAside(journal_path); });
+}
+void SessionHost::discardJournal() {
+  post([w = worker_] { w->discardJournal(); });
+}
+void SessionHost::setJournaling(bool on) {
+  post([w = worker_, on] { w->setJournaling(on); });
+}
+
 }  // namespace eq

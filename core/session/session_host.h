@@ -48,6 +48,11 @@ class SessionHost : public QObject {
   void evaluateCircle();
   void evaluateStiffness();
   void compareMethods();
+  // the session's journal (SessionWorker::recoverJournal and friends)
+  void recoverJournal(const QString& journal_path, const QString& project_path);
+  void setJournalAside(const QString& journal_path);
+  void discardJournal();
+  void setJournaling(bool on);
 
  private:
   template <typename F>

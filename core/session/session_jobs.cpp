@@ -245,7 +245,10 @@ void SessionWorker::processNullspace() {
 
 // ---------------------------------------------------------------- evaluations
 
-GridEvaluation SessionWorker::runGrid() { return session_->engine->evaluateGridNow(false); }
+GridEvaluation SessionWorker::runGrid() {
+  ensureJournal();  // the grid point goes to the journal (a recovery shows it in the curve)
+  return session_->engine->evaluateGridNow(false);
+}
 
 void SessionWorker::evaluateGrid() {
   if (!session_ || shutdown_.load()) return;

@@ -16,6 +16,9 @@ struct SessionWorker::Session {
   std::unique_ptr<ExperimentEngine> engine;  ///< the run: learner, grid schedule, curve, ETA
   Babbler* babbler{nullptr};              ///< the engine's learner (engine->babbler())
   PlantSnapshot rest, u0_posture;
+  /// The project document the session was built from (with dataset and network): the base of
+  /// its journal, from which a recovery rebuilds it before replaying the journal.
+  QJsonObject base_document;
 
   // the current reach target and the stimulation that holds it (base of co-contraction)
   bool has_target{false};

@@ -1,5 +1,9 @@
 #include "core/session/session_types.h"
 
+#include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QStandardPaths>
 #include <mutex>
 
 namespace eq {
@@ -9,7 +13,7 @@ template <typename... T>
 constexpr bool queueable() { return ((alignof(T) <= 16) && ...); }
 static_assert(queueable<Project, SessionSnapshot, StepSnapshot, RunStatus, ReachRequest, ReachPhase,
                         NullspaceRequest, NullspaceState, EvaluationSnapshot, PlantSnapshot,
-                        HistoryEntry>(),
+                        HistoryEntry, RecoveryOffer>(),
               "a session signal type needs more than 16-byte alignment (a fixed-size Eigen member?)");
 
 void registerSessionTypes() {
@@ -26,7 +30,19 @@ void registerSessionTypes() {
     qRegisterMetaType<eq::EvaluationSnapshot>("eq::EvaluationSnapshot");
     qRegisterMetaType<eq::PlantSnapshot>("eq::PlantSnapshot");
     qRegisterMetaType<eq::HistoryEntry>("eq::HistoryEntry");
+    qRegisterMetaType<eq::RecoveryOffer>("eq::RecoveryOffer");
   });
+}
+
+QString workbenchJournalPath(const QString& project_path) {
+  if (project_path.isEmpty()) {
+    // one per process: a second untitled project in the same window replaces the first's
+    const QString dir =
+        QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/journals";
+    return dir + QString("/untitled-%1.journal.eqj").arg(QCoreApplication::applicationPid());
+  }
+  const QFileInfo f(project_path);
+  return f.absoluteDir().filePath(f.completeBaseName() + ".journal.eqj");
 }
 
 Project settingsOnly(const Project& p) {

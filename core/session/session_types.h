@@ -24,6 +24,7 @@ struct SessionSnapshot {
   Project settings;            ///< dataset and network stripped; history kept
   QString file_path;           ///< empty for an unsaved project
   bool after_reset{false};     ///< a learner reset (the dataset differs from the file)
+  bool recovered{false};       ///< rebuilt from the journal of an interrupted session
   PlantInfo info;
   bool initialised{false};     ///< the learner has x0 and a model
   Eigen::Vector2d x0_m{Eigen::Vector2d::Zero()};
@@ -141,6 +142,21 @@ struct EvaluationSnapshot {
   QString message;
 };
 
+/// An interrupted session found when a project was opened: its journal holds more samples than
+/// the saved project and was written after it (SessionWorker::recoveryAvailable).
+struct RecoveryOffer {
+  QString project_path;
+  QString journal_path;
+  int journal_samples{0};      ///< samples in the journal
+  int project_samples{0};      ///< samples in the saved project
+  QString journal_time;        ///< when the journal was last written (local time, ISO 8601)
+};
+
+/// Where the workbench journals a session (docs/journal-format.md): beside its project file,
+/// `DIR/NAME.journal.eqj` for `DIR/NAME.json`; for an untitled project (empty path) in the
+/// application's data directory, `<AppDataLocation>/journals/untitled-<pid>.journal.eqj`.
+QString workbenchJournalPath(const QString& project_path);
+
 /// Registers the types above for queued connections. Idempotent. Each type is at most 16-byte
 /// aligned (checked at compile time), as Qt's queued connections require.
 void registerSessionTypes();
@@ -161,3 +177,4 @@ Q_DECLARE_METATYPE(eq::NullspaceState)
 Q_DECLARE_METATYPE(eq::EvaluationSnapshot)
 Q_DECLARE_METATYPE(eq::PlantSnapshot)
 Q_DECLARE_METATYPE(eq::HistoryEntry)
+Q_DECLARE_METATYPE(eq::RecoveryOffer)

@@ -2,6 +2,7 @@
 // Reaches, co-contraction and evaluations are in session_jobs.cpp.
 #include "core/session/session_worker.h"
 
+#include <QFile>
 #include <QFileInfo>
 #include <chrono>
 #include <exception>
@@ -14,7 +15,12 @@ namespace eq {
 
 SessionWorker::SessionWorker(QObject* parent) : QObject(parent) { registerSessionTypes(); }
 
-SessionWorker::~SessionWorker() = default;
+SessionWorker::~SessionWorker() {
+  session_.reset();  // its engine refers to the journal
+  if (!journal_) return;
+  journal_.reset();
+  if (discard_journal_at_exit_.load()) QFile::remove(journal_path_);
+}
 
 void SessionWorker::requestCancel() { cancel_generation_.fetch_add(1); }
 
@@ -56,10 +62,11 @@ void SessionWorker::idle() {
 
 // ---------------------------------------------------------------- session lifecycle
 
-std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project project,
-                                                                    QString* error) {
+std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(
+    Project project, QString* error, const JournalContents* replay, JournalWriter* journal) {
   auto s = std::make_unique<Session>();
   try {
+    s->base_document = projectToJson(project);
     s->plant = std::make_unique<GuardedPlant>(makePlant(project));
     s->plant->setAbort([this] { return aborting(); });
     const int m = s->plant->info().controlCount();
@@ -69,6 +76,8 @@ std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project proj
     if (project.babbling.model.training.threads == 0) project.babbling.model.training.threads = 1;
     s->engine = std::make_unique<ExperimentEngine>(*s->plant, project);
     s->babbler = &s->engine->babbler();
+    if (journal) s->engine->attachJournal(journal);
+    if (replay) s->engine->replay(*replay);
     if (!project.dataset.samples.empty()) {
       // continue a saved session: its dataset and network (retrained if it has none)
       ForwardModel model = makeForwardModel(m, project.x0_m, project.babbling.model, project.seed);
@@ -96,16 +105,22 @@ std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project proj
 }
 
 void SessionWorker::install(std::unique_ptr<Session> session, const QString& path,
-                            bool after_reset) {
+                            bool after_reset, std::unique_ptr<JournalWriter> journal,
+                            bool recovered) {
   // a new session ends the previous one's run
   run_total_ = run_done_ = 0;
   paused_ = false;
   ++run_generation_;
   session_ = std::move(session);
   path_ = path;
+  // and its journal (the file stays: a new one replaces it at the new session's first change)
+  journal_ = std::move(journal);
+  journal_path_ = journal_ ? QString::fromStdString(journal_->path()) : QString();
+  journal_failed_ = false;
   babbling_wall_s_.store(0.0);
   SessionSnapshot s = snapshot();
   s.after_reset = after_reset;
+  s.recovered = recovered;
   emit sessionChanged(s);
   idle();
 }
@@ -145,7 +160,9 @@ void SessionWorker::openProject(const QString& path) {
     idle();
     return;
   }
+  const int project_samples = static_cast<int>(s->babbler->dataset().samples.size());
   install(std::move(s), path);
+  checkRecovery(path, project_samples);
 }
 
 void SessionWorker::setProject(const Project& project, const QString& path) {
@@ -171,6 +188,9 @@ void SessionWorker::saveProject(const QString& path) {
   try {
     eq::saveProject(p, path.toStdString());
     path_ = path;
+    // the journal goes on (a recovery replays from the session's base, which the save does not
+    // change); now older than the project with as many samples, it offers no recovery
+    moveJournalTo(path);
     emit saved(path);
   } catch (const std::exception& e) {
     emit saveFailed(path, QString::fromStdString(e.what()));
@@ -255,6 +275,7 @@ void SessionWorker::babbleNext() {
     idle();
     return;
   }
+  ensureJournal();  // before the first sample of the session
   // one sample, then (every K samples) the grid evaluation of the error curve: the engine
   ExperimentEngine& engine = *session_->engine;
   const auto t0 = std::chrono::steady_clock::now();
@@ -316,34 +337,52 @@ void SessionWorker::babbleNext() {
 
 // ---------------------------------------------------------------- settings
 
+bool SessionWorker::applySettingTo(Session& s, const QString& key, const QJsonValue& value,
+                                   HistoryEntry* entry) {
+  const QJsonValue before = settingValue(s.project, key);
+  if (before == value) return false;
+  Project next = withSetting(s.project, key, value);
+  Babbler& b = *s.babbler;
+  s.engine->setBabblingConfig(next.babbling);
+  if (next.babbling.model.mlp.hidden_sizes != s.project.babbling.model.mlp.hidden_sizes) {
+    // a new architecture: a fresh network, trained on the dataset so far
+    ForwardModel model = makeForwardModel(s.plant->info().controlCount(), b.x0(),
+                                          next.babbling.model, next.seed);
+    b.restore(b.dataset(), std::move(model), b.x0());
+    b.retrain();
+  }
+  next.history = s.project.history;
+  next.x0_m = s.project.x0_m;
+  s.project = next;
+  if (key.startsWith("evaluation.")) s.engine->setEvaluationConfig(next.evaluation);
+  QString note = key + ": " + settingText(before) + " -> " + settingText(value);
+  if (key == "seed") note += " (applies at the next reset)";
+  *entry = {static_cast<int>(b.dataset().samples.size()), "setting", 0, 0, 0,
+            note.toStdString()};
+  return true;
+}
+
 void SessionWorker::applySetting(const QString& key, const QJsonValue& value) {
   if (!session_ || shutdown_.load()) return;
-  const QJsonValue before = settingValue(session_->project, key);
-  if (before == value) return;
+  if (settingValue(session_->project, key) == value) return;
+  ensureJournal();  // its header holds the settings before the edit
+  HistoryEntry entry;
   try {
-    Project next = withSetting(session_->project, key, value);
-    Babbler& b = *session_->babbler;
-    session_->engine->setBabblingConfig(next.babbling);
-    if (next.babbling.model.mlp.hidden_sizes != session_->project.babbling.model.mlp.hidden_sizes) {
-      // a new architecture: a fresh network, trained on the dataset so far
-      ForwardModel model = makeForwardModel(session_->plant->info().controlCount(), b.x0(),
-                                            next.babbling.model, next.seed);
-      b.restore(b.dataset(), std::move(model), b.x0());
-      b.retrain();
-    }
-    next.history = session_->project.history;
-    next.x0_m = session_->project.x0_m;
-    session_->project = next;
-    if (key.startsWith("evaluation.")) session_->engine->setEvaluationConfig(next.evaluation);
+    if (!applySettingTo(*session_, key, value, &entry)) return;
   } catch (const std::exception& e) {
     emit failed(QString::fromStdString(e.what()));
     emit settingsChanged(session_->project);  // views fall back to the value in force
     return;
   }
-  QString note = key + ": " + settingText(before) + " -> " + settingText(value);
-  if (key == "seed") note += " (applies at the next reset)";
-  appendHistory({static_cast<int>(session_->babbler->dataset().samples.size()), "setting", 0, 0,
-                 0, note.toStdString()});
+  // a recovery replays the edit before the next sample, as it happened here
+  if (journal_) {
+    try {
+      journal_->appendEdit(entry.samples, key, value);
+    } catch (const std::exception& e) {
+      emit failed(QString("journal: %1").arg(e.what()));
+    }
+  }
+  appendHistory(entry);
   emit settingsChanged(session_->project);
 }
 

@@ -8,6 +8,7 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <csignal>
 
 #include "tests/support/run_equilibria.h"
 
@@ -16,10 +17,39 @@ using eq_test::Result;
 Result run(const QStringList& args) { return eq_test::runEquilibria(args); }
 const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
 
+QByteArray readFile(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+/// Sample records in each run's journal under DIR/runs (0 for a run without one yet).
+std::vector<int> journalSamples(const QString& dir, const QStringList& runs) {
+  std::vector<int> n;
+  for (const QString& r : runs) n.push_back(readFile(dir + "/runs/" + r + "/journal.eqj")
+                                                .count("\"type\":\"sample\""));
+  return n;
+}
+
+/// compare.json without what differs between two equal comparisons (wall and CPU times).
+QJsonObject compareNumbers(const QString& dir);
+
 QJsonObject readJson(const QString& path) {
   QFile f(path);
   f.open(QIODevice::ReadOnly);
   return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+QJsonObject compareNumbers(const QString& dir) {
+  QJsonObject o = readJson(dir + "/compare.json");
+  for (const char* k : {"wall_s", "sum_of_run_s", "cpu_s"}) o.remove(k);
+  QJsonArray runs;
+  for (const QJsonValue& v : o.value("runs").toArray()) {
+    QJsonObject r = v.toObject();
+    r.remove("timing");
+    runs.append(r);
+  }
+  o.insert("runs", runs);
+  return o;
 }
 
 /// A PNG that opens, has the asked size and is not blank (several distinct colours).
@@ -67,6 +97,75 @@ class TestCompare : public QObject {
     QCOMPARE(summary.size(), 2);
     QCOMPARE(summary.at(0).toObject().value("method").toString(), QString("ours"));
     QVERIFY(!report.value("checks").toArray().isEmpty());
+  }
+
+  // SIGINT mid-comparison: both parallel runs finish their sample in flight, report.json says
+  // "interrupted" with the command that resumes, exit 130; a second SIGINT stops at once; and
+  // --resume then ends with the bits of a comparison that was never stopped
+  void stopSignalsStopEveryRunCleanlyAndResumeGivesTheSameBits() {
+    const QStringList args{"compare", kFast, "--methods", "ours,uniform", "--seeds", "3",
+                           "--samples", "60", "--set", "evaluation.evaluate_every=30",
+                           "--jobs", "2"};
+    const QStringList runs{"ours-seed3", "uniform-seed3"};
+    const QString ref = dir_.path() + "/cmp-ref", stopped = dir_.path() + "/cmp-stopped";
+    Result r = run(args + QStringList{"--out", ref});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+
+    // 1. one SIGINT once both runs have a few samples in their journals
+    auto startAndWait = [&](QProcess& p, const QStringList& extra, int at_least) {
+      p.start(EQ_BINARY_DIR "/app/equilibria", args + QStringList{"--out", stopped} + extra);
+      if (!p.waitForStarted()) return false;
+      while (!p.waitForFinished(5)) {
+        const std::vector<int> n = journalSamples(stopped, runs);
+        if (n[0] >= at_least && n[1] >= at_least) return true;
+      }
+      return false;  // finished before it could be stopped
+    };
+    QProcess first;
+    QVERIFY2(startAndWait(first, {}, 5), "the comparison ended before it could be stopped");
+    ::kill(static_cast<pid_t>(first.processId()), SIGINT);
+    QVERIFY(first.waitForFinished(120000));
+    const QString err = first.readAllStandardError();
+    QCOMPARE(first.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(first.exitCode(), 130);
+    const QJsonObject report = readJson(stopped + "/report.json");
+    QCOMPARE(report.value("status").toString(), QString("interrupted"));
+    QVERIFY(report.value("resume").toString().endsWith("--resume"));
+    QVERIFY2(err.contains("to continue it: equilibria compare") && err.contains("--resume"),
+             qPrintable(err));
+    QVERIFY(!QFile::exists(stopped + "/compare.json"));  // no summary of unfinished runs
+    const std::vector<int> at_stop = journalSamples(stopped, runs);
+    for (const QJsonValue& v : report.value("runs").toArray()) {
+      const QJsonObject o = v.toObject();
+      QCOMPARE(o.value("status").toString(), QString("interrupted"));
+      QVERIFY(o.value("samples").toInt() > 0 && o.value("samples").toInt() < 60);
+      // every sample of the run is in its journal, whole (the last byte ends a record)
+      const QString journal = stopped + "/" + o.value("dir").toString() + "/journal.eqj";
+      QVERIFY(readFile(journal).endsWith('\n'));
+      QCOMPARE(int(readFile(journal).count("\"type\":\"sample\"")), o.value("samples").toInt());
+    }
+
+    // 2. resumed, then two SIGINTs: the second stops it at once (killed by the signal)
+    QProcess second;
+    if (startAndWait(second, {"--resume"}, std::max(at_stop[0], at_stop[1]) + 3)) {
+      ::kill(static_cast<pid_t>(second.processId()), SIGINT);
+      ::kill(static_cast<pid_t>(second.processId()), SIGINT);
+      QVERIFY(second.waitForFinished(120000));
+      QCOMPARE(second.exitStatus(), QProcess::CrashExit);
+    } else {
+      QVERIFY(second.waitForFinished(120000));  // it finished first: nothing left to stop
+    }
+
+    // 3. resumed to the end: the same files as the comparison never stopped
+    r = run(args + QStringList{"--out", stopped, "--resume"});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY(!QFile::exists(stopped + "/report.json"));  // the interrupted report is gone
+    for (const QString& run_dir : runs)
+      for (const char* f : {"dataset.csv", "error_vs_samples.csv", "grid.csv"}) {
+        const QString a = ref + "/runs/" + run_dir + "/" + f, b = stopped + "/runs/" + run_dir + "/" + f;
+        QVERIFY2(!readFile(a).isEmpty() && readFile(a) == readFile(b), qPrintable(b));
+      }
+    QCOMPARE(compareNumbers(stopped), compareNumbers(ref));
   }
 
   void badMethodIsAUsageError() {

@@ -4,7 +4,10 @@
 // an untrained reach, no stale text after a switch, one unit for the progress.
 #include <QtTest>
 
+#include <QDateTime>
+#include <QDir>
 #include <QLabel>
+#include <QMessageBox>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QMenu>
@@ -86,6 +89,32 @@ std::vector<QPointF> csvPoints(const QString& csv, const QString& kind) {
   return points;
 }
 
+QByteArray fileBytes(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+// the file's modification time a minute back: a journal written now is newer
+void ageFile(const QString& path) {
+  QFile f(path);
+  if (f.open(QIODevice::ReadWrite))
+    f.setFileTime(QDateTime::currentDateTime().addSecs(-60), QFileDevice::FileModificationTime);
+}
+
+// the button of the open recovery question whose text is `text` (nullptr: no question)
+QAbstractButton* recoveryButton(QWidget& w, const QString& text) {
+  for (QMessageBox* box : w.findChildren<QMessageBox*>("recovery"))
+    for (QAbstractButton* b : box->buttons())
+      if (b->text() == text && box->isVisible()) return b;
+  return nullptr;
+}
+
+// the environment variable of the CLI, set for the whole test case, lifted for one test
+struct JournalingOn {
+  JournalingOn() { qunsetenv("EQ_NO_JOURNAL"); }
+  ~JournalingOn() { qputenv("EQ_NO_JOURNAL", "1"); }
+};
+
 // the worker's status on the test thread
 class StatusLog : public QObject {
  public:
@@ -114,6 +143,8 @@ class TestMainWindow : public QObject {
     QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings_dir_.path());
     QCoreApplication::setOrganizationName("EquilibriaTest");
     QCoreApplication::setApplicationName("EquilibriaTest");
+    // no journal beside the bundled projects: the recovery tests below journal in temp dirs
+    qputenv("EQ_NO_JOURNAL", "1");
   }
 
   void babbleThenClickATargetAndTheHandEndsOnIt() {
@@ -182,6 +213,120 @@ class TestMainWindow : public QObject {
     QFile fa(a), fb(b);
     QVERIFY(fa.open(QIODevice::ReadOnly) && fb.open(QIODevice::ReadOnly));
     QVERIFY(fa.readAll() == fb.readAll());
+  }
+
+  // issue 10: a session that dies before it is saved is recovered from its journal, bit for bit;
+  // declining keeps the journal aside; a saved project offers nothing
+  void anInterruptedSessionIsRecoveredBitForBit_data() {
+    QTest::addColumn<int>("base_samples");  // 0: from u0; else a saved project continued
+    QTest::newRow("from u0") << 0;
+    QTest::newRow("continuing a saved project") << 12;
+  }
+  void anInterruptedSessionIsRecoveredBitForBit() {
+    QFETCH(int, base_samples);
+    QTemporaryDir dir;
+    const QString project = dir.filePath("arm.json");
+    const QString journal = dir.filePath("arm.journal.eqj");
+    if (base_samples == 0) {
+      QVERIFY(QFile::copy(kFast, project));
+    } else {  // a saved project with a dataset and a network (no journal: EQ_NO_JOURNAL)
+      MainWindow w;
+      w.setPromptOnClose(false);
+      QVERIFY(openFast(w));
+      StatusLog log(w.session()->worker());
+      w.session()->runSteps(base_samples - 1);
+      QVERIFY(QTest::qWaitFor([&] { return log.steps == base_samples - 1 &&
+                                           log.last.activity == RunStatus::Activity::Idle; }, 60000));
+      QSignalSpy saved(&w, &MainWindow::projectSaved);
+      w.saveProjectAs(project);
+      QVERIFY(saved.wait(10000));
+    }
+    ageFile(project);
+    const JournalingOn journaling;
+    const QString reference = dir.filePath("reference.json"), backup = dir.filePath("crash.eqj");
+    const int babbled = 36;
+    {
+      // babble with a grid every 10 samples and an edit mid-run, then "crash": the journal as
+      // the killed process leaves it is kept, the session saved as the reference to compare
+      MainWindow w;
+      w.setPromptOnClose(false);
+      QSignalSpy ready(&w, &MainWindow::sessionReady);
+      w.openProject(project);
+      QVERIFY(ready.wait(60000));
+      StatusLog log(w.session()->worker());
+      w.session()->applySetting("evaluation.evaluate_every", 10);
+      w.session()->runSteps(babbled / 2);
+      QVERIFY(QTest::qWaitFor([&] { return log.steps == babbled / 2 &&
+                                           log.last.activity == RunStatus::Activity::Idle; }, 60000));
+      w.session()->applySetting("babbling.noise.sigma1", 0.05);
+      w.session()->runSteps(babbled / 2);
+      QVERIFY(QTest::qWaitFor([&] { return log.steps == babbled &&
+                                           log.last.activity == RunStatus::Activity::Idle; }, 60000));
+      QVERIFY(QFile::exists(journal));
+      QVERIFY(QFile::copy(journal, backup));
+      QSignalSpy saved(&w, &MainWindow::projectSaved);
+      w.saveProjectAs(reference);
+      QVERIFY(saved.wait(10000));
+    }  // destroyed without closing
+    const int total = base_samples + babbled + (base_samples == 0 ? 1 : 0);  // + the u0 sample
+    const QString recovered = dir.filePath("recovered.json");
+    QVERIFY(QFile::copy(backup, journal));
+    {
+      MainWindow w;
+      w.setPromptOnClose(false);
+      QSignalSpy offered(&w, &MainWindow::recoveryOffered);
+      QSignalSpy ready(&w, &MainWindow::sessionReady);
+      w.openProject(project);
+      QVERIFY(offered.wait(60000));
+      const RecoveryOffer offer = offered.last()[0].value<RecoveryOffer>();
+      QCOMPARE(offer.journal_samples, total);
+      QCOMPARE(offer.project_samples, base_samples);
+      QCOMPARE(QFileInfo(offer.journal_path).absoluteFilePath(), QFileInfo(journal).absoluteFilePath());
+      QAbstractButton* recover = recoveryButton(w, "Recover");
+      QVERIFY(recover);
+      QVERIFY(ready.count() == 1 || ready.wait(60000));  // the saved project first
+      recover->click();
+      QVERIFY(ready.wait(120000));  // the recovered session
+      QVERIFY(w.isDirty());
+      QCOMPARE(w.projectPath(), QFileInfo(project).absoluteFilePath());
+      QSignalSpy saved(&w, &MainWindow::projectSaved);
+      w.saveProjectAs(recovered);
+      QVERIFY(saved.wait(10000));
+    }
+    // the same dataset, network (bits: shortest round-trip decimals), history and settings
+    QVERIFY(!fileBytes(reference).isEmpty());
+    QCOMPARE(fileBytes(recovered), fileBytes(reference));
+    {
+      // saved: reopening offers nothing
+      MainWindow w;
+      w.setPromptOnClose(false);
+      QSignalSpy offered(&w, &MainWindow::recoveryOffered);
+      QSignalSpy ready(&w, &MainWindow::sessionReady);
+      w.openProject(recovered);
+      QVERIFY(ready.wait(60000));
+      QTest::qWait(300);
+      QCOMPARE(offered.count(), 0);
+    }
+    // declined: the saved project opens and the journal is kept aside, not deleted
+    QVERIFY(QFile::remove(journal) || !QFile::exists(journal));
+    QVERIFY(QFile::copy(backup, journal));
+    {
+      MainWindow w;
+      w.setPromptOnClose(false);
+      QSignalSpy offered(&w, &MainWindow::recoveryOffered);
+      QSignalSpy ready(&w, &MainWindow::sessionReady);
+      w.openProject(project);
+      QVERIFY(offered.wait(60000));
+      QAbstractButton* decline = recoveryButton(w, "Open the saved project");
+      QVERIFY(decline);
+      decline->click();
+      QVERIFY(QTest::qWaitFor([&] { return !QFile::exists(journal); }, 10000));
+      const QStringList aside = QDir(dir.path()).entryList({"arm.journal.declined-*.eqj"});
+      QCOMPARE(aside.size(), 1);
+      QCOMPARE(fileBytes(dir.filePath(aside[0])), fileBytes(backup));
+      QVERIFY(ready.count() == 1);
+      QVERIFY(!w.isDirty());
+    }
   }
 
   void aFileThatFailsToLoadLeavesTheOpenProjectAndSaysWhy() {
