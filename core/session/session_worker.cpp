@@ -153,6 +153,8 @@ void SessionWorker::openProject(const QString& path) {
     idle();
     return;
   }
+  // the saved file's samples (a fresh project's u0 sample is measured now, not saved)
+  const int project_samples = static_cast<int>(project.dataset.samples.size());
   QString error;
   std::unique_ptr<Session> s = buildSession(std::move(project), &error);
   if (!s) {
@@ -160,7 +162,6 @@ void SessionWorker::openProject(const QString& path) {
     idle();
     return;
   }
-  const int project_samples = static_cast<int>(s->babbler->dataset().samples.size());
   install(std::move(s), path);
   checkRecovery(path, project_samples);
 }
