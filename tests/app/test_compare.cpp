@@ -7,6 +7,7 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <QThread>
 #include <QtTest>
 #include <csignal>
 
@@ -104,7 +105,7 @@ class TestCompare : public QObject {
   // --resume then ends with the bits of a comparison that was never stopped
   void stopSignalsStopEveryRunCleanlyAndResumeGivesTheSameBits() {
     const QStringList args{"compare", kFast, "--methods", "ours,uniform", "--seeds", "3",
-                           "--samples", "60", "--set", "evaluation.evaluate_every=30",
+                           "--samples", "150", "--set", "evaluation.evaluate_every=30",
                            "--jobs", "2"};
     const QStringList runs{"ours-seed3", "uniform-seed3"};
     const QString ref = dir_.path() + "/cmp-ref", stopped = dir_.path() + "/cmp-stopped";
@@ -138,23 +139,29 @@ class TestCompare : public QObject {
     for (const QJsonValue& v : report.value("runs").toArray()) {
       const QJsonObject o = v.toObject();
       QCOMPARE(o.value("status").toString(), QString("interrupted"));
-      QVERIFY(o.value("samples").toInt() > 0 && o.value("samples").toInt() < 60);
+      QVERIFY(o.value("samples").toInt() > 0 && o.value("samples").toInt() < 150);
       // every sample of the run is in its journal, whole (the last byte ends a record)
       const QString journal = stopped + "/" + o.value("dir").toString() + "/journal.eqj";
       QVERIFY(readFile(journal).endsWith('\n'));
       QCOMPARE(int(readFile(journal).count("\"type\":\"sample\"")), o.value("samples").toInt());
     }
 
-    // 2. resumed, then two SIGINTs: the second stops it at once (killed by the signal)
-    QProcess second;
-    if (startAndWait(second, {"--resume"}, std::max(at_stop[0], at_stop[1]) + 3)) {
+    // 2. resumed, then two SIGINTs: the second stops it at once (killed by the signal). Two
+    // signals sent before the first is delivered merge into one, and a process that stops within
+    // the pause has nothing left to kill: then it is resumed and tried again
+    bool killed_by_second = false;
+    for (int attempt = 0; attempt < 6 && !killed_by_second; ++attempt) {
+      const std::vector<int> before = journalSamples(stopped, runs);
+      QProcess second;
+      if (!startAndWait(second, {"--resume"}, std::max(before[0], before[1]) + 3)) break;
       ::kill(static_cast<pid_t>(second.processId()), SIGINT);
+      QThread::msleep(static_cast<unsigned long>(5 + 10 * attempt));
       ::kill(static_cast<pid_t>(second.processId()), SIGINT);
       QVERIFY(second.waitForFinished(120000));
-      QCOMPARE(second.exitStatus(), QProcess::CrashExit);
-    } else {
-      QVERIFY(second.waitForFinished(120000));  // it finished first: nothing left to stop
+      killed_by_second = second.exitStatus() == QProcess::CrashExit;
+      if (!killed_by_second) QCOMPARE(second.exitCode(), 130);  // the first one stopped it
     }
+    QVERIFY2(killed_by_second, "no second SIGINT arrived while the first was being handled");
 
     // 3. resumed to the end: the same files as the comparison never stopped
     r = run(args + QStringList{"--out", stopped, "--resume"});
