@@ -69,13 +69,17 @@ void MainWindow::offerRecovery(const RecoveryOffer& offer) {
                                   .arg(file),
                               QMessageBox::NoButton, this);
   box->setObjectName("recovery");
+  const QString saved = offer.project_samples == 0
+                            ? tr("the saved project has none")
+                            : tr("the saved project %1").arg(offer.project_samples);
   box->setInformativeText(
-      tr("Its journal holds %1 samples (the saved project %2), last written %3.\n\n"
+      tr("Its journal holds %1 samples (%2), last written %3.\n\n"
          "Recover replays the journal: the dataset, the network and the error curve as they were "
-         "(this retrains on every sample, like the run did). Otherwise the saved project opens "
-         "and the journal is kept aside as a .declined file.")
-          .arg(offer.journal_samples).arg(offer.project_samples)
-          .arg(QDateTime::fromString(offer.journal_time, Qt::ISODate).toString("yyyy-MM-dd HH:mm:ss")));
+         "(this retrains on every sample, as the session did). Open the saved project keeps the "
+         "journal aside as a .declined file.")
+          .arg(offer.journal_samples).arg(saved)
+          .arg(QDateTime::fromString(offer.journal_time, Qt::ISODate)
+                   .toString("yyyy-MM-dd HH:mm:ss")));
   box->setDetailedText(tr("Journal: %1").arg(offer.journal_path));
   QPushButton* recover = box->addButton(tr("Recover"), QMessageBox::AcceptRole);
   box->addButton(tr("Open the saved project"), QMessageBox::RejectRole);
