@@ -22,6 +22,9 @@ namespace eq {
 namespace {
 constexpr int kMaxRecent = 8;
 const char* kFilter = "Equilibria projects (*.json *.eqproj);;All files (*)";
+// Open also recovers a journal (an untitled session's, or one kept aside as .declined)
+const char* kOpenFilter =
+    "Equilibria projects (*.json *.eqproj);;Session journals (*.eqj);;All files (*)";
 }  // namespace
 
 void MainWindow::openProject(const QString& path) {
@@ -51,7 +54,8 @@ void MainWindow::openDialog() {
                             tr("Discard the unsaved changes of %1?").arg(project_name_)) != QMessageBox::Yes)
     return;
   const QString dir = path_.isEmpty() ? projectsDir() : QFileInfo(path_).absolutePath();
-  const QString path = QFileDialog::getOpenFileName(this, tr("Open project"), dir, tr(kFilter));
+  const QString path =
+      QFileDialog::getOpenFileName(this, tr("Open project"), dir, tr(kOpenFilter));
   if (path.isEmpty()) return;
   leaveSession(asked);
   openProject(path);

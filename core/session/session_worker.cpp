@@ -144,6 +144,11 @@ SessionSnapshot SessionWorker::snapshot() const {
 
 void SessionWorker::openProject(const QString& path) {
   if (shutdown_.load()) return;
+  // a journal itself (an untitled session's, or one set aside): recovered as an untitled project
+  if (path.endsWith(".eqj")) {
+    recoverJournal(path, QString());
+    return;
+  }
   setStatus(RunStatus::Activity::Loading, "opening " + QFileInfo(path).fileName());
   Project project;
   try {

@@ -45,7 +45,8 @@ class SessionWorker : public QObject {
 
  public slots:
   /// Loads a project file and replaces the session; on failure the session is untouched and
-  /// loadFailed(path, why) is emitted.
+  /// loadFailed(path, why) is emitted. A journal (`*.eqj`) is recovered (recoverJournal) as an
+  /// untitled project.
   void openProject(const QString& path);
   /// Replaces the session by `project` (a template or a project built in memory); `path` may be
   /// empty (unsaved).

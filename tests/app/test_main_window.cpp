@@ -285,8 +285,12 @@ class TestMainWindow : public QObject {
       QAbstractButton* recover = recoveryButton(w, "Recover");
       QVERIFY(recover);
       QVERIFY(ready.count() == 1 || ready.wait(60000));  // the saved project first
+      QElapsedTimer replay;
+      replay.start();
       recover->click();
       QVERIFY(ready.wait(120000));  // the recovered session
+      qInfo("recovered %d samples (%lld journal bytes) in %.2f s", total,
+            static_cast<long long>(QFileInfo(journal).size()), replay.elapsed() / 1000.0);
       QVERIFY(w.isDirty());
       QCOMPARE(w.projectPath(), QFileInfo(project).absoluteFilePath());
       QSignalSpy saved(&w, &MainWindow::projectSaved);
@@ -326,6 +330,58 @@ class TestMainWindow : public QObject {
       QCOMPARE(fileBytes(dir.filePath(aside[0])), fileBytes(backup));
       QVERIFY(ready.count() == 1);
       QVERIFY(!w.isDirty());
+      // a journal opened as a file is recovered as an untitled project
+      w.openProject(dir.filePath(aside[0]));
+      QVERIFY(ready.wait(120000));
+      QVERIFY(w.projectPath().isEmpty());
+      QVERIFY(w.isDirty());
+      QSignalSpy saved(&w, &MainWindow::projectSaved);
+      w.saveProjectAs(dir.filePath("from-journal.json"));
+      QVERIFY(saved.wait(10000));
+    }
+    QCOMPARE(fileBytes(dir.filePath("from-journal.json")), fileBytes(reference));
+  }
+
+  // the replay is a job like the others, off the GUI thread: it reports progress, Cancel (Esc)
+  // stops it, the saved project stays open and the journal is kept to be offered again
+  void aRecoveryShowsProgressAndCanBeCancelled() {
+    QTemporaryDir dir;
+    const QString project = dir.filePath("arm.json"), journal = dir.filePath("arm.journal.eqj");
+    QVERIFY(QFile::copy(kFast, project));
+    ageFile(project);
+    const JournalingOn journaling;
+    {
+      MainWindow w;
+      w.setPromptOnClose(false);
+      QSignalSpy ready(&w, &MainWindow::sessionReady);
+      w.openProject(project);
+      QVERIFY(ready.wait(60000));
+      StatusLog log(w.session()->worker());
+      w.session()->runSteps(150);  // long enough a replay to be cancelled in the middle
+      QVERIFY(QTest::qWaitFor([&] { return log.steps == 150 &&
+                                           log.last.activity == RunStatus::Activity::Idle; }, 300000));
+    }  // destroyed without closing: a crash
+    const QByteArray crashed = fileBytes(journal);
+    QVERIFY(!crashed.isEmpty());
+    for (int round = 0; round < 2; ++round) {
+      MainWindow w;
+      w.setPromptOnClose(false);
+      QSignalSpy offered(&w, &MainWindow::recoveryOffered);
+      w.openProject(project);
+      QVERIFY(offered.wait(60000));  // offered again after the cancel
+      if (round == 1) break;
+      StatusLog log(w.session()->worker());
+      recoveryButton(w, "Recover")->click();
+      QVERIFY(QTest::qWaitFor([&] { return log.last.text.startsWith("recovering"); }, 60000));
+      QVERIFY(log.last.total == 151 && log.last.done > 0 && log.last.done < 151);
+      QPushButton* cancel = button(w, "Cancel");
+      QVERIFY(cancel && cancel->isEnabled());
+      cancel->click();
+      QVERIFY(QTest::qWaitFor([&] { return log.last.activity == RunStatus::Activity::Idle; },
+                              60000));
+      QVERIFY2(w.lastError().contains("recovery cancelled"), qPrintable(w.lastError()));
+      QVERIFY(!w.isDirty());  // the saved project, as it was opened
+      QCOMPARE(fileBytes(journal), crashed);
     }
   }
 
