@@ -135,7 +135,8 @@ void SessionWorker::recoverJournal(const QString& journal_path, const QString& p
   if (shutdown_.load()) return;
   if (journal_ && journal_path == journal_path_) {
     emit failed(QString("the session changed before the answer; the interrupted journal was kept "
-                        "aside as %1.declined-*.eqj").arg(QFileInfo(journal_path).completeBaseName()));
+                        "aside as %1.declined-*.eqj")
+                    .arg(QFileInfo(journal_path).completeBaseName()));
     return;
   }
   pending_recovery_.clear();

@@ -169,7 +169,8 @@ class TestCompare : public QObject {
     QVERIFY(!QFile::exists(stopped + "/report.json"));  // the interrupted report is gone
     for (const QString& run_dir : runs)
       for (const char* f : {"dataset.csv", "error_vs_samples.csv", "grid.csv"}) {
-        const QString a = ref + "/runs/" + run_dir + "/" + f, b = stopped + "/runs/" + run_dir + "/" + f;
+        const QString a = ref + "/runs/" + run_dir + "/" + f;
+        const QString b = stopped + "/runs/" + run_dir + "/" + f;
         QVERIFY2(!readFile(a).isEmpty() && readFile(a) == readFile(b), qPrintable(b));
       }
     QCOMPARE(compareNumbers(stopped), compareNumbers(ref));

@@ -236,7 +236,8 @@ class TestMainWindow : public QObject {
       StatusLog log(w.session()->worker());
       w.session()->runSteps(base_samples - 1);
       QVERIFY(QTest::qWaitFor([&] { return log.steps == base_samples - 1 &&
-                                           log.last.activity == RunStatus::Activity::Idle; }, 60000));
+                                           log.last.activity == RunStatus::Activity::Idle; },
+                              60000));
       QSignalSpy saved(&w, &MainWindow::projectSaved);
       w.saveProjectAs(project);
       QVERIFY(saved.wait(10000));
@@ -257,11 +258,13 @@ class TestMainWindow : public QObject {
       w.session()->applySetting("evaluation.evaluate_every", 10);
       w.session()->runSteps(babbled / 2);
       QVERIFY(QTest::qWaitFor([&] { return log.steps == babbled / 2 &&
-                                           log.last.activity == RunStatus::Activity::Idle; }, 60000));
+                                           log.last.activity == RunStatus::Activity::Idle; },
+                              60000));
       w.session()->applySetting("babbling.noise.sigma1", 0.05);
       w.session()->runSteps(babbled / 2);
       QVERIFY(QTest::qWaitFor([&] { return log.steps == babbled &&
-                                           log.last.activity == RunStatus::Activity::Idle; }, 60000));
+                                           log.last.activity == RunStatus::Activity::Idle; },
+                              60000));
       QVERIFY(QFile::exists(journal));
       QVERIFY(QFile::copy(journal, backup));
       QSignalSpy saved(&w, &MainWindow::projectSaved);
@@ -281,7 +284,8 @@ class TestMainWindow : public QObject {
       const RecoveryOffer offer = offered.last()[0].value<RecoveryOffer>();
       QCOMPARE(offer.journal_samples, total);
       QCOMPARE(offer.project_samples, base_samples);
-      QCOMPARE(QFileInfo(offer.journal_path).absoluteFilePath(), QFileInfo(journal).absoluteFilePath());
+      QCOMPARE(QFileInfo(offer.journal_path).absoluteFilePath(),
+               QFileInfo(journal).absoluteFilePath());
       QAbstractButton* recover = recoveryButton(w, "Recover");
       QVERIFY(recover);
       QVERIFY(ready.count() == 1 || ready.wait(60000));  // the saved project first
@@ -359,7 +363,8 @@ class TestMainWindow : public QObject {
       StatusLog log(w.session()->worker());
       w.session()->runSteps(150);  // long enough a replay to be cancelled in the middle
       QVERIFY(QTest::qWaitFor([&] { return log.steps == 150 &&
-                                           log.last.activity == RunStatus::Activity::Idle; }, 300000));
+                                           log.last.activity == RunStatus::Activity::Idle; },
+                              300000));
     }  // destroyed without closing: a crash
     const QByteArray crashed = fileBytes(journal);
     QVERIFY(!crashed.isEmpty());
