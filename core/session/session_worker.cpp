@@ -217,6 +217,7 @@ void SessionWorker::resetLearner() {
     idle();
     return;
   }
+  discardJournal();  // the dropped dataset is not offered for recovery; the next change starts anew
   install(std::move(s), path_, true);
 }
 
