@@ -82,6 +82,11 @@ class TestSessionWorker : public QObject {
   }
 
  private slots:
+  void initTestCase() {
+    // the session journals beside its project (issue 10); not beside the bundled ones
+    qputenv("EQ_NO_JOURNAL", "1");
+  }
+
   void init() {
     host_ = std::make_unique<SessionHost>();
     SessionWorker* w = host_->worker();
