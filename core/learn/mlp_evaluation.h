@@ -13,10 +13,12 @@ namespace eq {
 /// forward pass. Owned by one caller (not shared between threads).
 struct MlpPass {
   std::vector<std::vector<double>> activations;  ///< layer l output (padded); [0] = input
+  std::vector<std::vector<int>> active;          ///< indices j of the non-zero activations[l][j]
   bool valid{false};
 };
 
-/// Layers in column-major float64 with each column padded to a multiple of 8 rows by zeros.
+/// Layers in column-major float (the training's weights, widened to float64 exactly at use)
+/// with each column padded to a multiple of 8 rows by zeros; all arithmetic is float64.
 ///   forward:  y_i = b_i + sum_j a_j W_ij over j ascending, skipping a_j == 0 (ReLU zeros)
 ///   Jacobian: reverse mode, each entry a dot product over 8 interleaved partial sums
 ///             (i = k mod 8, i ascending) joined as ((s0+s1)+(s2+s3))+((s4+s5)+(s6+s7)),
@@ -42,7 +44,7 @@ class MlpEvaluator {
  private:
   std::vector<int> sizes_;         // in, hidden..., out
   std::vector<int> padded_;        // sizes rounded up to a multiple of 8
-  std::vector<std::vector<double>> w_;  // layer l: column j at j * padded_[l + 1]
+  std::vector<std::vector<float>> w_;  // layer l: column j at j * padded_[l + 1], widened at use
   std::vector<std::vector<double>> b_;  // padded
   bool sigmoid_output_{false};
   Eigen::VectorXd in_offset_, in_scale_inv_, out_offset_, out_scale_;

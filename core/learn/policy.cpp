@@ -57,7 +57,7 @@ struct SolveContext {
   const PolicyConfig* cfg{nullptr};
   Eigen::VectorXd x_ref;
   int m{0}, d{0};
-  int evaluations{0};
+  int evaluations{0}, jacobian_evaluations{0};
   std::string failure;  // set when phi threw or returned non-finite values
   // the map's own state between calls: SLSQP asks for phi at a line-search point, then for phi
   // and J at the same point once it accepts it; the map then skips its forward pass
@@ -78,6 +78,7 @@ struct SolveContext {
     if (!hit) {
       cached_x = phi->evaluateReusing(u, want_jacobian ? &cached_J : nullptr, scratch.get());
       ++evaluations;
+      if (want_jacobian) ++jacobian_evaluations;
       cached_u = u;
       cache_valid = true;
       cache_has_jacobian = want_jacobian;
@@ -304,6 +305,7 @@ PolicyResult solvePolicy(const DifferentiableMap& phi, const Eigen::VectorXd& x_
   result.constraint_met = violation <= cfg.constraint_tolerance_m;
   result.cost = policyCost(cfg, u);
   result.evaluations = ctx.evaluations;
+  result.jacobian_evaluations = ctx.jacobian_evaluations;
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -30,6 +30,7 @@ struct PolicyResult {
   double cost{0};                    ///< ||u||_W^2 + lambda ||u - u0||^2 at u
   int iterations{0};                 ///< objective evaluations counted by NLopt
   int evaluations{0};                ///< calls of phi.evaluate, the final check included
+  int jacobian_evaluations{0};       ///< of those, the calls that also computed J
   int polish_steps{0};               ///< accepted constraint corrections after SLSQP (0..5)
   std::string status;                ///< NLopt result name, e.g. "xtol_reached", "roundoff_limited"
   double solve_time_s{0};            ///< wall time of the whole call

@@ -117,6 +117,44 @@ class TestMlpEvaluation : public QObject {
     }
   }
 
+  // The policy's constraint gradient is this J (solvePolicy hands it to SLSQP row for row): on
+  // the paper's 6-300-300-2 size, where the blocked kernels run their full 32-row blocks, every
+  // column agrees with central differences. phi is piecewise linear, so a difference that
+  // straddles a ReLU kink is off; those are rare at h = 1e-7 and are counted, not hidden.
+  void jacobianOfThePaperSizeNetMatchesCentralDifferences() {
+    eq::MlpConfig c;
+    c.hidden_sizes = {300, 300};
+    const eq::Normalisation norm = eq::normalisationFromBounds(
+        Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6), Eigen::Vector2d(-0.65, -0.65),
+        Eigen::Vector2d(0.65, 0.65));
+    eq::ForwardModel f(6, 2, c, norm, 17);
+    eq::MlpWeights w = f.weights();
+    std::mt19937_64 g(23);
+    std::uniform_real_distribution<float> bias(-0.2f, 0.2f);
+    for (auto& b : w.b)
+      for (int i = 0; i < b.size(); ++i) b(i) = bias(g);
+    f.setWeights(w);
+    eq::Rng rng(4);
+    int columns = 0, off = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      Eigen::VectorXd u(6);
+      for (int k = 0; k < 6; ++k) u(k) = rng.uniform01();
+      Eigen::MatrixXd J;
+      f.evaluate(u, &J);
+      QVERIFY(J.allFinite() && J.norm() > 0.0);
+      for (int k = 0; k < 6; ++k) {
+        const double h = 1e-7;
+        Eigen::VectorXd up = u, um = u;
+        up(k) += h;
+        um(k) -= h;
+        const Eigen::VectorXd fd = (f.evaluate(up) - f.evaluate(um)) / (2 * h);
+        ++columns;
+        if ((fd - J.col(k)).norm() > 1e-6 * (1.0 + J.col(k).norm())) ++off;
+      }
+    }
+    QVERIFY2(off <= columns / 50, qPrintable(QString("%1 of %2 columns off").arg(off).arg(columns)));
+  }
+
   void reusingAScratchChangesNoBit() {
     const eq::ForwardModel f = makeNet(eq::OutputActivation::Linear);
     const auto scratch = f.makeScratch();
