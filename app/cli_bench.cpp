@@ -93,6 +93,35 @@ QJsonObject runPeer(int targets, int repeats, int fit_epochs, std::uint64_t seed
   return with_blas;
 }
 
+// The whole run of `equilibria run PROJECT --seed 1` in a child process (the one run engine, as a
+// user starts it), its report.json "timing" split, or the reason in "missing"
+QJsonObject runPaperRun(const std::string& project_file) {
+  QTemporaryDir out;
+  const QString self = QFileInfo("/proc/self/exe").canonicalFilePath();
+  if (!out.isValid() || self.isEmpty())
+    return {{"missing", "no temporary directory or executable"}};
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("EQ_NO_JOURNAL", "1");  // the journal's syncs are the disk's figure, not ours
+  p.setProcessEnvironment(env);
+  p.start(self, {"run", QString::fromStdString(project_file), "--out", out.path(), "--seed", "1"});
+  if (!p.waitForFinished(3600000)) {
+    p.kill();
+    p.waitForFinished();
+    return {{"missing", "paper run timed out"}};
+  }
+  QFile f(out.path() + "/report.json");
+  if (p.exitCode() != 0 || !f.open(QIODevice::ReadOnly))
+    return {{"missing", "paper run failed: " + QString::fromUtf8(p.readAllStandardError()
+                                                                   .trimmed()
+                                                                   .split('\n')
+                                                                   .last())}};
+  const QJsonObject rep = QJsonDocument::fromJson(f.readAll()).object();
+  QJsonObject o = rep.value("timing").toObject();
+  o.insert("samples", rep.value("summary").toObject().value("samples"));
+  return o;
+}
+
 struct Row {
   QString figure, unit;
   double ours{NAN}, peer{NAN};
@@ -105,7 +134,7 @@ const CommandSpec kBenchCommand{
     "bench", "PROJECT", 1, 1,
     "issue 11's speed table: training, SQP, phi + Jacobian, settle, beside the peer's",
     benchCommand, false,
-    {{"--quick", nullptr, "fewer repeats and targets (under 2 minutes)"},
+    {{"--quick", nullptr, "fewer repeats and targets, no paper run (under 2 minutes)"},
      {"--settles", "N", "number of settles from rest, 1 or more (default 200, --quick 40)"},
      {"--json", "FILE", "where to write the table (default bench.json)"},
      {"--no-peer", nullptr, "do not run the Python peer benchmark"}}};
@@ -165,6 +194,9 @@ int benchCommand(const std::vector<std::string>& args) {
     pass_median_ms.push_back(median(pass));
     solve_ms.insert(solve_ms.end(), pass.begin(), pass.end());
   }
+  double jacobian_evaluations = 0.0;
+  for (const Eigen::VectorXd& x_ref : x_refs)
+    jacobian_evaluations += solvePolicy(model, x_ref, cfg).jacobian_evaluations;
   Eigen::MatrixXd J;
   const double us_phi = microseconds([&] { model.evaluate(cfg.u0); }, 2000);
   const double us_phi_jacobian = microseconds([&] { model.evaluate(cfg.u0, &J); }, 2000);
@@ -175,8 +207,24 @@ int benchCommand(const std::vector<std::string>& args) {
   auto peerValue = [&](const char* key) {
     return peer.contains(key) ? peer.value(key).toDouble() : NAN;
   };
+  // the paper run last (minutes): the full bench only
+  const QJsonObject run = quick ? QJsonObject{{"missing", "--quick"}} : runPaperRun(file);
+  auto runValue = [&](const char* key) {
+    return run.contains(key) ? run.value(key).toDouble() : NAN;
+  };
+  // one run retrains after every sample n = 1..1200 on n samples: sum n / 1200 = 600.5 calls of
+  // N = 1200, so the peer's run is its train call times 600.5 (training alone, extrapolated)
+  const double peer_run_training_s = 600.5 * peerValue("torch_train_call_s_median");
 
   const std::vector<Row> rows{
+      {"whole paper run, seed 1, 1 thread (s)", "s", runValue("total_s"), NAN,
+       run.contains("missing") ? "not run: " + run.value("missing").toString() : "-"},
+      {"  of which training (s)", "s", runValue("training_s"), peer_run_training_s,
+       "PyTorch, 600.5 train calls (extrapolated)"},
+      {"  of which simulation (s)", "s", runValue("simulation_s"), NAN, "-"},
+      {"  of which SQP (s)", "s", runValue("policy_s"), NAN, "-"},
+      {"  of which evaluation (s)", "s", runValue("evaluation_s"), NAN, "-"},
+      {"  SQP solve in the run, median (ms)", "ms", runValue("median_policy_solve_ms"), NAN, "-"},
       {"one train call, N = 1200, 20 epochs, Adam (s)", "s", median(train_s),
        peerValue("torch_train_call_s_median"), "PyTorch, 1 thread"},
       {"SQP solve, median (ms)", "ms", median(pass_median_ms), peerValue("scipy_slsqp_median_ms"),
@@ -186,6 +234,8 @@ int benchCommand(const std::vector<std::string>& args) {
       {"SQP map evaluations per solve (mean)", "", evaluations / targets,
        peerValue("scipy_function_evaluations_mean") + peerValue("scipy_jacobian_evaluations_mean"),
        "SciPy f + J calls"},
+      {"  of which with the Jacobian (mean)", "", jacobian_evaluations / targets,
+       peerValue("scipy_jacobian_evaluations_mean"), "SciPy J calls"},
       {"SQP success rate (%)", "%", 100.0 * successes / targets,
        100.0 * peerValue("scipy_success_rate"), "SciPy"},
       {"phi, one point (us)", "us", us_phi, peerValue("numpy_phi_us"), "numpy"},
@@ -198,16 +248,17 @@ int benchCommand(const std::vector<std::string>& args) {
   QJsonArray rows_json;
   for (const Row& r : rows) {
     const double ratio = r.peer / r.ours;
-    std::printf("| %s | %.4g | %s | %s | %s |\n", qPrintable(r.figure), r.ours,
+    std::printf("| %s | %s | %s | %s | %s |\n", qPrintable(r.figure),
+                std::isnan(r.ours) ? "-" : qPrintable(QString::number(r.ours, 'g', 4)),
                 std::isnan(r.peer) ? "-" : qPrintable(QString::number(r.peer, 'g', 4)),
                 std::isnan(ratio) ? "-" : qPrintable(QString::number(ratio, 'f', 2) + "x"),
                 qPrintable(r.peer_label));
-    rows_json.append(QJsonObject{{"figure", r.figure}, {"equilibria", r.ours},
-                                 {"peer", std::isnan(r.peer) ? QJsonValue() : QJsonValue(r.peer)},
+    auto value = [](double v) { return std::isnan(v) ? QJsonValue() : QJsonValue(v); };
+    rows_json.append(QJsonObject{{"figure", r.figure},
+                                 {"equilibria", value(r.ours)},
+                                 {"peer", value(r.peer)},
                                  {"peer_is", r.peer_label}});
   }
-  std::printf("| whole paper run, seed 1 | see `equilibria run projects/human-arm.json` "
-              "(report.json: timing) | - | - | too long for bench |\n");
   if (peer.contains("blas"))
     std::printf("peer BLAS: %s\n", qPrintable(peer.value("blas").toString()));
   if (peer.contains("missing"))
@@ -217,6 +268,7 @@ int benchCommand(const std::vector<std::string>& args) {
               quick ? "quick" : "full", total_s, load_before.c_str(), loadAverage().c_str());
   const QJsonObject o{{"benchmark", "equilibria bench"}, {"quick", quick},
                       {"rows", rows_json}, {"settle", settle}, {"peer", peer},
+                      {"paper_run", run},
                       {"training_kernels", ForwardModel::trainingKernels()},
                       {"load_average_before", QString::fromStdString(load_before)},
                       {"load_average_after", QString::fromStdString(loadAverage())},

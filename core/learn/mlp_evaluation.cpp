@@ -32,7 +32,9 @@ inline V4d load4(const double* p) {
 }
 #if defined(__AVX__)
 // one vcvtps2pd (GCC 12 splits __builtin_convertvector into two halves and an insert)
-inline V4d widen4(const float* p) { return reinterpret_cast<V4d>(_mm256_cvtps_pd(_mm_loadu_ps(p))); }
+inline V4d widen4(const float* p) {
+  return reinterpret_cast<V4d>(_mm256_cvtps_pd(_mm_loadu_ps(p)));
+}
 #else
 inline V4d widen4(const float* p) {
   V4f v;
@@ -201,7 +203,8 @@ Eigen::MatrixXd MlpEvaluator::jacobian(const MlpPass& pass) const {
       if (l > 0 && !(x[j] > 0.0)) continue;  // inactive ReLU: derivative 0 (one-sided at 0)
       const float* column = w_[l].data() + static_cast<std::size_t>(j) * stride;
       dotRowsAny(R.data(), d, width, column, stride, column_out.data());
-      for (int r = 0; r < d; ++r) next[static_cast<std::size_t>(r) * next_width + j] = column_out[r];
+      for (int r = 0; r < d; ++r)
+        next[static_cast<std::size_t>(r) * next_width + j] = column_out[r];
     }
     R.swap(next);
     width = next_width;

@@ -50,8 +50,9 @@ class TestRunFiles : public QObject {
   Q_OBJECT
  private slots:
   void benchJsonThatCannotBeWrittenIsExit1() {
-    const Result r = eq_test::runEquilibria({"bench", kFast, "--settles", "1", "--json",
-                                             "/proc/x.json"});
+    // --quick --no-peer: the write is what is tested (the full bench runs the project too)
+    const Result r = eq_test::runEquilibria({"bench", kFast, "--quick", "--no-peer", "--settles",
+                                             "1", "--json", "/proc/x.json"});
     QVERIFY2(r.code == 1, qPrintable(r.out + r.err));
     QVERIFY2(r.err.contains("/proc/x.json: cannot create a temporary file in /proc ("),
              qPrintable(r.err));

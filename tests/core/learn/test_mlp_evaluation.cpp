@@ -152,7 +152,8 @@ class TestMlpEvaluation : public QObject {
         if ((fd - J.col(k)).norm() > 1e-6 * (1.0 + J.col(k).norm())) ++off;
       }
     }
-    QVERIFY2(off <= columns / 50, qPrintable(QString("%1 of %2 columns off").arg(off).arg(columns)));
+    QVERIFY2(off <= columns / 50,
+             qPrintable(QString("%1 of %2 columns off").arg(off).arg(columns)));
   }
 
   void reusingAScratchChangesNoBit() {
