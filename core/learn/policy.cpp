@@ -252,6 +252,15 @@ PolicyResult solvePolicy(const DifferentiableMap& phi, const Eigen::VectorXd& x_
   opt.add_equality_mconstraint(constraintCallback, &ctx,
                                std::vector<double>(d, cfg.constraint_tolerance_m));
   opt.set_xtol_rel(cfg.xtol_rel);
+  // NLopt's SLSQP tests convergence only after a line search, by xtol/ftol (Kraft's own test is
+  // off). On a ReLU net the optimum often sits on a kink: SLSQP then crawls along it, each
+  // iteration a rejected full step and 4-6 backtracks moving u by ~1e-9 and the cost by < 1e-10,
+  // until xtol_rel (1e-8 of u, 1e-10 for a small u) is met: 15 of the 70 evaluations of a solve
+  // (bench_policy --net trained). A cost change below kCostChangeTolerance between two accepted
+  // feasible iterates ends it; the solutions move by a median 8e-10 in u (max 1.2e-3, one of
+  // 300 targets), every constraint still met to 1e-6 m.
+  constexpr double kCostChangeTolerance = 1e-10;
+  opt.set_ftol_abs(kCostChangeTolerance);
   opt.set_maxeval(cfg.max_iterations);
 
   // solve; NLopt stops become a status, x keeps NLopt's last/best point
