@@ -26,6 +26,7 @@
 #include "core/project/atomic_file.h"
 #include "core/project/project_checks.h"
 #include "core/run/experiment_engine.h"
+#include "core/run/run_checkpoint.h"
 #include "core/run/run_journal.h"
 #include "app/run_files.h"
 #include "app/run_manifest.h"
@@ -42,6 +43,9 @@ const CommandSpec kRunCommand{
       OptionSpec::kRepeatable},
      {"--robot", "HOST:PORT", "use this robot in place of the project's plant"},
      {"--resume", nullptr, "continue the run in DIR from its journal"},
+     {"--checkpoint-every", "N",
+      "checkpoint the learner's state every N samples (default 50; 0: none, a resume replays "
+      "every sample)"},
      {"--method", "M", "ours, distal, weighted, uniform, lambda0 or nonoise (default ours)"}}};
 
 const CommandSpec kReachCommand{
@@ -141,7 +145,7 @@ double median(std::vector<double> v) {
 
 int runCommand(const std::vector<std::string>& args) {
   const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot",
-                                               "--method"};
+                                               "--method", "--checkpoint-every"};
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
@@ -149,6 +153,15 @@ int runCommand(const std::vector<std::string>& args) {
                      "[--robot host:port] [--resume] "
                      "[--method ours|distal|weighted|uniform|lambda0|nonoise]");
   Project project = loadWithOverrides(args, file);
+  // 50: a checkpoint costs about a millisecond of the run's thread (the write runs beside the
+  // training), and a resume replays at most 49 samples (README, "Journal and resume")
+  int checkpoint_every = 50;
+  if (const std::string text = optionValue(args, "--checkpoint-every"); !text.empty()) {
+    const std::vector<double> v = parseNumberList(text, "--checkpoint-every");
+    if (v.size() != 1 || v[0] < 0 || v[0] != std::floor(v[0]) || v[0] > 1e9)
+      throw UsageError("--checkpoint-every: '" + text + "' is not a whole number in [0, 1e9]");
+    checkpoint_every = static_cast<int>(v[0]);
+  }
   const std::string slow = slowRunWarning(project, file);  // hours: say so before starting
   if (!slow.empty()) std::fprintf(stderr, "equilibria run: %s\n", slow.c_str());
   // --method: another babbling strategy of the paper's comparison (core/learn/baselines.h);
@@ -214,14 +227,29 @@ int runCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "equilibria run: continuing the %zu samples of %s\n",
                  project.dataset.samples.size(), file.c_str());
   }
+  // the newest checkpoint that fits the journal (read before the journal is cut to its valid
+  // records)
+  const bool resuming = recorded && !continue_dataset;
+  std::optional<RunCheckpoint> checkpoint;
+  if (resuming) {
+    CheckpointChoice choice = findCheckpoint(out, journal_path, *recorded);
+    for (const std::string& note : choice.notes)
+      std::fprintf(stderr, "equilibria run: %s\n", note.c_str());
+    checkpoint = std::move(choice.checkpoint);
+  }
+  if (!checkpoint) removeCheckpoints(out);  // none fits: stale files must not be taken later
   // EQ_NO_JOURNAL=1: no journal (to measure what it costs); such a run cannot be resumed
   std::unique_ptr<JournalWriter> journal;
   if (std::getenv("EQ_NO_JOURNAL") != nullptr)
     QFile::remove(QString::fromStdString(journal_path));
-  else if (recorded && !continue_dataset)
+  else if (resuming)
     journal = std::make_unique<JournalWriter>(journal_path, recorded->valid_bytes);
   else
     journal = std::make_unique<JournalWriter>(journal_path, journalSettings(project), method_name);
+  std::unique_ptr<CheckpointWriter> checkpoints;
+  if (journal && checkpoint_every > 0)
+    checkpoints =
+        std::make_unique<CheckpointWriter>(out, checkpoint ? checkpoint->sequence + 1 : 1);
   const StopSignals stop_signals;
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
@@ -233,6 +261,11 @@ int runCommand(const std::vector<std::string>& args) {
   ExperimentEngine engine(plant, project, method);
   const Babbler& babbler = engine.babbler();
   engine.attachJournal(journal.get());
+  if (!engine.checkpointable()) {  // a baseline's own state is not in a checkpoint: full replay
+    checkpoints.reset();
+    checkpoint.reset();
+  }
+  engine.attachCheckpoints(checkpoints.get(), checkpoint_every);
   if (recorded) engine.replay(*recorded, !continue_dataset, !continue_dataset);
   // the error curve in the project's history (saved in trained-project.json)
   auto appendCurveToHistory = [&] {
@@ -277,7 +310,19 @@ int runCommand(const std::vector<std::string>& args) {
     return std::string("stopped by ") + (StopSignals::received() == SIGTERM ? "SIGTERM" : "SIGINT");
   };
   std::string failure;
-  if (!engine.initialise(&failure)) {
+  if (checkpoint) {
+    try {
+      engine.resumeFromCheckpoint(*checkpoint);
+    } catch (const std::exception& e) {  // a checkpoint that does not fit: replay everything
+      std::fprintf(stderr, "equilibria run: the checkpoint does not fit (%s); replaying the whole "
+                   "journal\n", e.what());
+      checkpoint.reset();  // the engine is as it was (resumeFromCheckpoint is all or nothing)
+    }
+  }
+  if (checkpoint) {
+    std::fprintf(stderr, "equilibria run: continuing from the checkpoint at sample %d; replaying "
+                 "the %d samples after it\n", checkpoint->samples, engine.pendingReplay());
+  } else if (!engine.initialise(&failure)) {
     if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
     throw std::runtime_error(failure);
   }
@@ -312,6 +357,10 @@ int runCommand(const std::vector<std::string>& args) {
                    "~%.0f s left\n", r.n, project.babbling.samples, step.summary.mean_error_mm,
                    step.summary.sd_error_mm, step.summary.mean_stimulation, elapsed(),
                    step.progress.eta_s);
+    if (checkpoints)
+      if (const std::string w = checkpoints->takeWarning(); !w.empty())
+        std::fprintf(stderr, "equilibria run: warning: a checkpoint was not written (%s); the "
+                     "journal alone still resumes the run\n", w.c_str());
     return !stopRequested();
   });
   if (engine.fatal() || !plant.fault().ok())
@@ -410,7 +459,13 @@ int runCommand(const std::vector<std::string>& args) {
   project.network = babbler.model().weights();
   files.saveProject("trained-project.json", project);
 
+  // the last checkpoint was written beside the final evaluations; its count goes in the report
+  if (checkpoints) checkpoints->wait();
   const BabblingTimings& tm = babbler.timings();
+  // samples the resume re-trained on (a checkpoint's samples are taken, not replayed)
+  const double replayed_samples =
+      recorded ? static_cast<double>(recorded->samples.size()) - engine.resumedFromCheckpoint()
+               : 0.0;
   const double flop = 3.0 * 2.0 * babbler.model().forwardMacsPerSample() * double(tm.sample_epochs);
   std::vector<int> layer_sizes{babbler.model().inputDim()};
   for (int h : project.babbling.model.mlp.hidden_sizes) layer_sizes.push_back(h);
@@ -472,11 +527,16 @@ int runCommand(const std::vector<std::string>& args) {
                              {"training_kernels", ForwardModel::trainingKernels()},
                              {"training_threads", train_threads},
                              // a wall-clock figure: with the timings, not in "journal"
-                             {"journal_write_s", journal ? journal->write_s() : 0.0}}},
+                             {"journal_write_s", journal ? journal->write_s() : 0.0},
+                             {"checkpoint_write_s", checkpoints ? checkpoints->write_s() : 0.0}}},
       {"journal", QJsonObject{{"file", journal ? kJournalFileName : ""},
                               {"bytes", journal ? static_cast<double>(journal->bytes()) : 0.0},
-                              {"replayed_samples", recorded ? static_cast<double>(
-                                                                  recorded->samples.size()) : 0.0},
+                              {"replayed_samples", replayed_samples},
+                              {"resumed_from_checkpoint", engine.resumedFromCheckpoint()},
+                              {"checkpoint_every", checkpoints ? checkpoint_every : 0},
+                              {"checkpoints_written", checkpoints ? checkpoints->written() : 0},
+                              {"checkpoint_bytes",
+                               checkpoints ? static_cast<double>(checkpoints->bytes()) : 0.0},
                               {"continued_project_dataset", continue_dataset}}},
       {"paper", QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},

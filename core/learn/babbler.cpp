@@ -122,6 +122,35 @@ void Babbler::restore(Dataset dataset, ForwardModel model, const Eigen::Vector2d
   initialised_ = true;
 }
 
+BabblerState Babbler::state() const {
+  if (strategy_) throw std::logic_error("Babbler::state: a strategy's state is not captured");
+  if (!initialised_) throw std::logic_error("Babbler::state: initialise() first");
+  return {model_->trainingState(), noise_rng_.state(), train_rng_.state(), timings_};
+}
+
+void Babbler::resumeFrom(Dataset dataset, const BabblerState& state) {
+  if (strategy_) throw std::logic_error("Babbler::resumeFrom: a strategy's state is not captured");
+  if (dataset.samples.empty() || dataset.samples.front().x.size() < 2)
+    throw std::invalid_argument("Babbler::resumeFrom: the dataset has no u0 sample");
+  // all or nothing: a state that does not fit leaves the babbler as it was
+  // x0 and the path exactly as initialise() derived them from the u0 sample
+  const Eigen::Vector2d x0 = dataset.samples.front().x.head<2>();
+  auto model = std::make_unique<ForwardModel>(
+      makeForwardModel(plant_.info().controlCount(), x0, config_.model, config_.seed));
+  model->setTrainingState(state.model);
+  Rng noise_rng = noise_rng_, train_rng = train_rng_;
+  noise_rng.setState(state.noise_rng);
+  train_rng.setState(state.train_rng);
+  x0_ = x0;
+  path_ = trainingPath(x0_, config_.targets);
+  model_ = std::move(model);
+  noise_rng_ = noise_rng;
+  train_rng_ = train_rng;
+  timings_ = state.timings;
+  dataset_ = std::move(dataset);
+  initialised_ = true;
+}
+
 TrainStats Babbler::retrain() {
   Eigen::MatrixXd inputs, targets;
   dataset_.usableMatrices(&inputs, &targets);

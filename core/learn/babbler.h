@@ -86,6 +86,15 @@ struct BabblingTimings {
   std::vector<double> policy_solve_s;  ///< one per policy solve
 };
 
+/// Everything step() carries from one sample to the next besides the dataset (the rest is a
+/// function of the dataset size: the target on the path, the noise scale beta(n), the plant's
+/// reset seed): what a run's checkpoint holds (core/run/run_checkpoint.h).
+struct BabblerState {
+  ForwardModel::TrainingState model;  ///< weights, optimiser moments, Adam's step count
+  std::string noise_rng, train_rng;   ///< Rng::state() of the two streams
+  BabblingTimings timings;            ///< so that the report's counters and times add up
+};
+
 /// Progress callback: return false to stop after this step.
 using BabblingProgressFn = std::function<bool(const StepReport&)>;
 
@@ -151,6 +160,14 @@ class Babbler {
   void setConfig(const BabblingConfig& config);
   const BabblingConfig& config() const { return config_; }
   const Dataset& dataset() const { return dataset_; }
+  /// The state after the last step, for a checkpoint. Throws std::logic_error with a strategy
+  /// set (a baseline's own state is not part of it) or before initialise().
+  BabblerState state() const;
+  /// Continues a checkpointed run instead of initialise(): `dataset` is the run's samples up to
+  /// the checkpoint (index 0 the u0 sample, whose x is x0), `state` the state() after the last
+  /// of them; the next step() is then bit for bit the one the saved run took. Same throws as
+  /// state(), and std::invalid_argument (naming what) for a state that does not fit.
+  void resumeFrom(Dataset dataset, const BabblerState& state);
   /// Restores a saved session (dataset, model, x0); the next step continues from there.
   void restore(Dataset dataset, ForwardModel model, const Eigen::Vector2d& x0_m);
   const ForwardModel& model() const { return *model_; }

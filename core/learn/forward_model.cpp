@@ -174,6 +174,62 @@ void ForwardModel::setWeights(const MlpWeights& w) {
   impl_->has_state = false;
 }
 
+ForwardModel::TrainingState ForwardModel::trainingState() const {
+  const Impl& s = *impl_;
+  TrainingState t;
+  t.weights = s.w;
+  t.has_optimizer_state = s.has_state;
+  t.optimizer = s.state_kind;
+  t.adam_steps = s.adam_t;
+  if (s.has_state) {
+    t.first_moment.W = s.mW;
+    t.first_moment.b = s.mb;
+    t.second_moment.W = s.vW;
+    t.second_moment.b = s.vb;
+  }
+  return t;
+}
+
+void ForwardModel::setTrainingState(const TrainingState& t) {
+  const int L = impl_->layers();
+  const std::vector<int>& sizes = impl_->sizes;
+  // a moment is either unused (every layer empty) or shaped like the weights
+  auto check = [&](const MlpWeights& m, const char* what, bool used) {
+    const std::string name = std::string("ForwardModel::setTrainingState: ") + what;
+    if (static_cast<int>(m.W.size()) != L || static_cast<int>(m.b.size()) != L)
+      throw std::invalid_argument(name + ": " + std::to_string(m.W.size()) + " layers, expected " +
+                                  std::to_string(L));
+    for (int l = 0; l < L; ++l) {
+      const bool empty = m.W[l].size() == 0 && m.b[l].size() == 0;
+      const bool shaped = m.W[l].rows() == sizes[l + 1] && m.W[l].cols() == sizes[l] &&
+                          m.b[l].size() == sizes[l + 1];
+      if (used ? !shaped : !empty)
+        throw std::invalid_argument(name + ": layer " + std::to_string(l + 1) + " is " +
+                                    std::to_string(m.W[l].rows()) + "x" +
+                                    std::to_string(m.W[l].cols()) + ", expected " +
+                                    (used ? std::to_string(sizes[l + 1]) + "x" +
+                                                std::to_string(sizes[l])
+                                          : std::string("empty")));
+    }
+  };
+  if (t.has_optimizer_state) {
+    const bool momentum = t.optimizer != OptimizerKind::Sgd;
+    check(t.first_moment, "first moment", momentum);
+    check(t.second_moment, "second moment", t.optimizer == OptimizerKind::Adam);
+  }
+  setWeights(t.weights);  // checks the weights, drops the state
+  Impl& s = *impl_;
+  s.has_state = t.has_optimizer_state;
+  s.state_kind = t.optimizer;
+  s.adam_t = t.adam_steps;
+  if (t.has_optimizer_state) {
+    s.mW = t.first_moment.W;
+    s.mb = t.first_moment.b;
+    s.vW = t.second_moment.W;
+    s.vb = t.second_moment.b;
+  }
+}
+
 namespace {
 struct ForwardScratch final : EvaluationScratch {
   Eigen::VectorXd u;  // the point of `pass`

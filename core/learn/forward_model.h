@@ -140,6 +140,20 @@ class ForwardModel final : public DifferentiableMap {
   /// Replaces the weights and drops the optimiser state (shapes and finiteness checked; throws
   /// std::invalid_argument naming the layer).
   void setWeights(const MlpWeights& w);
+  /// What train() carries from one call to the next besides the weights: enough to continue a
+  /// run exactly from a checkpoint (core/run/run_checkpoint.h).
+  struct TrainingState {
+    MlpWeights weights;
+    bool has_optimizer_state{false};  ///< false: the next train() starts with zero moments
+    OptimizerKind optimizer{OptimizerKind::Sgd};
+    long long adam_steps{0};          ///< t of Adam's bias corrections
+    MlpWeights first_moment;   ///< momentum buffer or Adam m (W and b per layer; empty if unused)
+    MlpWeights second_moment;  ///< Adam v (empty unless Adam)
+  };
+  TrainingState trainingState() const;
+  /// Restores a trainingState() of a model of the same shape: the next train() continues as the
+  /// saved model's would have. Throws std::invalid_argument naming the layer on a shape mismatch.
+  void setTrainingState(const TrainingState& state);
   /// Drops optimiser state (momentum / Adam moments) and re-initialises weights from `seed`.
   void reinitialise(std::uint64_t seed);
   /// Multiply-accumulate count of one forward pass (for throughput figures).

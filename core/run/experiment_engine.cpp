@@ -105,6 +105,54 @@ void ExperimentEngine::replay(const JournalContents& recorded, bool strict, bool
   });
 }
 
+void ExperimentEngine::attachCheckpoints(CheckpointWriter* writer, int every_samples) {
+  if (writer && every_samples > 0 && !checkpointable())
+    throw std::invalid_argument("checkpoints: method " + describeMethod(learner_.method()).name +
+                                " keeps state of its own that a checkpoint does not hold");
+  checkpoints_ = every_samples > 0 ? writer : nullptr;
+  checkpoint_every_ = every_samples;
+}
+
+void ExperimentEngine::resumeFromCheckpoint(const RunCheckpoint& c) {
+  if (!checkpointable())
+    throw std::invalid_argument("checkpoint: method " + describeMethod(learner_.method()).name +
+                                " cannot resume from a checkpoint");
+  if (c.samples < 1 || c.samples > static_cast<int>(replay_samples_.size()) ||
+      c.curve_points > static_cast<int>(replay_curve_.size()))
+    throw std::invalid_argument("checkpoint: " + std::to_string(c.samples) + " samples and " +
+                                std::to_string(c.curve_points) +
+                                " curve points, more than the journal holds");
+  Dataset dataset;
+  dataset.samples.assign(replay_samples_.begin(), replay_samples_.begin() + c.samples);
+  babbler().resumeFrom(std::move(dataset), c.babbler);
+  grid_ = projectEvaluationGrid(evaluation_, babbler().x0(), babbler().trainingTargets());
+  curve_.clear();
+  for (int i = 0; i < c.curve_points; ++i) {
+    const auto& [samples, summary] = replay_curve_[static_cast<std::size_t>(i)];
+    curve_.push_back({samples, summary});
+  }
+  evaluation_s_ = c.evaluation_s;
+  replayed_count_ = c.samples;  // taken, not replayed: the replay goes on at this index
+  resumed_from_checkpoint_ = c.samples;
+}
+
+void ExperimentEngine::checkpointIfDue() {
+  if (!checkpoints_ || !journal_ || fatal_ || !plant_.fault().ok()) return;
+  const int n = static_cast<int>(babbler().dataset().samples.size());
+  if (n % checkpoint_every_ != 0) return;
+  // the grid due at n is in the curve (and the journal) first: the checkpoint covers it
+  const int every = evaluation_.evaluate_every;
+  if (every > 0 && n % every == 0 && (curve_.empty() || curve_.back().samples != n)) return;
+  RunCheckpoint c;
+  c.samples = n;
+  c.curve_points = static_cast<int>(curve_.size());
+  c.journal_bytes = journal_->fileSize();
+  c.journal_crc = journal_->fileCrc();
+  c.babbler = babbler().state();
+  c.evaluation_s = evaluation_s_;
+  checkpoints_->write(std::move(c));
+}
+
 int ExperimentEngine::pendingReplay() const {
   return std::max(0, static_cast<int>(replay_samples_.size()) - replayed_count_);
 }
@@ -200,6 +248,7 @@ void ExperimentEngine::evaluateIfDue(EngineStep* step) {
 EngineStep ExperimentEngine::stepOnce() {
   EngineStep step = sampleOnce();
   evaluateIfDue(&step);
+  checkpointIfDue();
   return step;
 }
 

@@ -17,6 +17,7 @@
 #include "core/learn/babbler.h"
 #include "core/learn/baselines.h"
 #include "core/project/project.h"
+#include "core/run/run_checkpoint.h"
 #include "core/run/run_journal.h"
 
 namespace eq {
@@ -135,6 +136,22 @@ class ExperimentEngine {
   /// std::invalid_argument if the plant is not reset before every reach
   /// (babbling.reach_from_rest false), as the replay skips the plant.
   void replay(const JournalContents& recorded, bool strict = true, bool in_journal = true);
+  /// Checkpoints (core/run/run_checkpoint.h): after every step that brings the dataset to a
+  /// multiple of `every_samples` (and after the grid evaluation due then), the learner's state
+  /// goes to `writer`, bound to the attached journal's bytes so far (nullptr or 0: none). Needs
+  /// a journal and checkpointable(). The writer must outlive the engine's steps.
+  void attachCheckpoints(CheckpointWriter* writer, int every_samples);
+  /// True when the learner's whole state is in a checkpoint: methods without a strategy of their
+  /// own (ours, lambda0, nonoise); the baselines' inverse networks and streams are not.
+  bool checkpointable() const { return babbler().strategy() == nullptr; }
+  /// Resume from a checkpoint instead of initialise(), after replay(): the journal's first
+  /// `checkpoint.samples` samples and its curve up to there are taken as they are, the learner
+  /// gets the saved state, and only the later samples of the journal are replayed. Throws
+  /// std::invalid_argument (naming what) for a checkpoint that does not fit this run, and then
+  /// leaves the engine as it was (initialise() replays the whole journal).
+  void resumeFromCheckpoint(const RunCheckpoint& checkpoint);
+  /// Dataset size of the checkpoint resumed from (0: none).
+  int resumedFromCheckpoint() const { return resumed_from_checkpoint_; }
   /// Samples still to be replayed; replayed samples whose stimulation differed (not strict).
   int pendingReplay() const;
   int divergedSamples() const { return diverged_samples_; }
@@ -163,6 +180,7 @@ class ExperimentEngine {
 
  private:
   GridEvaluation runGrid();
+  void checkpointIfDue();
 
   Plant& plant_;
   MethodLearner learner_;
@@ -185,7 +203,10 @@ class ExperimentEngine {
   std::vector<std::pair<int, ReachSummary>> replay_curve_;
   bool replay_strict_{true};
   bool replay_in_journal_{true};
-  int replayed_count_{0};  ///< samples replayed so far
+  int replayed_count_{0};  ///< samples replayed so far (or taken from a checkpoint)
+  CheckpointWriter* checkpoints_{nullptr};
+  int checkpoint_every_{0};
+  int resumed_from_checkpoint_{0};
   int diverged_samples_{0};
   bool fatal_{false};
   std::string fatal_message_;

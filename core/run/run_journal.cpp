@@ -2,6 +2,7 @@
 
 #include <QJsonArray>
 #include <QJsonDocument>
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -116,7 +117,7 @@ QString valueText(const QJsonValue& v) {
 
 }  // namespace
 
-std::uint32_t crc32(const char* data, std::size_t size) {
+std::uint32_t crc32(const char* data, std::size_t size, std::uint32_t previous) {
   static const std::array<std::uint32_t, 256> table = [] {
     std::array<std::uint32_t, 256> t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
@@ -126,7 +127,7 @@ std::uint32_t crc32(const char* data, std::size_t size) {
     }
     return t;
   }();
-  std::uint32_t crc = 0xFFFFFFFFu;
+  std::uint32_t crc = previous ^ 0xFFFFFFFFu;
   for (std::size_t i = 0; i < size; ++i)
     crc = table[(crc ^ static_cast<unsigned char>(data[i])) & 0xFFu] ^ (crc >> 8);
   return crc ^ 0xFFFFFFFFu;
@@ -266,6 +267,24 @@ JournalWriter::JournalWriter(const std::string& path, std::int64_t valid_bytes) 
   fd_ = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd_ < 0) ioError(path, "cannot open the journal");
   if (::ftruncate(fd_, valid_bytes) != 0) ioError(path, "cannot cut the torn record");
+  {  // the CRC of what stays, to bind checkpoints to this journal
+    std::ifstream in(path, std::ios::binary);
+    std::vector<char> chunk(1 << 16);
+    std::int64_t left = valid_bytes;
+    while (left > 0 && in) {
+      in.read(chunk.data(), static_cast<std::streamsize>(
+                                std::min<std::int64_t>(left, static_cast<std::int64_t>(chunk.size()))));
+      const std::streamsize got = in.gcount();
+      if (got <= 0) break;
+      file_crc_ = crc32(chunk.data(), static_cast<std::size_t>(got), file_crc_);
+      left -= got;
+    }
+    if (left != 0) {
+      errno = EIO;
+      ioError(path, "cannot read the journal back");
+    }
+    file_size_ = valid_bytes;
+  }
   if (::lseek(fd_, 0, SEEK_END) < 0) ioError(path, "cannot seek");
   if (::fdatasync(fd_) != 0) ioError(path, "cannot sync");
   startSyncThread();
@@ -330,6 +349,8 @@ void JournalWriter::appendRecord(const QJsonObject& record) {
     left -= static_cast<std::size_t>(n);
   }
   bytes_ += line.size();
+  file_size_ += line.size();
+  file_crc_ = crc32(line.constData(), static_cast<std::size_t>(line.size()), file_crc_);
   write_s_ += secondsSince(t0);
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -25,8 +25,9 @@ constexpr int kJournalVersion = 1;
 /// The journal's file name inside a run directory.
 constexpr const char* kJournalFileName = "journal.eqj";
 
-/// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320) of `size` bytes.
-std::uint32_t crc32(const char* data, std::size_t size);
+/// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320) of `size` bytes; `previous`: the CRC
+/// of the bytes before them (zlib's convention: crc32(b, nb, crc32(a, na)) is the CRC of a followed by b).
+std::uint32_t crc32(const char* data, std::size_t size, std::uint32_t previous = 0);
 
 /// What a journal holds once read: the settings it was started with, the samples and curve
 /// points in order, and whether the run finished.
@@ -80,6 +81,10 @@ class JournalWriter {
   /// adds to a run), and bytes written by this writer.
   double write_s() const { return write_s_; }
   std::int64_t bytes() const { return bytes_; }
+  /// Length of the journal file and the CRC-32 of all its bytes after the last append: what a
+  /// checkpoint is bound to (core/run/run_checkpoint.h).
+  std::int64_t fileSize() const { return file_size_; }
+  std::uint32_t fileCrc() const { return file_crc_; }
   const std::string& path() const { return path_; }
 
  private:
@@ -91,6 +96,8 @@ class JournalWriter {
   int fd_{-1};
   double write_s_{0.0};
   std::int64_t bytes_{0};
+  std::int64_t file_size_{0};
+  std::uint32_t file_crc_{0};
   // the sync thread: records written (seq) and made durable so far
   std::mutex mutex_;
   std::condition_variable changed_;
