@@ -338,7 +338,6 @@ int runCommand(const std::vector<std::string>& args) {
                project.babbling.samples);
 
   // babbling with the grid evaluated every k samples (error vs samples): the engine
-  int failed_samples = 0;
   engine.runToEnd([&](const EngineStep& step) {
     const StepReport& r = step.report;
     if (r.fatal) return false;
@@ -349,7 +348,6 @@ int runCommand(const std::vector<std::string>& args) {
                    recorded && r.n <= static_cast<int>(recorded->samples.size())
                        ? " (from the journal)" : "");
     if (!r.usable) {
-      ++failed_samples;
       std::fprintf(stderr, "sample %d excluded: %s\n", r.n, r.failure.c_str());
     }
     if (step.evaluated)
@@ -367,6 +365,8 @@ int runCommand(const std::vector<std::string>& args) {
     return saveSoFar(plant.fault().ok() ? engine.fatalMessage() : plant.fault().message);
   if (stopRequested()) return saveSoFar(stoppedBy(), "interrupted");
   const int n_samples = static_cast<int>(babbler.dataset().samples.size());
+  // from the dataset, not from the steps: a resume from a checkpoint takes its samples unstepped
+  const int failed_samples = n_samples - babbler.dataset().usableCount();
   const double babbling_s = elapsed();
 
   // final evaluations
