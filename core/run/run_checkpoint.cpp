@@ -270,7 +270,8 @@ RunCheckpoint decodeCheckpoint(const QByteArray& bytes, const std::string& what)
       header_crc != crc32(json.constData(), static_cast<std::size_t>(json.size())))
     return fail("the header fails its checksum");
   const QJsonObject h = QJsonDocument::fromJson(json).object();
-  if (h.value("format").toString() != kCheckpointFormat) return fail("not an Equilibria checkpoint");
+  if (h.value("format").toString() != kCheckpointFormat)
+    return fail("not an Equilibria checkpoint");
   if (h.value("version").toInt() != kCheckpointVersion)
     return fail("checkpoint version " + std::to_string(h.value("version").toInt()) +
                 ", this build reads version " + std::to_string(kCheckpointVersion));

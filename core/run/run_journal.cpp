@@ -272,8 +272,9 @@ JournalWriter::JournalWriter(const std::string& path, std::int64_t valid_bytes) 
     std::vector<char> chunk(1 << 16);
     std::int64_t left = valid_bytes;
     while (left > 0 && in) {
-      in.read(chunk.data(), static_cast<std::streamsize>(
-                                std::min<std::int64_t>(left, static_cast<std::int64_t>(chunk.size()))));
+      const std::int64_t want =
+          std::min<std::int64_t>(left, static_cast<std::int64_t>(chunk.size()));
+      in.read(chunk.data(), static_cast<std::streamsize>(want));
       const std::streamsize got = in.gcount();
       if (got <= 0) break;
       file_crc_ = crc32(chunk.data(), static_cast<std::size_t>(got), file_crc_);

@@ -26,7 +26,8 @@ constexpr int kJournalVersion = 1;
 constexpr const char* kJournalFileName = "journal.eqj";
 
 /// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320) of `size` bytes; `previous`: the CRC
-/// of the bytes before them (zlib's convention: crc32(b, nb, crc32(a, na)) is the CRC of a followed by b).
+/// of the bytes before them (zlib's convention: crc32(b, nb, crc32(a, na)) is the CRC of a
+/// followed by b).
 std::uint32_t crc32(const char* data, std::size_t size, std::uint32_t previous = 0);
 
 /// What a journal holds once read: the settings it was started with, the samples and curve
