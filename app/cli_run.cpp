@@ -27,6 +27,7 @@
 #include "core/project/atomic_file.h"
 #include "core/project/project_checks.h"
 #include "core/run/experiment_engine.h"
+#include "core/run/run_checkpoint.h"
 #include "core/run/run_journal.h"
 #include "app/run_files.h"
 #include "app/run_manifest.h"
@@ -43,6 +44,9 @@ const CommandSpec kRunCommand{
       OptionSpec::kRepeatable},
      {"--robot", "HOST:PORT", "use this robot in place of the project's plant"},
      {"--resume", nullptr, "continue the run in DIR from its journal"},
+     {"--checkpoint-every", "N",
+      "checkpoint the learner's state every N samples (default 50; 0: none, a resume replays "
+      "every sample)"},
      {"--method", "M", "ours, distal, weighted, uniform, lambda0 or nonoise (default ours)"}}};
 
 const CommandSpec kReachCommand{
@@ -104,7 +108,7 @@ double median(std::vector<double> v) {
 
 int runCommand(const std::vector<std::string>& args) {
   const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot",
-                                               "--method"};
+                                               "--method", "--checkpoint-every"};
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
@@ -112,6 +116,15 @@ int runCommand(const std::vector<std::string>& args) {
                      "[--robot host:port] [--resume] "
                      "[--method ours|distal|weighted|uniform|lambda0|nonoise]");
   Project project = loadWithOverrides(args, file);
+  // 50: a checkpoint costs about a millisecond of the run's thread (the write runs beside the
+  // training), and a resume replays at most 49 samples (README, "Journal and resume")
+  int checkpoint_every = 50;
+  if (const std::string text = optionValue(args, "--checkpoint-every"); !text.empty()) {
+    const std::vector<double> v = parseNumberList(text, "--checkpoint-every");
+    if (v.size() != 1 || v[0] < 0 || v[0] != std::floor(v[0]) || v[0] > 1e9)
+      throw UsageError("--checkpoint-every: '" + text + "' is not a whole number in [0, 1e9]");
+    checkpoint_every = static_cast<int>(v[0]);
+  }
   const std::string slow = slowRunWarning(project, file);  // hours: say so before starting
   if (!slow.empty()) std::fprintf(stderr, "equilibria run: %s\n", slow.c_str());
   // --method: another babbling strategy of the paper's comparison (core/learn/baselines.h);
@@ -177,14 +190,29 @@ int runCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "equilibria run: continuing the %zu samples of %s\n",
                  project.dataset.samples.size(), file.c_str());
   }
+  // the newest checkpoint that fits the journal (read before the journal is cut to its valid
+  // records)
+  const bool resuming = recorded && !continue_dataset;
+  std::optional<RunCheckpoint> checkpoint;
+  if (resuming) {
+    CheckpointChoice choice = findCheckpoint(out, journal_path, *recorded);
+    for (const std::string& note : choice.notes)
+      std::fprintf(stderr, "equilibria run: %s\n", note.c_str());
+    checkpoint = std::move(choice.checkpoint);
+  }
+  if (!checkpoint) removeCheckpoints(out);  // none fits: stale files must not be taken later
   // EQ_NO_JOURNAL=1: no journal (to measure what it costs); such a run cannot be resumed
   std::unique_ptr<JournalWriter> journal;
   if (std::getenv("EQ_NO_JOURNAL") != nullptr)
     QFile::remove(QString::fromStdString(journal_path));
-  else if (recorded && !continue_dataset)
+  else if (resuming)
     journal = std::make_unique<JournalWriter>(journal_path, recorded->valid_bytes);
   else
     journal = std::make_unique<JournalWriter>(journal_path, journalSettings(project), method_name);
+  std::unique_ptr<CheckpointWriter> checkpoints;
+  if (journal && checkpoint_every > 0)
+    checkpoints =
+        std::make_unique<CheckpointWriter>(out, checkpoint ? checkpoint->sequence + 1 : 1);
   const StopSignals stop_signals;
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
@@ -196,6 +224,11 @@ int runCommand(const std::vector<std::string>& args) {
   ExperimentEngine engine(plant, project, method);
   const Babbler& babbler = engine.babbler();
   engine.attachJournal(journal.get());
+  if (!engine.checkpointable()) {  // a baseline's own state is not in a checkpoint: full replay
+    checkpoints.reset();
+    checkpoint.reset();
+  }
+  engine.attachCheckpoints(checkpoints.get(), checkpoint_every);
   if (recorded) engine.replay(*recorded, !continue_dataset, !continue_dataset);
   // the error curve in the project's history (saved in trained-project.json)
   auto appendCurveToHistory = [&] {
@@ -236,7 +269,19 @@ int runCommand(const std::vector<std::string>& args) {
   auto stopRequested = [] { return StopSignals::requested(); };
   auto stoppedBy = [] { return StopSignals::description(); };
   std::string failure;
-  if (!engine.initialise(&failure)) {
+  if (checkpoint) {
+    try {
+      engine.resumeFromCheckpoint(*checkpoint);
+    } catch (const std::exception& e) {  // a checkpoint that does not fit: replay everything
+      std::fprintf(stderr, "equilibria run: the checkpoint does not fit (%s); replaying the whole "
+                   "journal\n", e.what());
+      checkpoint.reset();  // the engine is as it was (resumeFromCheckpoint is all or nothing)
+    }
+  }
+  if (checkpoint) {
+    std::fprintf(stderr, "equilibria run: continuing from the checkpoint at sample %d; replaying "
+                 "the %d samples after it\n", checkpoint->samples, engine.pendingReplay());
+  } else if (!engine.initialise(&failure)) {
     if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
     throw std::runtime_error(failure);
   }
@@ -252,7 +297,6 @@ int runCommand(const std::vector<std::string>& args) {
                project.babbling.samples);
 
   // babbling with the grid evaluated every k samples (error vs samples): the engine
-  int failed_samples = 0;
   engine.runToEnd([&](const EngineStep& step) {
     const StepReport& r = step.report;
     if (r.fatal) return false;
@@ -263,7 +307,6 @@ int runCommand(const std::vector<std::string>& args) {
                    recorded && r.n <= static_cast<int>(recorded->samples.size())
                        ? " (from the journal)" : "");
     if (!r.usable) {
-      ++failed_samples;
       std::fprintf(stderr, "sample %d excluded: %s\n", r.n, r.failure.c_str());
     }
     if (step.evaluated)
@@ -271,12 +314,18 @@ int runCommand(const std::vector<std::string>& args) {
                    "~%.0f s left\n", r.n, project.babbling.samples, step.summary.mean_error_mm,
                    step.summary.sd_error_mm, step.summary.mean_stimulation, elapsed(),
                    step.progress.eta_s);
+    if (checkpoints)
+      if (const std::string w = checkpoints->takeWarning(); !w.empty())
+        std::fprintf(stderr, "equilibria run: warning: a checkpoint was not written (%s); the "
+                     "journal alone still resumes the run\n", w.c_str());
     return !stopRequested();
   });
   if (engine.fatal() || !plant.fault().ok())
     return saveSoFar(plant.fault().ok() ? engine.fatalMessage() : plant.fault().message);
   if (stopRequested()) return saveSoFar(stoppedBy(), "interrupted");
   const int n_samples = static_cast<int>(babbler.dataset().samples.size());
+  // from the dataset, not from the steps: a resume from a checkpoint takes its samples unstepped
+  const int failed_samples = n_samples - babbler.dataset().usableCount();
   const double babbling_s = elapsed();
 
   // final evaluations
@@ -369,7 +418,13 @@ int runCommand(const std::vector<std::string>& args) {
   project.network = babbler.model().weights();
   files.saveProject("trained-project.json", project);
 
+  // the last checkpoint was written beside the final evaluations; its count goes in the report
+  if (checkpoints) checkpoints->wait();
   const BabblingTimings& tm = babbler.timings();
+  // samples the resume re-trained on (a checkpoint's samples are taken, not replayed)
+  const double replayed_samples =
+      recorded ? static_cast<double>(recorded->samples.size()) - engine.resumedFromCheckpoint()
+               : 0.0;
   const double flop = 3.0 * 2.0 * babbler.model().forwardMacsPerSample() * double(tm.sample_epochs);
   std::vector<int> layer_sizes{babbler.model().inputDim()};
   for (int h : project.babbling.model.mlp.hidden_sizes) layer_sizes.push_back(h);
@@ -431,11 +486,16 @@ int runCommand(const std::vector<std::string>& args) {
                              {"training_kernels", ForwardModel::trainingKernels()},
                              {"training_threads", train_threads},
                              // a wall-clock figure: with the timings, not in "journal"
-                             {"journal_write_s", journal ? journal->write_s() : 0.0}}},
+                             {"journal_write_s", journal ? journal->write_s() : 0.0},
+                             {"checkpoint_write_s", checkpoints ? checkpoints->write_s() : 0.0}}},
       {"journal", QJsonObject{{"file", journal ? kJournalFileName : ""},
                               {"bytes", journal ? static_cast<double>(journal->bytes()) : 0.0},
-                              {"replayed_samples", recorded ? static_cast<double>(
-                                                                  recorded->samples.size()) : 0.0},
+                              {"replayed_samples", replayed_samples},
+                              {"resumed_from_checkpoint", engine.resumedFromCheckpoint()},
+                              {"checkpoint_every", checkpoints ? checkpoint_every : 0},
+                              {"checkpoints_written", checkpoints ? checkpoints->written() : 0},
+                              {"checkpoint_bytes",
+                               checkpoints ? static_cast<double>(checkpoints->bytes()) : 0.0},
                               {"continued_project_dataset", continue_dataset}}},
       {"paper", QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
                             {"grid_sd_error_mm", paperGrid(project).sd_mm},
