@@ -141,13 +141,36 @@ void CocontractionPanel::setState(const NullspaceState& s) {
     quiet_ = false;
     updateLabels();
   }
-  progress_->setText(tr("%1 of %2 projections%3").arg(s.projections).arg(s.requested)
-                         .arg(s.done ? QString() : tr(" …")));
+  const bool stiffened = !s.stiffen_outcome.empty();
+  // a stiffen walk has no fixed count: its `requested` is only the limit
+  progress_->setText(stiffened ? tr("%1 projections (drift-free walk, at most %2)")
+                                     .arg(s.projections).arg(s.requested)
+                               : tr("%1 of %2 projections%3").arg(s.projections).arg(s.requested)
+                                     .arg(s.done ? QString() : tr(" …")));
   drift_->setText(tr("hand drift: %1 mm").arg(s.drift_mm, 0, 'f', 2));
-  if (!s.stiffen_outcome.empty())
-    stiffen_outcome_->setText(tr("stiffness on command: %1 after %2 projections")
-                                  .arg(QString::fromStdString(s.stiffen_outcome))
-                                  .arg(s.projections));
+  if (stiffened) {
+    const QString outcome = s.stiffen_outcome == "reached"
+                                ? tr("reached")
+                                : tr("not reached (%1)")
+                                      .arg(QString::fromStdString(s.stiffen_outcome));
+    if (s.stiffen_failed)
+      stiffen_outcome_->setText(tr("stiffness on command failed: %1")
+                                    .arg(QString::fromStdString(s.stiffen_outcome)));
+    else if (s.hasStiffness())
+      stiffen_outcome_->setText(tr("stiffness on command: %1 — minor eigenvalue %2 N/m, asked "
+                                   "%3 N/m, after %4 projections")
+                                    .arg(outcome)
+                                    .arg(s.stiffness->eigenvalues_N_per_m[0], 0, 'f', 1)
+                                    .arg(s.stiffen_requested_N_per_m, 0, 'f', 0)
+                                    .arg(s.projections));
+    else
+      stiffen_outcome_->setText(tr("stiffness on command: %1 (asked %2 N/m) after %3 projections")
+                                    .arg(outcome)
+                                    .arg(s.stiffen_requested_N_per_m, 0, 'f', 0)
+                                    .arg(s.projections));
+  } else if (s.done) {
+    stiffen_outcome_->clear();  // another request's result is shown now
+  }
   if (s.hasStiffness())
     stiffness_->setText(tr("stiffness eigenvalues: %1 / %2 N/m")
                             .arg(s.stiffness->eigenvalues_N_per_m[0], 0, 'f', 1)
@@ -161,7 +184,7 @@ void CocontractionPanel::clear() {
   level_->setValue(0);
   quiet_ = false;
   updateLabels();
-  for (QLabel* l : {progress_, drift_, stiffness_}) l->clear();
+  for (QLabel* l : {progress_, drift_, stiffness_, stiffen_outcome_}) l->clear();
 }
 
 void CocontractionPanel::setStiffnessNote(const QString& note) { stiffness_->setText(note); }

@@ -119,6 +119,7 @@ void SessionWorker::stiffenOnCommand(const NullspaceRequest& rq, const Eigen::Ve
   NullspaceState ns;
   ns.x_ref_m = x_ref;
   ns.requested = request.max_projections;
+  ns.stiffen_requested_N_per_m = request.min_stiffness_N_per_m;
   ns.plant = s.plant->snapshot();
   if (r.ok) {
     const StiffenStep& last = r.path.back();
@@ -130,6 +131,7 @@ void SessionWorker::stiffenOnCommand(const NullspaceRequest& rq, const Eigen::Ve
     ns.stiffen_outcome = r.stop_reason;
   } else {
     ns.stiffen_outcome = r.message;
+    ns.stiffen_failed = true;
   }
   ns.done = true;
   endJob();

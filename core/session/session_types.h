@@ -114,6 +114,8 @@ struct NullspaceState {
   bool done{false};             ///< the request is complete
   /// Stiffness on command: "reached", "stimulation bound", "max projections" or the failure.
   std::string stiffen_outcome;
+  double stiffen_requested_N_per_m{0.0};  ///< the minor eigenvalue asked for
+  bool stiffen_failed{false};             ///< stiffen_outcome is the failure's message
 };
 
 /// One method of the comparison (paper Fig. 6): babbled from u0 with the project's budget on a

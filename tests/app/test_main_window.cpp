@@ -4,6 +4,7 @@
 // an untrained reach, no stale text after a switch, one unit for the progress.
 #include <QtTest>
 
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
@@ -16,6 +17,8 @@
 #include <QUndoStack>
 
 #include "app/main_window.h"
+#include "core/plant/human_arm_plant.h"
+#include "core/project/project.h"
 #include "widgets/arm_view.h"
 #include "widgets/cocontraction_panel.h"
 #include "widgets/parameter_panel.h"
@@ -414,6 +417,77 @@ class TestMainWindow : public QObject {
     const QString panel = shownText(w.runControls());
     QVERIFY2(panel.contains(QString("%1 of %2 samples").arg(samples).arg(budget)), qPrintable(panel));
     QCOMPARE(bar->text(), QString("%1 / %2 samples").arg(samples).arg(budget));
+  }
+
+  // issue 13: the Co-contraction panel's stiffness on command, end to end: babble the fast
+  // project, reach (0.5, 0), ask for 1.5 times the minor eigenvalue measured there, press
+  // Stiffen; the worker's walk ends reached (the panel says so and shows a minor eigenvalue >=
+  // the request) or at the stimulation bound (the panel says that). Independent truth: the arm
+  // from rest at the final stimulation, probed again.
+  void theStiffenButtonReachesTheAskedStiffnessMeasuredAgainFromRest() {
+    MainWindow w;
+    w.setPromptOnClose(false);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(openFast(w));
+    StatusLog log(w.session()->worker());
+    w.session()->runToBudget();
+    QVERIFY(QTest::qWaitFor(
+        [&] { return log.steps > 0 && log.last.activity == RunStatus::Activity::Idle; }, 300000));
+    NullspaceState last;
+    int done = 0;
+    connect(w.session()->worker(), &SessionWorker::nullspaceChanged, this,
+            [&](const NullspaceState& s) {
+              if (!s.done) return;
+              last = s;
+              ++done;
+            });
+    const Eigen::Vector2d target(0.5, 0.0);
+    QSignalSpy shown(&w, &MainWindow::reachShown);
+    emit w.armView()->targetClicked(QPointF(target.x(), target.y()));
+    QVERIFY(shown.wait(60000));
+    QVERIFY(QTest::qWaitFor([&] { return done > 0; }, 60000));
+    QVERIFY2(last.hasStiffness(), "the reach measured no stiffness");
+    const double before_N_per_m = last.stiffness->eigenvalues_N_per_m[0];
+    const double asked_N_per_m = std::round(1.5 * before_N_per_m);
+
+    CocontractionPanel* panel = w.cocontractionPanel();
+    panel->minStiffnessBox()->setValue(asked_N_per_m);
+    const int before_done = done;
+    QTest::mouseClick(panel->stiffenButton(), Qt::LeftButton);
+    QVERIFY(QTest::qWaitFor([&] { return done > before_done; }, 600000));
+    QTest::qWait(100);
+    const QString text = shownText(panel);
+    qInfo("stiffen %.1f -> asked %.0f N/m: %s after %d projections, drift %.2f mm\n%s",
+          before_N_per_m, asked_N_per_m, last.stiffen_outcome.c_str(), last.projections,
+          last.drift_mm, qPrintable(text));
+    QVERIFY2((last.x_ref_m - target).norm() < 1e-12, "the walk held another target");
+    if (last.stiffen_outcome == "stimulation bound") {
+      QVERIFY2(text.contains("not reached (stimulation bound)"), qPrintable(text));
+      return;
+    }
+    QCOMPARE(QString::fromStdString(last.stiffen_outcome), QString("reached"));
+    QVERIFY2(text.contains("on command: reached"), qPrintable(text));
+    QVERIFY2(text.contains(QString("asked %1 N/m").arg(asked_N_per_m, 0, 'f', 0)),
+             qPrintable(text));
+    QVERIFY(last.hasStiffness());
+    const double minor_N_per_m = last.stiffness->eigenvalues_N_per_m[0];
+    QVERIFY2(minor_N_per_m >= asked_N_per_m, qPrintable(QString::number(minor_N_per_m)));
+    QVERIFY2(text.contains(QString::number(minor_N_per_m, 'f', 1)), qPrintable(text));
+    QVERIFY(last.drift_mm < 1.0);
+
+    // the arm from rest at the walk's final stimulation: the stiffness is the plant's
+    const Project p = loadProject(kFast.toStdString());
+    HumanArmPlant fresh(p.human_arm);
+    fresh.reset(0);
+    const Equilibrium e = settle(fresh, last.u, p.babbling.settle);
+    QVERIFY(e.usable());
+    QVERIFY((e.x.head<2>() - target).norm() < 1.5e-3);
+    const StiffnessResult again = measureStiffness(fresh, last.u, p.evaluation.stiffness.stiffness);
+    QVERIFY2(again.ok, again.message.c_str());
+    qInfo("measured again from rest: %.1f N/m", again.eigenvalues_N_per_m[0]);
+    QVERIFY(again.eigenvalues_N_per_m[0] >= 0.97 * asked_N_per_m);
   }
 };
 
