@@ -6,6 +6,7 @@
 #include <QGuiApplication>
 #include <QPixmap>
 #include <QProcess>
+#include <QPushButton>
 #include <QSlider>
 #include <QStandardPaths>
 #include <cstdio>
@@ -68,7 +69,23 @@ ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, 
     });
   });
   connect(w, &SessionWorker::nullspaceChanged, this, [this](const NullspaceState& s) {
+    if (stage_ == Stage::Stiffen && s.done && !s.stiffen_outcome.empty()) {
+      // stiffness on command: the panel's outcome line in view
+      if (auto* dock = window_->findChild<QDockWidget*>("dock_cocontraction")) dock->raise();
+      QTimer::singleShot(600, this, [this] {
+        shootStage("stiffen");
+        afterCocontraction();
+      });
+      return;
+    }
     if (stage_ != Stage::Cocontraction || !s.done || s.requested == 0) return;
+    if (!shots_dir_.isEmpty()) {  // the stage shots also press Stiffen (its default request)
+      QTimer::singleShot(600, this, [this] {
+        stage_ = Stage::Stiffen;
+        window_->cocontractionPanel()->stiffenButton()->click();
+      });
+      return;
+    }
     QTimer::singleShot(600, this, &ScreenshotTour::afterCocontraction);  // let the plots redraw
   });
   // the evaluations a user can watch: the circle drawn by the hand, the ellipses batch by batch

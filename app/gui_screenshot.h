@@ -53,7 +53,9 @@ class ScreenshotTour : public QObject {
   QString path_;
   int steps_;
   double hold_s_;
-  enum class Stage { Loading, Babbling, Evaluating, Reaching, Cocontraction, Circle, Stiffness, Done };
+  enum class Stage {
+    Loading, Babbling, Evaluating, Reaching, Cocontraction, Stiffen, Circle, Stiffness, Done
+  };
   Stage stage_{Stage::Loading};
   bool saw_busy_{false};
   Eigen::Vector2d target_{Eigen::Vector2d::Zero()};

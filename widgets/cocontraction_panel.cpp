@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QGridLayout>
 #include <QLabel>
 #include <QSlider>
@@ -142,6 +143,14 @@ void CocontractionPanel::setState(const NullspaceState& s) {
     updateLabels();
   }
   const bool stiffened = !s.stiffen_outcome.empty();
+  if (stiffened && level_->value() != 0) {
+    // the stiffen walk starts from pi(x_ref), not from the level's projections: a level left
+    // standing would claim projections the shown stimulation does not have
+    quiet_ = true;
+    level_->setValue(0);
+    quiet_ = false;
+    updateLabels();
+  }
   // a stiffen walk has no fixed count: its `requested` is only the limit
   progress_->setText(stiffened ? tr("%1 projections (drift-free walk, at most %2)")
                                      .arg(s.projections).arg(s.requested)
@@ -168,6 +177,13 @@ void CocontractionPanel::setState(const NullspaceState& s) {
                                     .arg(outcome)
                                     .arg(s.stiffen_requested_N_per_m, 0, 'f', 0)
                                     .arg(s.projections));
+    // the answer to the button, in view also where the dock is short and scrolls (1366x768)
+    for (QWidget* p = parentWidget(); p; p = p->parentWidget())
+      if (auto* area = qobject_cast<QScrollArea*>(p)) {
+        area->ensureWidgetVisible(stiffness_);
+        area->ensureWidgetVisible(stiffen_outcome_);
+        break;
+      }
   } else if (s.done) {
     stiffen_outcome_->clear();  // another request's result is shown now
   }
