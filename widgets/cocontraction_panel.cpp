@@ -1,6 +1,7 @@
 #include "widgets/cocontraction_panel.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QScrollArea>
@@ -38,27 +39,35 @@ CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(feedback_);
   // stiffness on command: the drift-free walk until the measured stiffness meets the request
   auto* stiffen_row = new QGridLayout;
+  stiffen_mode_ = new QComboBox(this);
+  stiffen_mode_->addItem(tr("min stiffness"));
+  stiffen_mode_->addItem(tr("scale stiffness"));
+  stiffen_mode_->setToolTip(tr("Ask for the smallest eigenvalue of the hand stiffness in N/m, or "
+                               "for a factor on the smallest eigenvalue measured at the target now "
+                               "(a scale of today's ellipse)"));
   min_stiffness_ = new QDoubleSpinBox(this);
-  min_stiffness_->setRange(1.0, 5000.0);
-  min_stiffness_->setDecimals(0);
-  min_stiffness_->setValue(80.0);
-  min_stiffness_->setSuffix(tr(" N/m"));
-  min_stiffness_->setToolTip(tr("Stiffness on command: the smallest eigenvalue of the hand "
-                                "stiffness wanted at the target (1 .. 5000 N/m), measured by force "
-                                "probes while the nullspace walk (eq. 14, drift-free) goes on"));
   stiffen_ = new QPushButton(tr("Stiffen"), this);
-  stiffen_->setToolTip(min_stiffness_->toolTip());
   stiffen_outcome_ = new QLabel(this);
   stiffen_outcome_->setWordWrap(true);
-  stiffen_row->addWidget(new QLabel(tr("min stiffness"), this), 0, 0);
+  stiffen_row->addWidget(stiffen_mode_, 0, 0);
   stiffen_row->addWidget(min_stiffness_, 0, 1);
   stiffen_row->addWidget(stiffen_, 0, 2);
   layout->addLayout(stiffen_row);
   layout->addWidget(stiffen_outcome_);
+  setStiffenMode(0);
+  connect(stiffen_mode_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          &CocontractionPanel::setStiffenMode);
   connect(stiffen_, &QPushButton::clicked, this, [this] {
     NullspaceRequest r = request();
-    r.min_stiffness_N_per_m = min_stiffness_->value();
-    stiffen_outcome_->setText(tr("stiffening to %1 N/m …").arg(r.min_stiffness_N_per_m, 0, 'f', 0));
+    if (stiffen_mode_->currentIndex() == 0) {
+      r.min_stiffness_N_per_m = min_stiffness_->value();
+      stiffen_outcome_->setText(
+          tr("stiffening to %1 N/m …").arg(r.min_stiffness_N_per_m, 0, 'f', 0));
+    } else {
+      r.stiffen_scale = min_stiffness_->value();
+      stiffen_outcome_->setText(tr("stiffening to %1 times today's minor eigenvalue …")
+                                    .arg(r.stiffen_scale, 0, 'f', 2));
+    }
     emit nullspaceRequested(r);
   });
   progress_ = new QLabel(this);
@@ -74,6 +83,32 @@ CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
   connect(feedback_, &QCheckBox::toggled, this, &CocontractionPanel::changed);
   setMuscleNames({"EF", "EE", "BiF", "BiE", "SF", "SE"});
   updateLabels();
+}
+
+void CocontractionPanel::setStiffenMode(int mode) {
+  // the spin box holds the other mode's value while hidden: each mode keeps what was typed
+  const bool scale = mode == 1;
+  if (min_stiffness_->suffix().isEmpty()) {
+    // first call: nothing typed yet
+  } else if (scale) {
+    asked_N_per_m_ = min_stiffness_->value();
+  } else {
+    asked_scale_ = min_stiffness_->value();
+  }
+  QSignalBlocker block(min_stiffness_);
+  min_stiffness_->setDecimals(scale ? 2 : 0);
+  min_stiffness_->setRange(scale ? 1.01 : 1.0, scale ? 50.0 : 5000.0);
+  min_stiffness_->setSingleStep(scale ? 0.1 : 1.0);
+  min_stiffness_->setSuffix(scale ? tr(" x") : tr(" N/m"));
+  min_stiffness_->setValue(scale ? asked_scale_ : asked_N_per_m_);
+  min_stiffness_->setToolTip(
+      scale ? tr("Stiffness on command: the smallest eigenvalue of the hand stiffness wanted, as a "
+                 "factor on the one measured at the target before the walk (1.01 .. 50); force "
+                 "probes measure it while the nullspace walk (eq. 14, drift-free) goes on")
+            : tr("Stiffness on command: the smallest eigenvalue of the hand stiffness wanted at "
+                 "the target (1 .. 5000 N/m), measured by force probes while the nullspace walk "
+                 "(eq. 14, drift-free) goes on"));
+  stiffen_->setToolTip(min_stiffness_->toolTip());
 }
 
 void CocontractionPanel::setMuscleNames(const std::vector<std::string>& names) {

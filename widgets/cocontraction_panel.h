@@ -11,6 +11,7 @@
 #include "core/session/session_types.h"
 
 class QCheckBox;
+class QComboBox;
 class QDoubleSpinBox;
 class QPushButton;
 class QLabel;
@@ -44,8 +45,11 @@ class CocontractionPanel : public QWidget {
   QSlider* deltaSlider(int muscle) const { return deltas_.at(muscle); }
   QSlider* levelSlider() const { return level_; }
   QCheckBox* feedbackBox() const { return feedback_; }
-  /// Stiffness on command: the minor eigenvalue asked for [N/m], and the button that asks.
+  /// Stiffness on command: what is asked for (the minor eigenvalue [N/m] or a scale of the
+  /// minor eigenvalue at the walk's start, per stiffenModeBox()), and the button that asks.
   QDoubleSpinBox* minStiffnessBox() const { return min_stiffness_; }
+  /// 0: min eigenvalue (N/m), 1: scale of today's stiffness.
+  QComboBox* stiffenModeBox() const { return stiffen_mode_; }
   QPushButton* stiffenButton() const { return stiffen_; }
 
  signals:
@@ -60,7 +64,10 @@ class CocontractionPanel : public QWidget {
   QSlider* level_;
   QLabel *level_label_, *drift_, *progress_, *stiffness_;
   QCheckBox* feedback_;
+  void setStiffenMode(int mode);
   QDoubleSpinBox* min_stiffness_;
+  QComboBox* stiffen_mode_;
+  double asked_N_per_m_{80.0}, asked_scale_{2.0};  ///< each mode keeps its own value
   QPushButton* stiffen_;
   QLabel* stiffen_outcome_;
   double feedback_gain_{0.5}, nullspace_step_{0.01};

@@ -112,14 +112,14 @@ void SessionWorker::stiffenOnCommand(const NullspaceRequest& rq, const Eigen::Ve
   walk.drift_control.enabled = true;
   StiffenRequest request = s.project.evaluation.stiffen;
   request.min_stiffness_N_per_m = rq.min_stiffness_N_per_m;
-  request.scale = 0.0;
+  request.scale = rq.min_stiffness_N_per_m > 0.0 ? 0.0 : rq.stiffen_scale;
   const StiffenResult r = stiffenToRequest(*s.plant, s.babbler->model(), s.project.babbling.policy,
                                            walk, request, s.project.babbling.settle);
   s.nullspace_valid = false;  // the walk took its own path from pi(x_ref)
   NullspaceState ns;
   ns.x_ref_m = x_ref;
   ns.requested = request.max_projections;
-  ns.stiffen_requested_N_per_m = request.min_stiffness_N_per_m;
+  ns.stiffen_requested_N_per_m = r.requested_N_per_m;
   ns.plant = s.plant->snapshot();
   if (r.ok) {
     const StiffenStep& last = r.path.back();
@@ -175,7 +175,7 @@ void SessionWorker::processNullspace() {
     s.base_u = solvePolicy(s.babbler->model(), x_ref, pc).u;
     s.nullspace_valid = false;
   }
-  if (rq.min_stiffness_N_per_m > 0.0) {
+  if (rq.stiffen()) {
     stiffenOnCommand(rq, x_ref);
     return;
   }

@@ -95,6 +95,10 @@ struct NullspaceRequest {
   /// > 0: stiffness on command (core/eval/tracking.h) instead of `projections`: the drift-free
   /// walk until the measured minor eigenvalue reaches this [N/m] or the stimulation bound.
   double min_stiffness_N_per_m{0.0};
+  /// > 0 (and min_stiffness_N_per_m 0): stiffness on command as this times the minor eigenvalue
+  /// measured at the walk's start (a scale of today's ellipse).
+  double stiffen_scale{0.0};
+  bool stiffen() const { return min_stiffness_N_per_m > 0.0 || stiffen_scale > 0.0; }
 };
 
 /// State of the co-contraction update.
@@ -114,7 +118,7 @@ struct NullspaceState {
   bool done{false};             ///< the request is complete
   /// Stiffness on command: "reached", "stimulation bound", "max projections" or the failure.
   std::string stiffen_outcome;
-  double stiffen_requested_N_per_m{0.0};  ///< the minor eigenvalue asked for
+  double stiffen_requested_N_per_m{0.0};  ///< the minor eigenvalue asked for (scale: resolved)
   bool stiffen_failed{false};             ///< stiffen_outcome is the failure's message
 };
 

@@ -87,7 +87,7 @@ class SessionWorker : public QObject {
   struct Session;
   void babbleNext();
   void processNullspace();
-  /// Stiffness on command (NullspaceRequest::min_stiffness_N_per_m) at x_ref.
+  /// Stiffness on command (NullspaceRequest::min_stiffness_N_per_m or stiffen_scale) at x_ref.
   void stiffenOnCommand(const NullspaceRequest& request, const Eigen::Vector2d& x_ref);
   void install(std::unique_ptr<Session> session, const QString& path, bool after_reset = false);
   std::unique_ptr<Session> buildSession(Project project, QString* error);

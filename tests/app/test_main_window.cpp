@@ -488,6 +488,23 @@ class TestMainWindow : public QObject {
     QVERIFY2(again.ok, again.message.c_str());
     qInfo("measured again from rest: %.1f N/m", again.eigenvalues_N_per_m[0]);
     QVERIFY(again.eigenvalues_N_per_m[0] >= 0.97 * asked_N_per_m);
+
+    // a scale of today's ellipse: the request is resolved against the walk's own start
+    panel->stiffenModeBox()->setCurrentIndex(1);
+    panel->minStiffnessBox()->setValue(1.3);
+    const int scaled_done = done;
+    QTest::mouseClick(panel->stiffenButton(), Qt::LeftButton);
+    QVERIFY(QTest::qWaitFor([&] { return done > scaled_done; }, 600000));
+    QTest::qWait(100);
+    const QString scaled = shownText(panel);
+    QVERIFY(last.hasStiffness());
+    qInfo("scale 1.3: asked %.1f N/m, %s, minor %.1f N/m", last.stiffen_requested_N_per_m,
+          last.stiffen_outcome.c_str(), last.stiffness->eigenvalues_N_per_m[0]);
+    QVERIFY(std::abs(last.stiffen_requested_N_per_m / before_N_per_m - 1.3) < 0.1);
+    QCOMPARE(QString::fromStdString(last.stiffen_outcome), QString("reached"));
+    QVERIFY(last.stiffness->eigenvalues_N_per_m[0] >= last.stiffen_requested_N_per_m);
+    const QString asked = QString("asked %1 N/m").arg(last.stiffen_requested_N_per_m, 0, 'f', 0);
+    QVERIFY2(scaled.contains(asked), qPrintable(scaled));
   }
 };
 

@@ -2,6 +2,9 @@
 #include <QtTest>
 
 #include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QPushButton>
 #include <QLabel>
 #include <QSlider>
 
@@ -43,6 +46,45 @@ class TestCocontractionPanel : public QObject {
     panel.feedbackBox()->setChecked(false);
     QCOMPARE(requested.count(), 3);
     QVERIFY(!requested.last()[0].value<NullspaceRequest>().feedback);
+  }
+
+  // stiffness on command: the button asks in the mode shown, each mode keeps its own value
+  void stiffenAsksForTheMinimumOrAScale() {
+    CocontractionPanel panel;
+    QSignalSpy requested(&panel, &CocontractionPanel::nullspaceRequested);
+    panel.minStiffnessBox()->setValue(120);
+    panel.stiffenButton()->click();
+    QCOMPARE(requested.count(), 1);
+    NullspaceRequest r = requested.last()[0].value<NullspaceRequest>();
+    QCOMPARE(r.min_stiffness_N_per_m, 120.0);
+    QCOMPARE(r.stiffen_scale, 0.0);
+    panel.stiffenModeBox()->setCurrentIndex(1);
+    QCOMPARE(requested.count(), 1);  // switching the mode asks for nothing
+    QCOMPARE(panel.minStiffnessBox()->value(), 2.0);
+    panel.minStiffnessBox()->setValue(1.5);
+    panel.stiffenButton()->click();
+    r = requested.last()[0].value<NullspaceRequest>();
+    QCOMPARE(r.min_stiffness_N_per_m, 0.0);
+    QCOMPARE(r.stiffen_scale, 1.5);
+    panel.stiffenModeBox()->setCurrentIndex(0);
+    QCOMPARE(panel.minStiffnessBox()->value(), 120.0);
+    // the answer: not reached says so, with the measured and the asked eigenvalue
+    NullspaceState s;
+    s.done = true;
+    s.projections = 300;
+    s.requested = 1000;
+    s.stiffen_outcome = "stimulation bound";
+    s.stiffen_requested_N_per_m = 120;
+    auto k = std::make_shared<StiffnessResult>();
+    k->ok = true;
+    k->eigenvalues_N_per_m << 95.5, 600;
+    s.stiffness = k;
+    panel.setState(s);
+    QString all;
+    for (QLabel* l : panel.findChildren<QLabel*>()) all += l->text() + "\n";
+    QVERIFY2(all.contains("not reached (stimulation bound)") && all.contains("95.5 N/m") &&
+                 all.contains("asked 120 N/m") && !all.contains("300 of 1000"),
+             qPrintable(all));
   }
 
   void aFreshReachResetsTheLevelQuietly() {
