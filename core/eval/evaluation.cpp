@@ -167,7 +167,16 @@ NullspaceWalk::NullspaceWalk(Plant& plant, const DifferentiableMap& model,
                 : cfg.nullspace_step) {}
 
 bool NullspaceWalk::settleAt(const Eigen::VectorXd& u, int k) {
-  const Equilibrium e = settle(plant_, u, settle_);
+  SettleOptions options = settle_;
+  if (cfg_.drift_control.enabled && k > 0) {
+    // a hold that starts outside the guard (the hand stopped there while moving) trips only
+    // when it moves further away; else each correction would stop at once and pile up
+    const double start_m = (x_m_ - cfg_.x_ref_m).norm();
+    options.guard_radius_m = std::max(cfg_.drift_control.guardRadius_m(),
+                                      start_m + cfg_.drift_control.max_move_m);
+    options.guard_center_m = cfg_.x_ref_m;
+  }
+  const Equilibrium e = settle(plant_, u, options);
   if (!e.step.ok()) {
     message_ = "stiffness: simulation failed at projection " + std::to_string(k) + ": " +
                e.step.message;
@@ -175,6 +184,7 @@ bool NullspaceWalk::settleAt(const Eigen::VectorXd& u, int k) {
   }
   u_ = u;
   x_m_ = e.x.head<2>();
+  left_guard_ = e.left_guard;  // x_m_ is then where the moving hand crossed the guard
   if (k > 0) max_drift_m_ = std::max(max_drift_m_, (x_m_ - cfg_.x_ref_m).norm());
   return true;
 }
@@ -183,12 +193,27 @@ bool NullspaceWalk::correct(int k) {
   // eq. 8 at the current point until the drift is back under the threshold
   const DriftControl& dc = cfg_.drift_control;
   const double gain = std::max(with_feedback_ ? cfg_.feedback_gain : 0.0, 0.5);
-  for (int i = 0; i < dc.max_inner_steps && (x_m_ - cfg_.x_ref_m).norm() > dc.threshold_m; ++i) {
+  for (int i = 0;
+       i < dc.max_inner_steps && (left_guard_ || (x_m_ - cfg_.x_ref_m).norm() > dc.threshold_m);
+       ++i) {
     Eigen::MatrixXd J;
     model_.evaluate(u_, &J);
     const Eigen::VectorXd u_fb = feedbackStep(J, u_, cfg_.x_ref_m, x_m_, gain, &bounds_);
     ++inner_steps_;
     if (!settleAt(u_fb, k)) return false;
+  }
+  if (left_guard_) {
+    // the inner steps ran out while the hand was still leaving: the walk goes on from a settled
+    // state (unguarded, so it may drift; counted in max drift)
+    const Equilibrium e = settle(plant_, u_, settle_);
+    if (!e.step.ok()) {
+      message_ = "stiffness: simulation failed at projection " + std::to_string(k) + ": " +
+                 e.step.message;
+      return false;
+    }
+    x_m_ = e.x.head<2>();
+    left_guard_ = false;
+    max_drift_m_ = std::max(max_drift_m_, (x_m_ - cfg_.x_ref_m).norm());
   }
   return true;
 }

@@ -101,6 +101,10 @@ struct DriftControl {
   double max_move_m{0.0005};       ///< wanted hand move of one projection (sets the step)
   double min_step_fraction{0.02};  ///< the step never falls below this fraction of nominal
   double initial_step_fraction{0.25};  ///< the walk starts careful and grows by 1.25 a step
+  /// The hand is watched while each state settles: once it is further than threshold_m +
+  /// max_move_m from x_ref (a steep spot of the equilibrium map, where one nominal projection
+  /// moved it 3 mm on seed 4), the eq. 8 steps start from where it is, not after it settled.
+  double guardRadius_m() const { return threshold_m + max_move_m; }
 };
 
 /// Stiffness modulation (eq. 14) at x_ref from u = pi(x_ref).
@@ -163,6 +167,7 @@ class NullspaceWalk {
   const std::string& message() const { return message_; }
 
  private:
+  /// Holds u until it settles (drift control: or the hand leaves the guard radius).
   bool settleAt(const Eigen::VectorXd& u, int k);
   bool correct(int k);  ///< drift control's inner eq. 8 steps
   Plant& plant_;
@@ -176,6 +181,7 @@ class NullspaceWalk {
   Eigen::Vector2d x_m_{Eigen::Vector2d::Zero()};
   StiffnessIteration current_;
   double step_{0.0}, last_change_{0.0}, max_drift_m_{0.0};
+  bool left_guard_{false};  ///< the last hold stopped at the guard radius, still moving
   int inner_steps_{0};
   std::string message_;
 };

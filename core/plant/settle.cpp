@@ -19,6 +19,11 @@ Equilibrium settle(Plant& plant, const Eigen::VectorXd& u, const SettleOptions& 
       eq.trajectory_m.emplace_back(x[0], x.size() > 1 ? x[1] : 0.0);
       eq.trajectory_time_s.push_back(plant.time_s());
     }
+    if (o.guard_radius_m > 0.0 &&
+        (plant.observe().head<2>() - o.guard_center_m).norm() > o.guard_radius_m) {
+      eq.left_guard = true;
+      break;
+    }
     below_s = plant.handSpeed_m_per_s() < o.speed_threshold_m_per_s && plant.settleReady()
                   ? below_s + dt
                   : 0.0;

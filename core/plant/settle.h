@@ -21,6 +21,11 @@ struct SettleOptions {
   bool polish_static{true};
   /// Keep the hand trajectory (one point per sample) in the result.
   bool record_trajectory{false};
+  /// > 0: stop holding as soon as the hand is further than this from guard_center_m (the
+  /// result is then not settled and says left_guard): a caller watching the hand while it moves
+  /// can correct before it gets far (the drift-free nullspace walk).
+  double guard_radius_m{0.0};
+  Eigen::Vector2d guard_center_m{Eigen::Vector2d::Zero()};
 };
 
 /// Result of holding one stimulation.
@@ -31,6 +36,7 @@ struct Equilibrium {
   StepResult step;            ///< last step status (a solver failure ends the settle)
   std::vector<Eigen::Vector2d> trajectory_m;  ///< hand samples when recorded
   std::vector<double> trajectory_time_s;
+  bool left_guard{false};     ///< stopped by SettleOptions::guard_radius_m
   /// true when the sample may be used for learning: settled and no failure.
   bool usable() const { return settled && step.ok(); }
 };
