@@ -122,6 +122,8 @@ void ScreenshotTour::startStiffness() {
     return shoot();
   }
   stage_ = Stage::Stiffness;
+  // the History tab in front: the circle's and the stiffness's results land there
+  if (auto* history = window_->findChild<QDockWidget*>("dock_history")) history->raise();
   window_->session()->evaluateStiffness();
 }
 

@@ -90,6 +90,13 @@ void MainWindow::connectViews() {
     if (p.last) emit reachShown(p);
   });
   connect(reach_, &ReachPanel::playbackSpeedChanged, player_, &ReachPlayer::setSpeed);
+  // the stiffness evaluation's ellipses grow in the arm view as in the stiffness plot
+  connect(stiffness_, &StiffnessEllipsePlot::referenceShown, this,
+          [this](int, const QString& label, const StiffnessResult& k) {
+            if (ellipse_m_per_N_per_m_ > 0 && k.ok)
+              arm_->addStiffnessEllipse(ellipse_center_m_, k.stiffness_N_per_m, label,
+                                        ellipse_m_per_N_per_m_);
+          });
   connect(arm_, &ArmView::targetClicked, this, [this](QPointF x) { reachTo({x.x(), x.y()}, true); });
   connect(arm_, &ArmView::targetDragged, this, [this](QPointF x) { reachTo({x.x(), x.y()}, false); });
   connect(cocontraction_, &CocontractionPanel::nullspaceRequested, this,
@@ -329,7 +336,8 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
     case EvaluationSnapshot::Kind::Circle:
       workspace_->setCircleResult(e.circle);
       // the hand's path over the circle, at the reach playback speed
-      arm_->playPath(e.circle.time_s, e.circle.hand_m, e.circle.targets, reach_->playbackSpeed());
+      arm_->playPath(e.circle.time_s, e.circle.hand_m, e.circle.targets, reach_->playbackSpeed(),
+                     e.circle_frame_times_s, e.circle_frames);
       statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: %2 mm)")
                                    .arg(e.circle.mean_path_error_mm, 0, 'f', 2)
                                    .arg(paper::kCircleErrorMm), 10000);
@@ -348,6 +356,14 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       std::vector<std::pair<QString, StiffnessResult>> refs;
       for (const auto& [k, r] : e.with_feedback.ellipses) refs.emplace_back(tr("%1 projections").arg(k), r);
       stiffness_->setCurrent({}, tr("stiffness modulation with feedback (paper Fig. 7a)"));
+      // the arm view draws the same ellipses at the target, the stiffest 8 cm across its major
+      // half-axis: the arm is about 0.6 m long, a smaller one would hide under the hand
+      double stiffest_N_per_m = 0;
+      for (const auto& [k, r] : e.with_feedback.ellipses)
+        if (r.ok) stiffest_N_per_m = std::max(stiffest_N_per_m, r.eigenvalues_N_per_m[1]);
+      ellipse_m_per_N_per_m_ = stiffest_N_per_m > 0 ? 0.08 / stiffest_N_per_m : 0.0;
+      ellipse_center_m_ = settings_.evaluation.stiffness.x_ref_m;
+      arm_->setTarget(ellipse_center_m_, true);
       stiffness_->playReferences(refs);  // one batch of projections after the other
       statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: %3-%4 vs %5-%6)")
                                    .arg(e.with_feedback.max_drift_mm, 0, 'f', 2)

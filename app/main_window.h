@@ -166,6 +166,8 @@ class MainWindow : public QMainWindow {
   int samples_{0}, budget_{0};
   bool last_reach_settled_{true};  ///< the last phase of the last reach settled
   bool history_dependent_plant_{false};  ///< hysteresis or sensor noise (not the human arm)
+  double ellipse_m_per_N_per_m_{0.0};  ///< scale of the stiffness evaluation in the arm view
+  Eigen::Vector2d ellipse_center_m_{Eigen::Vector2d::Zero()};
   StepSnapshot pending_step_;
   bool has_pending_step_{false};
   QTimer step_timer_;

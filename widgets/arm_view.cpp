@@ -30,7 +30,14 @@ ArmView::ArmView(QWidget* parent) : QWidget(parent) {
 }
 
 void ArmView::playPath(const std::vector<double>& time_s, const std::vector<Eigen::Vector2d>& hand_m,
-                       const std::vector<Eigen::Vector2d>& reference_m, double speed) {
+                       const std::vector<Eigen::Vector2d>& reference_m, double speed,
+                       const std::vector<double>& frame_times_s,
+                       const std::vector<PlantSnapshot>& frames) {
+  frame_t_s_ = frame_times_s;
+  frames_ = frames;
+  frames_.resize(std::min(frames.size(), frame_times_s.size()));
+  frame_t_s_.resize(frames_.size());
+  has_after_path_ = false;
   path_t_s_ = time_s;
   path_m_ = hand_m;
   path_t_s_.resize(std::min(time_s.size(), hand_m.size()));
@@ -41,27 +48,49 @@ void ArmView::playPath(const std::vector<double>& time_s, const std::vector<Eige
   path_clock_.start();
   if (speed <= 0 || path_m_.empty()) {
     path_shown_ = static_cast<int>(path_m_.size());
+    if (!frames_.empty()) body_ = frames_.back();
+    endFrames();
     update();
     emit pathPlayed();
     return;
   }
+  if (!frames_.empty()) body_ = frames_.front();
   path_timer_.start();
   update();
+}
+
+void ArmView::endFrames() {
+  frames_.clear();
+  frame_t_s_.clear();
+  if (has_after_path_) body_ = after_path_;
+  has_after_path_ = false;
 }
 
 void ArmView::advancePath() {
   // every point whose time has come (the path's times start near 0)
   const double t = path_speed_ * path_clock_.elapsed() / 1000.0 + (path_t_s_.empty() ? 0 : path_t_s_[0]);
   while (path_shown_ < int(path_t_s_.size()) && path_t_s_[path_shown_] <= t) ++path_shown_;
+  // the arm at the last frame whose time has come
+  const auto next = std::upper_bound(frame_t_s_.begin(), frame_t_s_.end(), t);
+  if (next != frame_t_s_.begin()) body_ = frames_[(next - frame_t_s_.begin()) - 1];
   update();
   if (path_shown_ >= int(path_t_s_.size())) {
     path_timer_.stop();
+    endFrames();
     emit pathPlayed();
   }
 }
 
+void ArmView::addStiffnessEllipse(const Eigen::Vector2d& center_m, const Eigen::Matrix2d& K,
+                                  const QString& label, double m_per_N_per_m) {
+  ellipses_.push_back({center_m, K, label, m_per_N_per_m});
+  update();
+}
+
 void ArmView::clearPath() {
   path_timer_.stop();
+  endFrames();
+  ellipses_.clear();
   path_t_s_.clear();
   path_m_.clear();
   reference_m_.clear();
@@ -70,6 +99,11 @@ void ArmView::clearPath() {
 }
 
 void ArmView::setSnapshot(const PlantSnapshot& snapshot) {
+  if (!frames_.empty()) {  // a played path moves the arm: this one is shown after it
+    after_path_ = snapshot;
+    has_after_path_ = true;
+    return;
+  }
   body_ = snapshot;
   update();
 }
@@ -175,6 +209,38 @@ Eigen::Vector2d ArmView::toWorld(const QPointF& q) const {
   return {box_.x() + (q.x() - ox) / s, box_.y() + box_.height() - (q.y() - oy) / s};
 }
 
+QFont ArmView::labelFont() const {
+  QFont small = font();
+  small.setPointSizeF(std::max(6.0, small.pointSizeF() - 1.5));
+  return small;
+}
+
+std::vector<std::pair<QString, QRectF>> ArmView::muscleLabels(const QFontMetrics& metrics) const {
+  // muscles that share a path (the robot's SA and BI) would print their names on top of each
+  // other: move a label down until it overlaps none placed before
+  std::vector<std::pair<QString, QRectF>> placed;
+  for (const MusclePathSnapshot& m : body_.muscles) {
+    if (m.points_m.size() < 2) continue;
+    const Eigen::Vector2d mid = 0.5 * (m.points_m[0] + m.points_m[1]);
+    const QString name = QString::fromStdString(m.name);
+    QRectF box(toScreen(mid) + QPointF(4, -4 - metrics.ascent()),
+               QSizeF(metrics.horizontalAdvance(name), metrics.height()));
+    for (int tries = 0; tries < 8; ++tries) {
+      const bool overlaps = std::any_of(placed.begin(), placed.end(), [&](const auto& r) {
+        return r.second.intersects(box);
+      });
+      if (!overlaps) break;
+      box.translate(0, box.height());
+    }
+    placed.emplace_back(name, box);
+  }
+  return placed;
+}
+
+std::vector<std::pair<QString, QRectF>> ArmView::muscleLabelBoxes() const {
+  return muscleLabels(QFontMetrics(labelFont()));
+}
+
 void ArmView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
@@ -224,28 +290,10 @@ void ArmView::paintEvent(QPaintEvent*) {
   }
   // muscle names at the middle of each path
   p.setPen(QColor(60, 60, 60));
-  QFont small = font();
-  small.setPointSizeF(std::max(6.0, small.pointSizeF() - 1.5));
+  const QFont small = labelFont();
   p.setFont(small);
-  // muscles that share a path would print their names on top of each other: move a label
-  // down until it overlaps none placed before
-  std::vector<QRectF> placed;
-  for (const MusclePathSnapshot& m : body_.muscles)
-    if (m.points_m.size() >= 2) {
-      const Eigen::Vector2d mid = 0.5 * (m.points_m[0] + m.points_m[1]);
-      const QString name = QString::fromStdString(m.name);
-      QPointF at = toScreen(mid) + QPointF(4, -4);
-      QRectF box = QRectF(p.fontMetrics().boundingRect(name)).translated(at);
-      for (int tries = 0; tries < 6; ++tries) {
-        const bool overlaps = std::any_of(placed.begin(), placed.end(),
-                                          [&](const QRectF& r) { return r.intersects(box); });
-        if (!overlaps) break;
-        at.ry() += box.height();
-        box.translate(0, box.height());
-      }
-      placed.push_back(box);
-      p.drawText(at, name);
-    }
+  for (const auto& [name, box] : muscleLabels(p.fontMetrics()))
+    p.drawText(box.bottomLeft() - QPointF(0, p.fontMetrics().descent()), name);
 
   // a played path: the reference loop, the hand's trail so far and the hand on it
   if (!reference_m_.empty()) {
@@ -264,6 +312,29 @@ void ArmView::paintEvent(QPaintEvent*) {
     p.drawPath(trail);
     p.setBrush(QColor(200, 40, 30));
     p.drawEllipse(toScreen(path_m_[path_shown_ - 1]), 4.0, 4.0);
+  }
+
+  // stiffness ellipses of an evaluation, one per batch of projections, pale to dark
+  const QColor blues[] = {QColor(150, 190, 240), QColor(70, 130, 210), QColor(20, 60, 150),
+                          QColor(10, 30, 90)};
+  for (size_t i = 0; i < ellipses_.size(); ++i) {
+    const Ellipse& e = ellipses_[i];
+    QPainterPath outline;
+    for (int j = 0; j <= 72; ++j) {
+      const double a = 2 * M_PI * j / 72;
+      const Eigen::Vector2d f = e.K_N_per_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const QPointF q = toScreen(e.center_m + e.m_per_N_per_m * f);
+      if (j == 0) outline.moveTo(q);
+      else outline.lineTo(q);
+    }
+    const QColor c = blues[std::min<size_t>(i, 3)];
+    p.setPen(QPen(c, 2.0));
+    p.setBrush(Qt::NoBrush);
+    p.drawPath(outline);
+    // the label at the ellipse's top, the latest one over the others
+    const QRectF bounds = outline.boundingRect();
+    p.setPen(c.darker(130));
+    p.drawText(QPointF(bounds.right() + 4, bounds.top() + 12 * (1 + i)), e.label);
   }
 
   // the target: a crosshair, red and labelled when the model cannot reach it

@@ -37,9 +37,24 @@ class ArmView : public QWidget {
   /// Plays a hand path over a reference path (the circle evaluation): the hand's trail grows
   /// at `speed` times real time (<= 0: at once) along `time_s`; pathPlayed() follows. The
   /// reference is drawn as a closed loop of targets. Stays drawn until clearPath().
+  /// With `frames` (snapshots at `frame_times_s`, the same clock as `time_s`) the arm moves
+  /// with the hand; snapshots set meanwhile are shown when the path ends.
   void playPath(const std::vector<double>& time_s, const std::vector<Eigen::Vector2d>& hand_m,
-                const std::vector<Eigen::Vector2d>& reference_m, double speed = 1.0);
+                const std::vector<Eigen::Vector2d>& reference_m, double speed = 1.0,
+                const std::vector<double>& frame_times_s = {},
+                const std::vector<PlantSnapshot>& frames = {});
+  /// Clears the played path and the stiffness ellipses.
   void clearPath();
+  /// A hand stiffness ellipse at `center_m` (the force K d for unit displacements d), drawn
+  /// `m_per_N_per_m` metres per N/m; the ellipses of one evaluation share that scale, so a
+  /// stiffer batch draws a larger one. Kept until clearPath().
+  void addStiffnessEllipse(const Eigen::Vector2d& center_m, const Eigen::Matrix2d& K_N_per_m,
+                           const QString& label, double m_per_N_per_m);
+  int stiffnessEllipseCount() const { return static_cast<int>(ellipses_.size()); }
+  /// The muscle names and where they are drawn [px]: none overlaps another.
+  std::vector<std::pair<QString, QRectF>> muscleLabelBoxes() const;
+  /// The body drawn now (a frame of a played path, or the last snapshot).
+  const PlantSnapshot& shownBody() const { return body_; }
   bool playingPath() const { return path_timer_.isActive(); }
   /// Points of the hand path drawn so far.
   int pathPointsShown() const { return path_shown_; }
@@ -73,6 +88,9 @@ class ArmView : public QWidget {
  private:
   void fitView();
   void advancePath();
+  void endFrames();
+  QFont labelFont() const;
+  std::vector<std::pair<QString, QRectF>> muscleLabels(const QFontMetrics& metrics) const;  ///< a played path's frames are done: the last snapshot set is shown
   double scale() const;
 
   PlantSnapshot body_, rest_, u0_;
@@ -86,6 +104,17 @@ class ArmView : public QWidget {
   Eigen::Vector2d last_drag_m_{Eigen::Vector2d::Zero()};
   double drag_spacing_m_{0.01};
   QString hint_;
+  struct Ellipse {
+    Eigen::Vector2d center_m;
+    Eigen::Matrix2d K_N_per_m;
+    QString label;
+    double m_per_N_per_m;
+  };
+  std::vector<Ellipse> ellipses_;
+  std::vector<double> frame_t_s_;
+  std::vector<PlantSnapshot> frames_;
+  PlantSnapshot after_path_;  ///< the snapshot set while frames play, shown when they end
+  bool has_after_path_{false};
   std::vector<double> path_t_s_;
   std::vector<Eigen::Vector2d> path_m_, reference_m_;
   int path_shown_{0};

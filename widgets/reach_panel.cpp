@@ -93,6 +93,9 @@ void ReachPanel::startTarget(const Eigen::Vector2d& x) {
 void ReachPanel::addPhase(const ReachPhase& p) {
   QString line = p.index == 0 ? tr("policy: %1 mm").arg(1e3 * p.error_m, 0, 'f', 2)
                               : tr("feedback %1: %2 mm").arg(p.index).arg(1e3 * p.error_m, 0, 'f', 2);
+  // a simulated sensor: what eq. 8 sees is the measurement, the simulation knows the truth
+  if (p.true_error_m >= 0)
+    line += tr(" measured, hand %1 mm").arg(1e3 * p.true_error_m, 0, 'f', 2);
   if (p.index == 0 && !p.reachable)
     line += tr("  — unreachable on the model (closest %1 mm away)").arg(1e3 * p.model_gap_m, 0, 'f', 1);
   if (!p.settled) line += tr("  (did not settle)");
@@ -101,11 +104,18 @@ void ReachPanel::addPhase(const ReachPhase& p) {
   if (p.index == 0 && !p.reachable) item->setForeground(QColor(190, 20, 20));
   if (p.index == 0 && samples_ < kFewSamples)
     new QListWidgetItem(tr("  untrained model (%1): babble first").arg(samplesText(samples_)), phases_);
+  if (p.index == 0 && p.true_error_m >= 0)
+    new QListWidgetItem(tr("  the hand is measured with sensor noise (as eq. 8 sees it); "
+                           "'hand' is the simulation's true distance"), phases_);
   // eq. 8 corrects with the measured hand: on a plant with sensor noise or hysteresis the
-  // correction can chase the noise, and each move starts from where the last one left the arm
+  // correction can chase the noise (and, unless each phase starts from rest, the history)
   if (p.last && p.index > 0 && noisy_plant_ && p.error_m > policy_error_m_)
-    new QListWidgetItem(tr("  feedback raised the error: this plant has sensor noise and "
-                           "hysteresis; try 0 or 1 feedback steps"), phases_);
+    new QListWidgetItem(
+        p.from_rest ? tr("  feedback raised the measured error: eq. 8 corrects from a noisy "
+                         "measurement, each step reached from rest; try fewer steps or a lower gain")
+                    : tr("  feedback raised the error: this plant has sensor noise and "
+                         "hysteresis; try 0 or 1 feedback steps"),
+        phases_);
   phases_->scrollToBottom();
 }
 

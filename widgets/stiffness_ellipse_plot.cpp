@@ -53,6 +53,8 @@ StiffnessEllipsePlot::StiffnessEllipsePlot(QWidget* parent)
     references_.push_back(pending_.front());
     pending_.erase(pending_.begin());
     rebuild();
+    const auto& [label, stiffness] = references_.back();
+    emit referenceShown(static_cast<int>(references_.size()) - 1, label, stiffness);
   });
 }
 

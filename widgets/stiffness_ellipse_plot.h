@@ -32,6 +32,8 @@ class StiffnessEllipsePlot : public EqPlot {
   QString csv() const override;
 
  signals:
+  /// One more reference of playReferences() is drawn (index into the list played).
+  void referenceShown(int index, const QString& label, const eq::StiffnessResult& stiffness);
   void referencesPlayed();
 
  protected:

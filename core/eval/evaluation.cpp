@@ -96,14 +96,17 @@ GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetLi
 CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
                                 const PolicyConfig& policy, const Eigen::Vector2d& center,
                                 double radius, int count, double duration_s,
-                                const SettleOptions& settle_options, double dt) {
+                                const SettleOptions& settle_options, double dt,
+                                const CircleSampleFn& on_sample) {
   const PolicyFn eq4 = [&](const Eigen::Vector2d& x_ref) { return solvePolicy(model, x_ref, policy); };
-  return evaluateCircle(plant, eq4, center, radius, count, duration_s, settle_options, dt);
+  return evaluateCircle(plant, eq4, center, radius, count, duration_s, settle_options, dt,
+                        on_sample);
 }
 
 CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eigen::Vector2d& center,
                                 double radius, int count, double duration_s,
-                                const SettleOptions& settle_options, double dt) {
+                                const SettleOptions& settle_options, double dt,
+                                const CircleSampleFn& on_sample) {
   CircleEvaluation c;
   c.targets = circleTargets(center, radius, count);
   for (const Eigen::Vector2d& t : c.targets) c.stimulations.push_back(policy(t).u);
@@ -134,6 +137,7 @@ CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eige
       c.max_path_error_mm = std::max(c.max_path_error_mm, 1e3 * path_err);
       target_sum += (hand - c.targets[k]).norm();
       ++samples;
+      if (on_sample) on_sample(t);
     }
   }
   c.mean_path_error_mm = 1e3 * path_sum / samples;

@@ -65,6 +65,9 @@ ReachSummary summariseAllReaches(const GridEvaluation& grid);
 
 /// Circle following (paper Fig. 4b): the static policy for each target, switched at equal
 /// intervals over `duration_s`, integrated dynamically from the equilibrium of the first one.
+/// Called after each sample of the circle's moving part with its time [s] from the start of
+/// the circle (the workbench records the arm there to replay it; it must not move the plant).
+using CircleSampleFn = std::function<void(double time_s)>;
 struct CircleEvaluation {
   TargetList targets;
   std::vector<Eigen::VectorXd> stimulations;
@@ -84,11 +87,13 @@ struct CircleEvaluation {
 CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
                                 const PolicyConfig& policy, const Eigen::Vector2d& center_m,
                                 double radius_m, int count, double duration_s,
-                                const SettleOptions& settle, double sample_interval_s = 0.005);
+                                const SettleOptions& settle, double sample_interval_s = 0.005,
+                                const CircleSampleFn& on_sample = {});
 /// evaluateCircle with any policy; the overload above is this one with solvePolicy.
 CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eigen::Vector2d& center_m,
                                 double radius_m, int count, double duration_s,
-                                const SettleOptions& settle, double sample_interval_s = 0.005);
+                                const SettleOptions& settle, double sample_interval_s = 0.005,
+                                const CircleSampleFn& on_sample = {});
 
 /// Drift control of the eq. 14 walk (beyond the paper; off in the paper's rows): after each
 /// projection, eq. 8 feedback steps until the hand is back within threshold_m of x_ref, and a

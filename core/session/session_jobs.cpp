@@ -49,6 +49,12 @@ void SessionWorker::reach(const ReachRequest& rq) {
   const StimulationBounds bounds{policyLowerBounds(pc, m), policyUpperBounds(pc, m)};
   Eigen::VectorXd u = policy.u;
   Eigen::Vector2d x = plant.observe().head<2>();
+  // a plant whose equilibrium depends on its history (the robot) learnt phi(u) from rest and is
+  // evaluated from rest (evaluation.grid_from_rest): so is every phase of a reach, else each
+  // starts where the last left the arm and lands millimetres off the map eq. 8 corrects with
+  const bool from_rest = s.project.evaluation.grid_from_rest;
+  const PlantInfo info = plant.info();
+  const bool noisy_simulation = !info.is_deterministic && info.has_exact_state;
   for (int k = 0; k < phases && !aborting(); ++k) {
     // phase 0 applies the policy; phase k > 0 corrects by eq. 8 from the measured hand
     if (k > 0) {
@@ -56,6 +62,8 @@ void SessionWorker::reach(const ReachRequest& rq) {
       s.babbler->model().evaluate(u, &J);
       u = feedbackStep(J, u, rq.x_ref_m, x, rq.feedback_gain, &bounds);
     }
+    // a new noise stream for every reset (a reset reseeds the sensor noise)
+    if (from_rest) plant.reset(s.project.seed + 1000003 * ++reach_resets_);
     plant.startRecording(rq.frame_interval_s);
     const Equilibrium e = settle(plant, u, s.project.babbling.settle);
     ReachPhase p;
@@ -70,6 +78,9 @@ void SessionWorker::reach(const ReachRequest& rq) {
     p.reachable = policy.constraint_met;
     p.model_gap_m = (policy.predicted_x.head<2>() - rq.x_ref_m).norm();
     p.settled = e.usable();
+    p.from_rest = from_rest;
+    if (noisy_simulation && !p.frames.empty())
+      p.true_error_m = (p.frames.back().hand_m - rq.x_ref_m).norm();
     p.frame_interval_s = rq.frame_interval_s;
     // stop correcting once the error is below 0.1 mm (nothing left to see)
     p.last = k == phases - 1 || p.error_m < 1e-4 || !e.step.ok() || aborting();
@@ -283,9 +294,18 @@ void SessionWorker::evaluateCircle() {
   EvaluationSnapshot ev;
   ev.kind = EvaluationSnapshot::Kind::Circle;
   ev.samples = static_cast<int>(s.babbler->dataset().samples.size());
+  // the arm's posture along the circle, so that the replay moves the arm with the hand
+  constexpr double kFrameInterval_s = 1.0 / 30;
+  double next_frame_s = 0.0;
+  const auto record = [&](double t_s) {
+    if (t_s + 1e-12 < next_frame_s) return;
+    ev.circle_frames.push_back(s.plant->snapshot());
+    ev.circle_frame_times_s.push_back(t_s);
+    next_frame_s = t_s + kFrameInterval_s;
+  };
   ev.circle = eq::evaluateCircle(*s.plant, s.babbler->model(), s.project.babbling.policy,
                                  s.babbler->x0(), e.circle_radius_m, e.circle_targets,
-                                 e.circle_duration_s, s.project.babbling.settle);
+                                 e.circle_duration_s, s.project.babbling.settle, 0.005, record);
   ev.ok = ev.circle.ok && !aborting();
   ev.message = QString::fromStdString(ev.circle.message);
   endJob();

@@ -78,6 +78,10 @@ struct ReachPhase {
   bool reachable{true};         ///< the policy met eq. 4b on the model
   double model_gap_m{0.0};      ///< |phi(u) - x_ref| of the policy's answer
   bool settled{false};
+  /// A simulated plant with sensor noise: the true hand's distance from x_ref (error_m is the
+  /// measured one, as on a robot). -1 where the plant has no noise or no truth to tell.
+  double true_error_m{-1.0};
+  bool from_rest{false};        ///< this phase started from rest (a history-dependent plant)
   std::vector<PlantSnapshot> frames;
   double frame_interval_s{1.0 / 60};
   bool last{false};
@@ -135,6 +139,9 @@ struct EvaluationSnapshot {
   bool during_babbling{false};
   GridEvaluation grid;
   CircleEvaluation circle;
+  /// The arm during the circle's moving part, every 1/30 s of circle time (for the replay).
+  std::vector<PlantSnapshot> circle_frames;
+  std::vector<double> circle_frame_times_s;
   StiffnessRun with_feedback, without_feedback;
   std::vector<MethodResult> methods;
   bool ok{true};

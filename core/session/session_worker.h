@@ -109,6 +109,7 @@ class SessionWorker : public QObject {
   bool run_to_budget_{false};
   bool paused_{false};
   bool run_scheduled_{false};
+  std::uint64_t reach_resets_{0};  ///< reaches from rest so far (each reseeds the sensor noise)
   int run_generation_{0};
   QElapsedTimer run_clock_, status_clock_;
   // cancellation

@@ -23,6 +23,8 @@ set_tests_properties(test_sweep_slurm PROPERTIES TIMEOUT 600
 # values on the heap and static_asserts the alignment of every signal type.)
 if(TARGET eq_gui)
   eq_add_test(test_main_window SOURCES test_main_window.cpp LIBS eq::gui TIMEOUT 600)
+  eq_add_test(test_workbench_evaluations SOURCES test_workbench_evaluations.cpp LIBS eq::gui
+              TIMEOUT 900)
   eq_add_test(test_sweep_view SOURCES test_sweep_view.cpp LIBS eq::gui)
   eq_add_test(test_gui_command SOURCES test_gui_command.cpp LIBS Qt5::Gui)
   add_dependencies(test_gui_command equilibria)
