@@ -45,7 +45,8 @@ target_compile_definitions(equilibria PRIVATE EQ_VERSION="${PROJECT_VERSION}")
 if(EQ_BUILD_GUI)
   add_library(eq_gui STATIC main_window.h main_window.cpp gui_session_wiring.cpp
     gui_project_actions.cpp gui_setting_command.h gui_setting_command.cpp gui_screenshot.h
-    gui_screenshot.cpp gui_sweep_view.cpp ${PROJECT_SOURCE_DIR}/resources/equilibria.qrc)
+    gui_screenshot.cpp gui_sweep_view.cpp gui_tooltips.h gui_tooltips.cpp
+    ${PROJECT_SOURCE_DIR}/resources/equilibria.qrc)
   add_library(eq::gui ALIAS eq_gui)
   set_target_properties(eq_gui PROPERTIES AUTOMOC ON AUTORCC ON)
   target_include_directories(eq_gui PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 // MainWindow construction: widgets, docks, actions and menus.
 #include "app/main_window.h"
+#include "app/gui_tooltips.h"
 
 #include <QAction>
 #include <QApplication>
@@ -44,6 +45,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setObjectName("EquilibriaMainWindow");
   setWindowIcon(QIcon(":/equilibria/equilibria.svg"));
   setDockNestingEnabled(true);
+  qApp->installEventFilter(new WrappingToolTips(this));  // long tooltips as paragraphs
   host_ = new SessionHost(this);
   player_ = new ReachPlayer(this);
   undo_ = new QUndoStack(this);

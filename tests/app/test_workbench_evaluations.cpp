@@ -11,6 +11,7 @@
 #include <QMenuBar>
 #include <QSettings>
 #include <QTemporaryDir>
+#include <QTextDocument>
 #include <QToolTip>
 #include <QTreeWidget>
 
@@ -199,21 +200,30 @@ class TestWorkbenchEvaluations : public QObject {
              qPrintable(log.join('\n')));
   }
 
-  // item 7: a tooltip longer than a short line is rich text, which Qt wraps (plain text is
-  // drawn as one line, 1360 px for the workspace's)
-  void longTooltipsWrap() {
+  // item 7: a tooltip wider than a short line is shown as a paragraph, which Qt wraps (a plain
+  // one is drawn as one line, 1360 px for the workspace's)
+  void longTooltipsAreShownWrapped() {
     MainWindow w;
     w.setPromptOnClose(false);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(open(w, kFast));
-    QStringList one_line;
     const QFontMetrics metrics(QToolTip::font());
-    auto check = [&](const QString& who, const QString& tip) {
-      if (!tip.isEmpty() && !Qt::mightBeRichText(tip) && metrics.horizontalAdvance(tip) > 600)
-        one_line << QString("%1 (%2 px): %3").arg(who).arg(metrics.horizontalAdvance(tip)).arg(tip);
-    };
-    for (QWidget* c : w.findChildren<QWidget*>()) check(c->metaObject()->className(), c->toolTip());
+    QStringList one_line;
+    int long_tips = 0;
+    for (QWidget* c : w.findChildren<QWidget*>()) {
+      const QString tip = c->toolTip();
+      if (!c->isVisible() || Qt::mightBeRichText(tip) || metrics.horizontalAdvance(tip) <= 600)
+        continue;
+      ++long_tips;
+      QHelpEvent help(QEvent::ToolTip, QPoint(5, 5), c->mapToGlobal(QPoint(5, 5)));
+      QApplication::sendEvent(c, &help);
+      if (!Qt::mightBeRichText(QToolTip::text()))
+        one_line << QString("%1 (%2 px): %3").arg(c->metaObject()->className())
+                        .arg(metrics.horizontalAdvance(tip)).arg(QToolTip::text());
+      QToolTip::hideText();
+    }
+    QVERIFY(long_tips >= 3);  // the panels have several (the table of u, the history)
     QVERIFY2(one_line.isEmpty(), qPrintable(one_line.join('\n')));
   }
 };
