@@ -23,13 +23,14 @@ QT_QPA_PLATFORM=offscreen "$bin" gui projects/human-arm-fast.json --screenshot "
 tour() {  # SIZE PROJECT PREFIX STEPS
   local size=$1 project=$2 prefix=$3 n=$4 dir="$out/$1"
   mkdir -p "$dir"
+  # an empty option value is refused (exit 2): no --shot-prefix for the unprefixed shots
+  local args=(gui "$project" --screenshot "$dir/${prefix}final.png" --steps "$n" --size "$size"
+              --shots "$dir")
+  [ -z "$prefix" ] || args+=(--shot-prefix "$prefix")
   if command -v xvfb-run >/dev/null && command -v import >/dev/null; then
-    xvfb-run -a -s "-screen 0 ${size}x24" env -u QT_QPA_PLATFORM "$bin" gui "$project" \
-      --screenshot "$dir/${prefix}final.png" --steps "$n" --size "$size" \
-      --shots "$dir" --shot-prefix "$prefix"
+    xvfb-run -a -s "-screen 0 ${size}x24" env -u QT_QPA_PLATFORM "$bin" "${args[@]}"
   else
-    QT_QPA_PLATFORM=offscreen "$bin" gui "$project" --screenshot "$dir/${prefix}final.png" \
-      --steps "$n" --size "$size" --shots "$dir" --shot-prefix "$prefix"
+    QT_QPA_PLATFORM=offscreen "$bin" "${args[@]}"
   fi
 }
 for size in 1600x900 1366x768; do
