@@ -362,8 +362,8 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       for (const auto& [k, r] : e.with_feedback.ellipses)
         if (r.ok) stiffest_N_per_m = std::max(stiffest_N_per_m, r.eigenvalues_N_per_m[1]);
       ellipse_m_per_N_per_m_ = stiffest_N_per_m > 0 ? 0.08 / stiffest_N_per_m : 0.0;
+      // (no target crosshair: its "hand N mm away" would be the run without feedback's drift)
       ellipse_center_m_ = settings_.evaluation.stiffness.x_ref_m;
-      arm_->setTarget(ellipse_center_m_, true);
       stiffness_->playReferences(refs);  // one batch of projections after the other
       statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: %3-%4 vs %5-%6)")
                                    .arg(e.with_feedback.max_drift_mm, 0, 'f', 2)

@@ -332,9 +332,13 @@ void ArmView::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawPath(outline);
     // the label at the ellipse's top, the latest one over the others
+    // beside the ellipse, on the side with room
     const QRectF bounds = outline.boundingRect();
+    const double text_px = p.fontMetrics().horizontalAdvance(e.label);
+    const double x = bounds.right() + 4 + text_px > width() ? bounds.left() - 4 - text_px
+                                                            : bounds.right() + 4;
     p.setPen(c.darker(130));
-    p.drawText(QPointF(bounds.right() + 4, bounds.top() + 12 * (1 + i)), e.label);
+    p.drawText(QPointF(x, bounds.top() + 12 * (1 + i)), e.label);
   }
 
   // the target: a crosshair, red and labelled when the model cannot reach it

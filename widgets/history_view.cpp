@@ -1,8 +1,31 @@
 #include "widgets/history_view.h"
 
 #include <QHeaderView>
+#include <QStyledItemDelegate>
+#include <algorithm>
 
 namespace eq {
+namespace {
+
+// QTreeView draws wrapped text but asks the delegate for a row height without the column's
+// width, so a long result got one line, cut off: the height for the column's width here
+class WrappingDelegate : public QStyledItemDelegate {
+ public:
+  WrappingDelegate(QTreeView* view) : QStyledItemDelegate(view), view_(view) {}
+  QSize sizeHint(const QStyleOptionViewItem& option, const QModelIndex& index) const override {
+    const QSize hint = QStyledItemDelegate::sizeHint(option, index);
+    const int width = view_->header()->sectionSize(index.column()) - 8;  // the cell's margins
+    if (width <= 0) return hint;
+    const QRect text = option.fontMetrics.boundingRect(QRect(0, 0, width, 100000), Qt::TextWordWrap,
+                                                       index.data().toString());
+    return {hint.width(), std::max(hint.height(), text.height() + 4)};
+  }
+
+ private:
+  QTreeView* view_;
+};
+
+}  // namespace
 
 HistoryView::HistoryView(QWidget* parent) : QTreeWidget(parent) {
   setColumnCount(3);
@@ -17,6 +40,9 @@ HistoryView::HistoryView(QWidget* parent) : QTreeWidget(parent) {
   setWordWrap(true);
   setUniformRowHeights(false);
   setTextElideMode(Qt::ElideNone);
+  setItemDelegate(new WrappingDelegate(this));
+  // a new width, new line breaks: the rows are laid out again
+  connect(header(), &QHeaderView::sectionResized, this, [this] { scheduleDelayedItemsLayout(); });
   setToolTip(tr("Grid evaluations, parameter edits (with the sample count at which they applied) "
                 "and resets"));
 }

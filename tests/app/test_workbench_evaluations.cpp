@@ -200,6 +200,30 @@ class TestWorkbenchEvaluations : public QObject {
              qPrintable(log.join('\n')));
   }
 
+  // item 7: a long result in History is wrapped in its row, not cut off at the panel's edge
+  void historyRowsAreHighEnoughForTheirWrappedResult() {
+    HistoryView view;
+    view.resize(360, 300);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    const std::string note = "hand drift 3.85 mm with feedback, 17.30 mm without; stiffness "
+                             "24 / 229 N/m at 0 projections, 92 / 514 at 200";
+    view.setHistory({{151, "circle", 0, 0, 0, "mean distance from the circle 6.01 mm"},
+                     {151, "stiffness", 0, 0, 0, note}});
+    QTest::qWait(50);
+    const QFontMetrics metrics(view.font());
+    for (int row = 0; row < 2; ++row) {
+      const QModelIndex index = view.model()->index(row, 2);
+      const QRect cell = view.visualRect(index);
+      const QRect text = metrics.boundingRect(QRect(0, 0, cell.width() - 8, 100000),
+                                              Qt::TextWordWrap, index.data().toString());
+      QVERIFY2(cell.height() >= text.height(),
+               qPrintable(QString("row %1: %2 px high, its text needs %3").arg(row)
+                              .arg(cell.height()).arg(text.height())));
+    }
+    QVERIFY(view.visualRect(view.model()->index(1, 2)).height() > 2 * metrics.height());
+  }
+
   // item 7: a tooltip wider than a short line is shown as a paragraph, which Qt wraps (a plain
   // one is drawn as one line, 1360 px for the workspace's)
   void longTooltipsAreShownWrapped() {

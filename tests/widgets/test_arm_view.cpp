@@ -104,6 +104,47 @@ class TestArmView : public QObject {
     QVERIFY2(c.red() > c.blue(), qPrintable(c.name()));
   }
 
+  // issue 12 item 7: the robot's SA and BI share their first path segment: their names must
+  // not be drawn over each other (nor over any other muscle's)
+  void muscleNamesOfASharedPathDoNotOverlap() {
+    ArmView view;
+    view.resize(500, 400);
+    PlantSnapshot s = twoLinkArm(-0.6, 1.4);
+    const Eigen::Vector2d elbow = s.skeleton_points_m[1];
+    for (const char* name : {"SA", "BI", "SR"}) {
+      MusclePathSnapshot m;
+      m.name = name;
+      m.points_m = {Eigen::Vector2d(0.02, 0.05), 0.8 * elbow};  // one segment for all three
+      s.muscles.push_back(m);
+    }
+    view.setReferencePostures(s, s);
+    view.setSnapshot(s);
+    const auto labels = view.muscleLabelBoxes();
+    QCOMPARE(int(labels.size()), 4);
+    for (size_t i = 0; i < labels.size(); ++i)
+      for (size_t j = i + 1; j < labels.size(); ++j)
+        QVERIFY2(!labels[i].second.intersects(labels[j].second),
+                 qPrintable(labels[i].first + " over " + labels[j].first));
+    QVERIFY(!view.grab().isNull());
+  }
+
+  // issue 12 item 9: the stiffness evaluation's ellipses are drawn at the target, to one scale
+  void stiffnessEllipsesGrowAtTheTargetAndClearWithThePath() {
+    ArmView view;
+    view.resize(500, 400);
+    const PlantSnapshot s = twoLinkArm(-0.6, 1.4);
+    view.setReferencePostures(s, s);
+    view.setSnapshot(s);
+    Eigen::Matrix2d K;
+    K << 200, 50, 50, 40;
+    view.addStiffnessEllipse(s.hand_m, K, "0 projections", 0.08 / 230);
+    view.addStiffnessEllipse(s.hand_m, 2 * K, "100 projections", 0.08 / 230);
+    QCOMPARE(view.stiffnessEllipseCount(), 2);
+    QVERIFY(!view.grab().isNull());
+    view.clearPath();
+    QCOMPARE(view.stiffnessEllipseCount(), 0);
+  }
+
   // issue 12 item 9: the circle's hand path is played over the circle, then stays drawn
   void aPlayedPathGrowsAndEnds() {
     ArmView view;
