@@ -105,16 +105,16 @@ void ReachPanel::addPhase(const ReachPhase& p) {
   if (p.index == 0 && samples_ < kFewSamples)
     new QListWidgetItem(tr("  untrained model (%1): babble first").arg(samplesText(samples_)), phases_);
   if (p.index == 0 && p.true_error_m >= 0)
-    new QListWidgetItem(tr("  the hand is measured with sensor noise (as eq. 8 sees it); "
-                           "'hand' is the simulation's true distance"), phases_);
+    new QListWidgetItem(tr("  measured: with sensor noise, as eq. 8 sees it;\n"
+                           "  hand: the simulation's true distance"), phases_);
   // eq. 8 corrects with the measured hand: on a plant with sensor noise or hysteresis the
   // correction can chase the noise (and, unless each phase starts from rest, the history)
   if (p.last && p.index > 0 && noisy_plant_ && p.error_m > policy_error_m_)
     new QListWidgetItem(
-        p.from_rest ? tr("  feedback raised the measured error: eq. 8 corrects from a noisy "
-                         "measurement, each step reached from rest; try fewer steps or a lower gain")
-                    : tr("  feedback raised the error: this plant has sensor noise and "
-                         "hysteresis; try 0 or 1 feedback steps"),
+        p.from_rest ? tr("  feedback raised the measured error: eq. 8 corrects\n"
+                         "  from a noisy measurement; try fewer steps or a lower gain")
+                    : tr("  feedback raised the error: this plant has sensor\n"
+                         "  noise and hysteresis; try 0 or 1 feedback steps"),
         phases_);
   phases_->scrollToBottom();
 }

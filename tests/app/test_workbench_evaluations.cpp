@@ -183,6 +183,10 @@ class TestWorkbenchEvaluations : public QObject {
     emit w.armView()->targetClicked(QPointF(target.x(), target.y()));
     QVERIFY(shown.wait(120000));
     QVERIFY(phases.size() >= 2);
+    QStringList errors;  // the figures, for the log: measured (true) per phase
+    for (const ReachPhase& p : phases)
+      errors << QString("%1 (%2)").arg(1e3 * p.error_m, 0, 'f', 2).arg(1e3 * p.true_error_m, 0, 'f', 2);
+    qInfo("robot reach, error per phase in mm, measured (true): %s", qPrintable(errors.join(", ")));
     for (const ReachPhase& p : phases) {
       // from rest, as the model learnt and the grid is evaluated (evaluation.grid_from_rest)
       QVERIFY(p.from_rest && !p.frames.empty());
