@@ -88,9 +88,9 @@ class ArmView : public QWidget {
  private:
   void fitView();
   void advancePath();
-  void endFrames();
+  void endFrames();  ///< a played path's frames are done: the last snapshot set is shown
   QFont labelFont() const;
-  std::vector<std::pair<QString, QRectF>> muscleLabels(const QFontMetrics& metrics) const;  ///< a played path's frames are done: the last snapshot set is shown
+  std::vector<std::pair<QString, QRectF>> muscleLabels(const QFontMetrics& metrics) const;
   double scale() const;
 
   PlantSnapshot body_, rest_, u0_;

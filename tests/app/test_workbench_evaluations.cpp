@@ -111,7 +111,8 @@ class TestWorkbenchEvaluations : public QObject {
     int on_path = 0, distinct = 0;
     for (size_t i = 0; i < seen.size(); ++i) {
       double nearest = 1e9;
-      for (const Eigen::Vector2d& h : circle.hand_m) nearest = std::min(nearest, (h - seen[i]).norm());
+      for (const Eigen::Vector2d& h : circle.hand_m)
+        nearest = std::min(nearest, (h - seen[i]).norm());
       on_path += nearest < 1e-9 ? 1 : 0;
       distinct += i > 0 && (seen[i] - seen[i - 1]).norm() > 1e-4 ? 1 : 0;
     }
@@ -185,7 +186,8 @@ class TestWorkbenchEvaluations : public QObject {
     QVERIFY(phases.size() >= 2);
     QStringList errors;  // the figures, for the log: measured (true) per phase
     for (const ReachPhase& p : phases)
-      errors << QString("%1 (%2)").arg(1e3 * p.error_m, 0, 'f', 2).arg(1e3 * p.true_error_m, 0, 'f', 2);
+      errors << QString("%1 (%2)").arg(1e3 * p.error_m, 0, 'f', 2)
+                    .arg(1e3 * p.true_error_m, 0, 'f', 2);
     qInfo("robot reach, error per phase in mm, measured (true): %s", qPrintable(errors.join(", ")));
     for (const ReachPhase& p : phases) {
       // from rest, as the model learnt and the grid is evaluated (evaluation.grid_from_rest)
