@@ -252,6 +252,11 @@ int sweepCommand(const std::vector<std::string>& args) {
     jobs = static_cast<int>(j[0]);
   }
   const int failed = runLocal(plan, dir, todo, std::min<int>(jobs, static_cast<int>(todo.size())));
+  std::vector<RunStatus> status;
+  for (const SweepRun& r : plan.runs) status.push_back(readRunStatus(dir, r, ""));
+  const SweepManifestSummary manifests = writeSweepManifestOf(plan, dir, status);
+  std::fprintf(stderr, "sweep: %s/manifest.json records the manifests of %d run(s)\n",
+               dir.toStdString().c_str(), manifests.covered);
   if (failed > 0)
     std::fprintf(stderr,
                  "sweep: %d run(s) failed; 'equilibria sweep-status %s' lists them, "

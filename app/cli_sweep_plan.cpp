@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "app/cli.h"
+#include "app/run_manifest.h"
 #include "core/project/atomic_file.h"
 #include "core/project/json_reader.h"
 #include "core/project/project.h"
@@ -300,11 +301,11 @@ const char* runStateName(RunState s) {
 }
 
 void writeTaskState(const QString& run_dir, const QJsonObject& state) {
-  writeAtomically(run_dir + "/task.json", QJsonDocument(state).toJson());
+  writeAtomically(run_dir + "/" + kSweepTaskStateFile, QJsonDocument(state).toJson());
 }
 
 QJsonObject readTaskState(const QString& run_dir) {
-  QFile f(run_dir + "/task.json");
+  QFile f(run_dir + "/" + kSweepTaskStateFile);
   if (!f.open(QIODevice::ReadOnly)) return {};
   return QJsonDocument::fromJson(f.readAll()).object();
 }
@@ -332,6 +333,15 @@ RunStatus readRunStatus(const QString& dir, const SweepRun& run, const std::stri
   if (state == "running")
     return {RunState::Failed, "the task stopped without a report (killed, or its node was lost)"};
   return {RunState::NotStarted, ""};
+}
+
+SweepManifestSummary writeSweepManifestOf(const SweepPlan& plan, const QString& dir,
+                                          const std::vector<RunStatus>& status) {
+  std::vector<SweepManifestRun> runs;
+  for (const SweepRun& r : plan.runs)
+    runs.push_back({QString::fromStdString(r.id), r.dir(),
+                    runStateName(status.at(static_cast<std::size_t>(r.index)).state)});
+  return writeSweepManifest(dir, QString::fromStdString(plan.project_file), runs);
 }
 
 std::vector<std::string> slurmQueueStates(const SweepPlan& plan) {

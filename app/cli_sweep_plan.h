@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "app/run_manifest.h"
+
 namespace eq::cli {
 
 /// One varied setting: a `--set` key and the values it takes (as `--set` text).
@@ -82,6 +84,11 @@ RunStatus readRunStatus(const QString& dir, const SweepRun& run, const std::stri
 /// backend when a worker dies without writing it).
 void writeTaskState(const QString& run_dir, const QJsonObject& state);
 QJsonObject readTaskState(const QString& run_dir);
+
+/// Writes DIR/manifest.json of the sweep (writeSweepManifest, app/run_manifest.h) from the runs'
+/// states (status[i] of plan.runs[i]) and their manifests.
+SweepManifestSummary writeSweepManifestOf(const SweepPlan& plan, const QString& dir,
+                                          const std::vector<RunStatus>& status);
 
 /// Array task index -> scheduler state ("RUNNING", "PENDING"...) of the sweep's Slurm jobs
 /// that squeue still lists; empty without Slurm.

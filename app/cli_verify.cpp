@@ -24,6 +24,10 @@ QJsonObject readManifest(const QString& dir) {
   if (!f.open(QIODevice::ReadOnly))
     throw UsageError((dir + "/manifest.json: cannot be read (not a run directory?)").toStdString());
   const QJsonObject m = QJsonDocument::fromJson(f.readAll()).object();
+  if (m.value("format").toString() == kSweepManifestFormat)
+    throw UsageError((dir + "/manifest.json: a sweep's manifest; verify one of its runs: "
+                      "equilibria verify " + dir + "/runs/<id>")
+                         .toStdString());
   if (m.value("format").toString() != kRunManifestFormat)
     throw UsageError((dir + "/manifest.json: format: not " + kRunManifestFormat).toStdString());
   return m;

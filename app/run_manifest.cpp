@@ -155,7 +155,11 @@ void writeRunManifest(const QString& run_dir, const RunManifestInput& input) {
   QJsonArray files, not_hashed;
   for (const QString& p : paths) {
     if (p == "manifest.json") continue;
-    if (!p.endsWith(".csv") && !p.endsWith(".json")) {
+    // not results: other file kinds, the project file itself when it lies in DIR (a sweep's
+    // run reads DIR/project.json; its hash is project.file_sha256) and a sweep's task state
+    // (kSweepTaskStateFile: pid, host, times), which a re-run does not write
+    const bool input = QFileInfo(dir + "/" + p).absoluteFilePath() == project_path;
+    if ((!p.endsWith(".csv") && !p.endsWith(".json")) || input || p == kSweepTaskStateFile) {
       not_hashed.append(p);
       continue;
     }
@@ -182,6 +186,49 @@ void writeRunManifest(const QString& run_dir, const RunManifestInput& input) {
       {"files", files},
       {"not_hashed", not_hashed}};
   writeTextFile(dir + "/manifest.json", QString::fromUtf8(QJsonDocument(manifest).toJson()));
+}
+
+SweepManifestSummary writeSweepManifest(const QString& sweep_dir, const QString& project_file,
+                                        const std::vector<SweepManifestRun>& runs) {
+  const QString dir = QDir(sweep_dir).absolutePath();
+  SweepManifestSummary summary;
+  QJsonArray runs_json;
+  for (const SweepManifestRun& r : runs) {
+    QJsonObject entry{{"id", r.id}, {"dir", r.dir}, {"state", r.state}};
+    const QString path = dir + "/" + r.dir + "/manifest.json";
+    QFile f(path);
+    const QJsonObject m = f.open(QIODevice::ReadOnly)
+                              ? QJsonDocument::fromJson(f.readAll()).object()
+                              : QJsonObject();
+    if (m.value("format").toString() == kRunManifestFormat) {
+      ++summary.covered;
+      const QJsonObject machine = m.value("machine").toObject();
+      entry.insert("manifest", r.dir + "/manifest.json");
+      entry.insert("manifest_sha256", fileSha256(path));
+      entry.insert("results_sha256", sha256Hex(QJsonDocument(m.value("files").toArray())
+                                                   .toJson(QJsonDocument::Compact)));
+      entry.insert("git_commit", m.value("program").toObject().value("git_commit"));
+      entry.insert("cpu_model", machine.value("cpu_model"));
+      entry.insert("training_kernels", machine.value("training_kernels"));
+    } else if (r.state == "done") {
+      summary.missing.append(r.id);
+    }
+    runs_json.append(entry);
+  }
+  const QString project_path = QFileInfo(project_file).absoluteFilePath();
+  const QJsonObject manifest{
+      {"format", kSweepManifestFormat},
+      {"schema_version", 1},
+      {"program", manifestProgramJson()},
+      {"machine", machineJson()},
+      {"sweep", QJsonObject{{"file", "sweep.json"},
+                            {"sha256", fileSha256(dir + "/sweep.json")}}},
+      {"project", QJsonObject{{"file", project_path}, {"file_sha256", fileSha256(project_path)}}},
+      {"runs_with_manifest", summary.covered},
+      {"finished_runs_without_manifest", QJsonArray::fromStringList(summary.missing)},
+      {"runs", runs_json}};
+  writeTextFile(dir + "/manifest.json", QString::fromUtf8(QJsonDocument(manifest).toJson()));
+  return summary;
 }
 
 }  // namespace eq

@@ -5,12 +5,16 @@
 
 #include <QJsonObject>
 #include <QString>
+#include <QStringList>
 #include <string>
 #include <vector>
 
 namespace eq {
 
 constexpr const char* kRunManifestFormat = "equilibria-run-manifest";
+constexpr const char* kSweepManifestFormat = "equilibria-sweep-manifest";
+/// A sweep run's task state (app/cli_sweep_plan.cpp), beside the run's files: not a result.
+constexpr const char* kSweepTaskStateFile = "task.json";
 
 /// What a command passes to writeRunManifest.
 struct RunManifestInput {
@@ -29,6 +33,29 @@ struct RunManifestInput {
 /// command.options holds the arguments without PROJECT and --out DIR: what verify re-runs.
 /// Throws std::runtime_error naming the file if it cannot be written.
 void writeRunManifest(const QString& dir, const RunManifestInput& input);
+
+/// One run of a sweep as the sweep's manifest records it.
+struct SweepManifestRun {
+  QString id;     ///< the run's id
+  QString dir;    ///< its directory, relative to the sweep's ("runs/<id>")
+  QString state;  ///< "done", "failed", ... (runStateName)
+};
+
+/// What writeSweepManifest covered: the runs whose manifest.json it recorded, and the
+/// finished runs without a readable one.
+struct SweepManifestSummary {
+  int covered{0};
+  QStringList missing;  ///< ids of finished runs without a run manifest
+};
+
+/// Writes DIR/manifest.json of a sweep (format kSweepManifestFormat): this program and machine,
+/// the SHA-256 of DIR/sweep.json and of the project file, and per run its state and, if it has
+/// a manifest.json (every finished run does: it is an ordinary `run`), that file's SHA-256, the
+/// program and machine it records, and "results_sha256", the SHA-256 of its "files" list (the
+/// hashes of every result: equal for equal results on any machine). `equilibria verify` checks
+/// a run directory of the sweep. Throws std::runtime_error if the file cannot be written.
+SweepManifestSummary writeSweepManifest(const QString& dir, const QString& project_file,
+                                        const std::vector<SweepManifestRun>& runs);
 
 /// The "program" member of a manifest for this binary (version, commit, compiler, flags).
 QJsonObject manifestProgramJson();

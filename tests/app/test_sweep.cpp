@@ -3,7 +3,9 @@
 // killed mid-run and resubmitted gives the same results as a clean sweep, and every run equals
 // an ordinary `equilibria run` of its settings; the same sweep on a real one-node Slurm cluster
 // (scripts/slurm-start.sh), with one array task cancelled and resubmitted, equals the local one
-// bit for bit. Where Slurm cannot start, that test is skipped with the reason.
+// bit for bit. Where Slurm cannot start, that test is skipped with the reason. Every run
+// directory carries its run's manifest.json (verify re-runs it), the sweep its own.
+#include <QCryptographicHash>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
@@ -176,6 +178,37 @@ class TestSweep : public QObject {
                .entryList({"*.png"})
                .isEmpty());
     }
+    // every run directory has its run's manifest, recorded in the sweep's manifest
+    QVERIFY2(r.out.contains("manifests: 8 of 8 finished runs covered"), qPrintable(r.out));
+    const QJsonObject sm = readJson(clean_ + "/manifest.json");
+    QCOMPARE(sm.value("format").toString(), QString("equilibria-sweep-manifest"));
+    QCOMPARE(sm.value("runs_with_manifest").toInt(), 8);
+    QCOMPARE(sm.value("sweep").toObject().value("sha256").toString().toLatin1(),
+             QCryptographicHash::hash(readFile(clean_ + "/sweep.json"),
+                                      QCryptographicHash::Sha256).toHex());
+    const QJsonArray sm_runs = sm.value("runs").toArray();
+    QCOMPARE(sm_runs.size(), 8);
+    for (const QJsonValue& v : sm_runs) {
+      const QJsonObject e = v.toObject();
+      const QString rd = clean_ + "/" + e.value("dir").toString();
+      QCOMPARE(e.value("state").toString(), QString("done"));
+      QCOMPARE(e.value("manifest_sha256").toString().toLatin1(),
+               QCryptographicHash::hash(readFile(rd + "/manifest.json"),
+                                        QCryptographicHash::Sha256).toHex());
+      // the run's inputs and task state are not results: a re-run does not write them
+      for (const QJsonValue& f : readJson(rd + "/manifest.json").value("files").toArray()) {
+        const QString path = f.toObject().value("path").toString();
+        QVERIFY2(path != "project.json" && path != "task.json", qPrintable(rd + ": " + path));
+      }
+    }
+    // verify re-runs a sweep's run from its manifest; the sweep's own manifest is not a run's
+    const QString run0_dir = clean_ + "/" + sweepRuns(clean_).at(0).toObject().value("dir")
+                                                 .toString();
+    r = eq_test::runEquilibria({"verify", run0_dir});
+    QVERIFY2(r.code == 0 && r.out.contains("same bits"), qPrintable(r.out + r.err));
+    r = eq_test::runEquilibria({"verify", clean_});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("a sweep's manifest"), qPrintable(r.err));
     // independent truth: run 0 is what `equilibria run` computes with the same settings
     const QJsonObject run0 = sweepRuns(clean_).at(0).toObject();
     const QString plain = tmp_.path() + "/plain";
@@ -217,6 +250,14 @@ class TestSweep : public QObject {
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QCOMPARE(readFile(dir + "/collect/runs.csv"), readFile(clean_ + "/collect/runs.csv"));
     compareRunFiles(clean_, dir);
+    // the resubmitted run has its manifest too, with the clean run's result hashes
+    QVERIFY2(r.out.contains("manifests: 8 of 8 finished runs covered"), qPrintable(r.out));
+    const QJsonArray a = readJson(dir + "/manifest.json").value("runs").toArray();
+    const QJsonArray b = readJson(clean_ + "/manifest.json").value("runs").toArray();
+    QCOMPARE(a.size(), b.size());
+    for (int i = 0; i < a.size(); ++i)
+      QVERIFY2(a[i].toObject().value("results_sha256") == b[i].toObject().value("results_sha256"),
+               qPrintable(a[i].toObject().value("id").toString()));
   }
 
   void slurmSweepWithACancelledTaskEqualsTheLocalOne() {
