@@ -14,7 +14,9 @@ function(eq_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set(env "QT_QPA_PLATFORM=offscreen")
+  # Qt Test's own watchdog aborts a test function after 300 s ("Received a fatal error"): on a
+  # loaded machine test_kernel_paths' 4 runs of one project took longer; the CTest timeout rules
+  set(env "QT_QPA_PLATFORM=offscreen" "QTEST_FUNCTION_TIMEOUT=${T_TIMEOUT}000")
   if(EQ_SANITIZE)  # Qt's own exit-time leaks, nothing of ours (tests/lsan.supp)
     list(APPEND env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0"
          "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")  # undefined behaviour fails the test
