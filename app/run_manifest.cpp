@@ -40,10 +40,12 @@ namespace eq {
 
 namespace {
 
-// members of result .json files that are not results: timings, the worker count and the path
-// the project was read from (verify may re-run from the manifest's copy)
+// members of result .json files that are not results: timings, the worker count, the path
+// the project was read from (verify may re-run from the manifest's copy) and the journal's
+// bookkeeping (its size and the samples a resumed run replayed: a run killed and resumed has
+// the same results as one never stopped)
 const QStringList kNotResults{"timing", "wall_s", "cpu_s", "sum_of_run_s", "jobs",
-                               "project_file", "write_s"};
+                               "project_file", "write_s", "journal"};
 
 QJsonValue withoutTimings(const QJsonValue& v) {
   if (v.isObject()) {

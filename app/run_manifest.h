@@ -65,7 +65,8 @@ QString fileSha256(const QString& path);
 
 /// SHA-256 (hex) of a result file as the manifest records it: of the bytes for most files; for
 /// .json files of the document without what is not a result: every member named "timing",
-/// "wall_s", "cpu_s", "sum_of_run_s", "jobs", "project_file" or "write_s" removed at any depth, serialised
+/// "wall_s", "cpu_s", "sum_of_run_s", "jobs", "project_file", "write_s" or "journal" (the journal's
+/// bookkeeping: a resumed run has the same results) removed at any depth, serialised
 /// compactly with sorted keys (QJsonDocument::Compact). Empty if the file cannot be read.
 QString manifestFileHash(const QString& path);
 
