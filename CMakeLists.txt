@@ -27,6 +27,18 @@ if(EQ_NATIVE_ISA AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=x86-64-v3)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# One arithmetic with and without -march=x86-64-v3 (issue 17). GCC's C++ default,
+# -ffp-contract=fast, fuses a * b + c into an FMA wherever the ISA has one (26 FMAs in
+# haeufle_mtu.cpp with x86-64-v3, none without), and Eigen's own SIMD kernels sum products and
+# reductions in packets of the build's width (2 doubles with SSE2, 4 with AVX) with its FMA, so
+# the two builds rounded the plant, the SQP and the evaluations differently. Neither is on:
+# a * b + c rounds twice unless the code writes std::fma, and Eigen runs its scalar loops (the
+# compiler may still vectorise elementwise loops, which changes no bit; the training kernels and
+# the network evaluation have their own fixed-order SIMD code). Global: Eigen's vectorisation
+# must be the same in every translation unit (it changes the alignment of its objects).
+# (app/CMakeLists.txt records these in every manifest's program.flags)
+set(EQ_ARITHMETIC_OPTIONS -ffp-contract=off -DEIGEN_DONT_VECTORIZE)
+add_compile_options(${EQ_ARITHMETIC_OPTIONS})
 if(EQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

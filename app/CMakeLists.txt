@@ -31,6 +31,8 @@ set(eq_build_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${eq_build_type_upper}}
 if(EQ_NATIVE_ISA)
   string(APPEND eq_build_flags " -march=x86-64-v3")
 endif()
+list(JOIN EQ_ARITHMETIC_OPTIONS " " eq_arithmetic_flags)
+string(APPEND eq_build_flags " ${eq_arithmetic_flags}")
 string(STRIP "${eq_build_flags}" eq_build_flags)
 set_source_files_properties(run_manifest.cpp PROPERTIES COMPILE_DEFINITIONS
   "EQ_GIT_COMMIT=\"${EQ_GIT_COMMIT}\";EQ_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";EQ_BUILD_FLAGS=\"${eq_build_flags}\";EQ_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")

@@ -17,7 +17,9 @@ cmake -S "$root" -B "$default_build" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build "$default_build" -j"$jobs" --target equilibria
 cmake -S "$root" -B "$noisa_build" -DCMAKE_BUILD_TYPE=Release -DEQ_NATIVE_ISA=OFF \
   -DEQ_BUILD_GUI=OFF -DEQ_BUILD_TESTS=OFF -DEQ_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
+start=$(date +%s)
 cmake --build "$noisa_build" -j"$jobs" --target equilibria
+echo "x86-64 (EQ_NATIVE_ISA=OFF) build of equilibria: $(( $(date +%s) - start )) s"
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -34,16 +36,20 @@ for project in human-arm-fast pneumatic-robot-fast; do
         echo "FAIL: $project ($kernels kernels, $dir) did not run:"; tail -5 "$out/$project-$kernels-$build.log"
         status=1; continue; }
     done
-    for f in dataset.csv trained-project.json grid.csv circle.csv stiffness.csv \
-             error_vs_samples.csv; do
+    # every result file the manifest hashes (report.json without its timings included)
+    files=$(sed -n 's/^ *"path": "\(.*\)",$/\1/p' "$out/$project-$kernels-default/manifest.json")
+    [[ -n $files ]] || { echo "FAIL: $project: no files in the default build's manifest"; status=1; }
+    for f in $files; do
       a=$out/$project-$kernels-default/$f b=$out/$project-$kernels-noisa/$f
-      if ! cmp -s "$a" "$b"; then
+      hashes() { grep -A1 "\"path\": \"$f\"" "$1/manifest.json" | tail -1; }
+      if ! cmp -s "$a" "$b" && [[ "$(hashes "${a%/*}")" != "$(hashes "${b%/*}")" ]]; then
         line=$(cmp "$a" "$b" 2>&1 | sed -n 's/.*line \([0-9]*\).*/\1/p')
         echo "DIFFERENT: $project, $kernels kernels: $f from line ${line:-?} (x86-64-v3 vs x86-64)"
         status=1
       fi
     done
-    [[ $status == 0 ]] && echo "same bits: $project, $kernels kernels, x86-64-v3 and x86-64 builds"
+    [[ $status == 0 ]] && echo "same bits: $project, $kernels kernels, x86-64-v3 and x86-64 builds" \
+      "($(wc -w <<<"$files") result files)"
   done
 done
 exit $status
