@@ -74,6 +74,7 @@ class TestVerify : public QObject {
         saw_report = true;
         QJsonObject o = QJsonDocument::fromJson(bytes).object();
         o.remove("timing");
+        o.remove("journal");  // the journal's bookkeeping: a resumed run has the same results
         QCOMPARE(f.value("sha256").toString().toLatin1(),
                  sha256(QJsonDocument(o).toJson(QJsonDocument::Compact)));
       }
