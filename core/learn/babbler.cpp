@@ -58,9 +58,8 @@ void Babbler::setConfig(const BabblingConfig& c) {
   const int m = info.controlCount();
   validatePolicyConfig(c.policy, m);
   validateNoiseConfig(c.noise);
-  if (c.samples < 1) throw std::invalid_argument("babbling.samples: must be >= 1");
-  if (c.retrain_every < 1) throw std::invalid_argument("babbling.retrain_every: must be >= 1");
-  if (c.model.output_scale_m <= 0) throw std::invalid_argument("model.output_scale_m: must be > 0");
+  checkFields(babblingFields(), c, "babbling");
+  checkFields(modelFields(), c.model, "model");
   if (info.observation_names.size() != 2)
     throw std::invalid_argument("plant: babbling needs a 2-D hand observation");
   noise_factor_ = covarianceFactor(noiseCovariance(m, info.antagonist_pairs, c.noise));
@@ -238,6 +237,27 @@ int Babbler::run(int max_steps, const BabblingProgressFn& progress,
     if (r.fatal) break;
   }
   return steps;
+}
+
+const std::vector<Field<ModelSettings>>& modelFields() {
+  static const std::vector<Field<ModelSettings>> table{
+      field("output_scale_m", &ModelSettings::output_scale_m, 1e-6, 100.0, "m",
+            "Output normalisation: the network learns (x - x0) / output_scale_m."),
+  };
+  return table;
+}
+
+const std::vector<Field<BabblingConfig>>& babblingFields() {
+  using B = BabblingConfig;
+  static const std::vector<Field<B>> table{
+      field("samples", &B::samples, 1, 1000000, "",
+            "Total number of babbling samples (the u0 sample included)."),
+      flag("reach_from_rest", &B::reach_from_rest,
+           "Reset the plant to rest before every sample (paper: always)."),
+      field("retrain_every", &B::retrain_every, 1, 1000000, "",
+            "Retrain the forward model after every k-th sample (paper: 1)."),
+  };
+  return table;
 }
 
 }  // namespace eq

@@ -41,6 +41,11 @@ struct BabblingConfig {
   std::uint64_t seed{1};
 };
 
+/// The settings tables of ModelSettings (section "model", beside mlpFields()) and of
+/// BabblingConfig (section "babbling"; its noise and targets have their own tables).
+const std::vector<Field<ModelSettings>>& modelFields();
+const std::vector<Field<BabblingConfig>>& babblingFields();
+
 /// One stored equilibrium sample.
 struct Sample {
   Eigen::VectorXd u;          ///< applied stimulation (policy + noise, clamped)

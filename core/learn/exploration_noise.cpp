@@ -15,19 +15,31 @@ bool isNonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
 
 }  // namespace
 
+const std::vector<Field<NoiseConfig>>& noiseFields() {
+  using N = NoiseConfig;
+  static const std::vector<Field<N>> table{
+      field("sigma1", &N::sigma1, 0.0, 1.0, "",
+            "Noise std along (-1, 1) of an antagonist pair (eq. 12)."),
+      field("sigma2", &N::sigma2, 0.0, 1.0, "",
+            "Noise std along (1, 1) of an antagonist pair: co-contraction (eq. 12)."),
+      field("unpaired_sigma", &N::unpaired_sigma, -1.0, 1.0, "",
+            "Noise std of a muscle in no pair; negative: the marginal std of a paired muscle."),
+      field("schedule_full_until", &N::schedule_full_until, 0, 10000000, "",
+            "beta(n) = 1 for samples n < n1 (eq. 11)."),
+      field("schedule_zero_at", &N::schedule_zero_at, 0, 10000000, "",
+            "beta(n) decays exponentially to 0 at n2; no noise from n2 on. Must be >= n1."),
+      flag("schedule_enabled", &N::schedule_enabled,
+           "false: beta = 1 throughout (subject to noisy_samples_limit)."),
+      field("noisy_samples_limit", &N::noisy_samples_limit, -1, 10000000, "",
+            ">= 0: samples from this index on get no noise; -1: no limit."),
+  };
+  return table;
+}
+
 void validateNoiseConfig(const NoiseConfig& cfg) {
-  if (!isNonNegativeFinite(cfg.sigma1))
-    throw std::invalid_argument("NoiseConfig.sigma1: must be finite and >= 0");
-  if (!isNonNegativeFinite(cfg.sigma2))
-    throw std::invalid_argument("NoiseConfig.sigma2: must be finite and >= 0");
-  if (!std::isfinite(cfg.unpaired_sigma))
-    throw std::invalid_argument("NoiseConfig.unpaired_sigma: must be finite");
-  if (cfg.schedule_full_until < 0)
-    throw std::invalid_argument("NoiseConfig.schedule_full_until: must be >= 0");
+  checkFields(noiseFields(), cfg, "NoiseConfig");
   if (cfg.schedule_zero_at < cfg.schedule_full_until)
     throw std::invalid_argument("NoiseConfig.schedule_zero_at: must be >= schedule_full_until");
-  if (cfg.noisy_samples_limit < -1)
-    throw std::invalid_argument("NoiseConfig.noisy_samples_limit: must be >= -1 (-1 = none)");
 }
 
 double effectiveUnpairedSigma(const NoiseConfig& cfg) {

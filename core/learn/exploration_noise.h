@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/base/field_table.h"
 #include "core/base/rng.h"
 
 namespace eq {
@@ -27,8 +28,11 @@ struct NoiseConfig {
   int noisy_samples_limit{-1};
 };
 
-/// Throws std::invalid_argument naming the field: sigmas finite and >= 0 (unpaired_sigma may be
-/// negative = derived), 0 <= schedule_full_until <= schedule_zero_at, noisy_samples_limit >= -1.
+/// The settings table of NoiseConfig (project section "babbling.noise").
+const std::vector<Field<NoiseConfig>>& noiseFields();
+
+/// Throws std::invalid_argument naming the field: every value in the range of noiseFields()
+/// (unpaired_sigma may be negative = derived), schedule_full_until <= schedule_zero_at.
 void validateNoiseConfig(const NoiseConfig& cfg);
 
 /// unpaired_sigma with the negative default resolved.

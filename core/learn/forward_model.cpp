@@ -245,4 +245,37 @@ double ForwardModel::meanSquaredError(const Eigen::MatrixXd& inputs,
   return (predictBatch(inputs) - targets).squaredNorm() / static_cast<double>(inputs.rows());
 }
 
+const std::vector<Field<MlpConfig>>& mlpFields() {
+  static const std::vector<Field<MlpConfig>> table{
+      field("hidden_sizes", &MlpConfig::hidden_sizes, 1, 100000, "",
+            "ReLU hidden layer widths; a change rebuilds the network and retrains it on the "
+            "dataset."),
+  };
+  return table;
+}
+
+const std::vector<Field<TrainConfig>>& trainFields() {
+  using T = TrainConfig;
+  static const std::vector<Field<T>> table{
+      field("epochs", &T::epochs, 0, 100000, "",
+            "Training epochs after each new sample (warm start)."),
+      field("batch_size", &T::batch_size, 1, 1000000, "", "Minibatch size."),
+      field("learning_rate", &T::learning_rate, 1e-9, 10.0, "",
+            "Step size of the optimiser (up to the decay start)."),
+      field("momentum", &T::momentum, 0.0, 0.9999, "", "Momentum coefficient (momentum only)."),
+      field("adam_beta1", &T::adam_beta1, 0.0, 0.9999, "", "Adam's first-moment decay."),
+      field("adam_beta2", &T::adam_beta2, 0.0, 0.999999, "", "Adam's second-moment decay."),
+      field("adam_epsilon", &T::adam_epsilon, 1e-12, 1.0, "", "Adam's denominator guard."),
+      field("weight_decay", &T::weight_decay, 0.0, 1.0, "", "L2 weight decay per step."),
+      field("final_learning_rate", &T::final_learning_rate, 0.0, 10.0, "",
+            "Step size reached at the decay end (geometric decay over the dataset size); 0: no "
+            "decay."),
+      field("decay_from_samples", &T::decay_from_samples, 0, 10000000, "",
+            "Dataset size at which the learning rate starts to decay."),
+      field("decay_until_samples", &T::decay_until_samples, 0, 10000000, "",
+            "Dataset size at which the final learning rate is reached."),
+  };
+  return table;
+}
+
 }  // namespace eq

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/field_table.h"
 #include "core/learn/differentiable_map.h"
 
 namespace eq {
@@ -47,6 +48,11 @@ struct TrainConfig {
   /// `compare` workers set 1.
   int threads{0};
 };
+
+/// The settings tables of project section "model": MlpConfig (hidden_sizes) and
+/// TrainConfig ("model.training"; the optimizer name is a choice, read by the project loader).
+const std::vector<Field<MlpConfig>>& mlpFields();
+const std::vector<Field<TrainConfig>>& trainFields();
 
 /// The team size train() uses for `config` on a network with layer widths `sizes`.
 int trainingThreads(const TrainConfig& config, const std::vector<int>& sizes);

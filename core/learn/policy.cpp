@@ -169,6 +169,32 @@ int polishConstraint(SolveContext& ctx, const Eigen::VectorXd& lo, const Eigen::
 
 }  // namespace
 
+const std::vector<Field<PolicyConfig>>& policyFields() {
+  using P = PolicyConfig;
+  static const std::vector<Field<P>> table{
+      field("lambda", &P::lambda, 0, 1e6, "",
+            "Weight of ||u - u0||^2 in the policy objective (eq. 4a); 0 turns the regulariser "
+            "off."),
+      field("weights", &P::weight_diag, 0, 1e6, "",
+            "Per-muscle weight of ||u||_W^2 in eq. 4a, one entry per muscle.")
+          .perControl(),
+      field("u0", &P::u0, 0, 1, "",
+            "Regulariser centre and start of the policy solve; its equilibrium x0 centres the "
+            "training targets (takes effect for the targets at the next reset).")
+          .perControl(),
+      field("u_min", &P::u_min, 0, 1, "", "Lower stimulation bound per muscle (eq. 4c).")
+          .perControl(),
+      field("u_max", &P::u_max, 0, 1, "", "Upper stimulation bound per muscle (eq. 4c).")
+          .perControl(),
+      field("constraint_tolerance_m", &P::constraint_tolerance_m, 1e-12, 1.0, "m",
+            "|phi(u) - x_ref|_inf below which the reach constraint (eq. 4b) counts as met."),
+      field("max_iterations", &P::max_iterations, 1, 100000, "",
+            "Cap on the objective evaluations of one SLSQP solve."),
+      field("xtol_rel", &P::xtol_rel, 0.0, 1.0, "", "SLSQP relative step tolerance."),
+  };
+  return table;
+}
+
 void validatePolicyConfig(const PolicyConfig& cfg, int m) {
   if (m < 1) throw std::invalid_argument("PolicyConfig: map has no inputs (m < 1)");
   if (cfg.u0.size() != m) throw std::invalid_argument(sizeMessage("u0", cfg.u0.size(), m));
@@ -178,20 +204,11 @@ void validatePolicyConfig(const PolicyConfig& cfg, int m) {
     throw std::invalid_argument(sizeMessage("u_min", cfg.u_min.size(), m));
   if (cfg.u_max.size() != 0 && cfg.u_max.size() != m)
     throw std::invalid_argument(sizeMessage("u_max", cfg.u_max.size(), m));
-  if (!cfg.u0.allFinite()) throw std::invalid_argument("PolicyConfig.u0: not finite");
-  if (cfg.weight_diag.size() != 0 &&
-      (!cfg.weight_diag.allFinite() || (cfg.weight_diag.array() < 0.0).any()))
-    throw std::invalid_argument("PolicyConfig.weight_diag: entries must be finite and >= 0");
-  if (!std::isfinite(cfg.lambda) || cfg.lambda < 0.0)
-    throw std::invalid_argument("PolicyConfig.lambda: must be finite and >= 0");
+  // ranges (u0, weights, lambda, tolerances) are the table's
+  checkFields(policyFields(), cfg, "PolicyConfig");
   const Eigen::VectorXd lo = policyLowerBounds(cfg, m), hi = policyUpperBounds(cfg, m);
   if ((lo.array() > hi.array()).any() || lo.hasNaN() || hi.hasNaN())
     throw std::invalid_argument("PolicyConfig.u_min/u_max: need u_min <= u_max componentwise");
-  if (!(cfg.constraint_tolerance_m > 0.0))
-    throw std::invalid_argument("PolicyConfig.constraint_tolerance_m: must be > 0");
-  if (cfg.max_iterations <= 0)
-    throw std::invalid_argument("PolicyConfig.max_iterations: must be > 0");
-  if (!(cfg.xtol_rel >= 0.0)) throw std::invalid_argument("PolicyConfig.xtol_rel: must be >= 0");
 }
 
 Eigen::VectorXd policyLowerBounds(const PolicyConfig& cfg, int m) {

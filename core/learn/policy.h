@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "core/base/field_table.h"
 #include "core/learn/differentiable_map.h"
 
 namespace eq {
@@ -35,9 +36,12 @@ struct PolicyResult {
   double solve_time_s{0};            ///< wall time of the whole call
 };
 
+/// The settings table of PolicyConfig (project file section "policy"; core/base/field_table.h).
+const std::vector<Field<PolicyConfig>>& policyFields();
+
 /// Throws std::invalid_argument naming the field if `cfg` does not fit a map with `m` inputs:
 /// u0 size m; weight_diag, u_min, u_max size 0 or m; weight_diag >= 0; lambda >= 0 and finite;
-/// u_min <= u_max; tolerances positive; max_iterations > 0.
+/// u_min <= u_max; every value in the range of policyFields().
 void validatePolicyConfig(const PolicyConfig& cfg, int m);
 
 /// Lower and upper bounds of `cfg` with the [0, 1] default filled in (size m each).

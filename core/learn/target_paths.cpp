@@ -120,6 +120,35 @@ void checkLimits(const TargetList& path, const Eigen::Vector2d& x0, const Target
 
 std::vector<std::string> targetPathShapes() { return {"star", "spiral"}; }
 
+const std::vector<Field<TargetPathConfig>>& targetPathFields() {
+  using T = TargetPathConfig;
+  static const std::vector<Field<T>> table{
+      field("targets_per_pass", &T::targets_per_pass, 2, 1000000, "",
+            "Targets in one pass of the training path (paper: 300)."),
+      field("step_m", &T::step_m, 1e-5, 1.0, "m",
+            "Distance between consecutive targets (paper: 1 cm)."),
+      field("rays", &T::rays, 1, 10000, "", "Star: number of rays."),
+      field("ray_steps", &T::ray_steps, 1, 100000, "",
+            "Star: optional steps per ray (one entry per ray), e.g. a band."),
+      field("start_angle_deg", &T::start_angle_rad, -360, 360, "deg",
+            "Star: angle of the first ray; spiral: angle of the first step.")
+          .inDegrees(),
+      field("spiral_pitch_m", &T::spiral_pitch_m, 1e-5, 10.0, "m",
+            "Spiral: radial distance between turns (> step_m)."),
+      field("max_radius_m", &T::max_radius_m, 0.0, 10.0, "m",
+            "> 0: every target within this distance of x0 (checked, never shrunk)."),
+      field("workspace_min_m", &T::workspace_min_m, -10, 10, "m",
+            "Optional lower corner (x, y) of the workspace every target must lie in.")
+          .sized(2)
+          .omitEmpty(),
+      field("workspace_max_m", &T::workspace_max_m, -10, 10, "m",
+            "Optional upper corner (x, y) of the workspace every target must lie in.")
+          .sized(2)
+          .omitEmpty(),
+  };
+  return table;
+}
+
 TargetList trainingPath(const Eigen::Vector2d& x0_m, const TargetPathConfig& cfg) {
   // common checks
   if (!x0_m.allFinite()) throw std::invalid_argument("trainingPath: x0 is not finite");

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/base/field_table.h"
+
 namespace eq {
 
 /// Targets in the plane of the hand (metres).
@@ -36,6 +38,10 @@ struct TargetPathConfig {
   double max_radius_m{0.0};     ///< > 0: all targets within this distance of x0
   Eigen::VectorXd workspace_min_m, workspace_max_m;  ///< size 0 (unchecked) or 2 each
 };
+
+/// The settings table of TargetPathConfig (project section "babbling.targets"; the shape is a
+/// choice of targetPathShapes(), read by the project loader).
+const std::vector<Field<TargetPathConfig>>& targetPathFields();
 
 /// Names accepted by TargetPathConfig::shape.
 std::vector<std::string> targetPathShapes();

@@ -5,6 +5,9 @@
 
 #include <array>
 #include <string>
+#include <vector>
+
+#include "core/base/field_table.h"
 
 namespace eq {
 
@@ -102,5 +105,12 @@ struct PneumaticArmParams {
 /// Throws std::invalid_argument naming the first bad field, its value and the allowed range,
 /// e.g. "PneumaticArmParams.msus[2].rest_length_m = -0.1 is out of range (0, 10]".
 void validatePneumaticArmParams(const PneumaticArmParams& params);
+
+/// The settings tables of the pneumatic arm (project "plant" object of kind "pneumatic_arm"):
+/// one group per JSON object (links, joints, pam, hysteresis, valves, sensor, integration) and
+/// the fields of each of the five units (plant.msus[i]; name and force_law are read by hand).
+/// validatePneumaticArmParams checks these ranges; nothing else states them.
+const std::vector<FieldGroup<PneumaticArmParams>>& pneumaticArmFieldGroups();
+const std::vector<Field<PneumaticMsuParams>>& pneumaticMsuFields();
 
 }  // namespace eq

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/plant/pam_force.h"
+#include "core/plant/settle.h"
 
 namespace eq {
 
@@ -16,16 +17,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kStateSize = 47;
-
-// throws unless lo <(=) value <(=) hi; names the field, the value and the range
-void checkRange(const std::string& field, double value, double lo, double hi, bool lo_open) {
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "PneumaticArmParams." << field << " = " << value << " is out of range "
-      << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
-  throw std::invalid_argument(msg.str());
-}
 
 void checkOrdered(const std::string& lo_field, double lo, const std::string& hi_field, double hi) {
   if (lo < hi) return;
@@ -56,73 +47,109 @@ Arm2Params twoLinkParams(const PneumaticArmParams& p) {
 
 }  // namespace
 
+const std::vector<FieldGroup<PneumaticArmParams>>& pneumaticArmFieldGroups() {
+  using P = PneumaticArmParams;
+  constexpr double kTiny = 1e-9;  // lower bound of quantities that must be > 0
+  static const std::vector<FieldGroup<P>> groups{
+      {"links",  // spec §4
+       {field("upper_arm_length_m", &P::upper_arm_length_m, kTiny, 10.0, "m", "l1"),
+        field("forearm_length_m", &P::forearm_length_m, kTiny, 10.0, "m", "l2"),
+        field("upper_arm_mass_kg", &P::upper_arm_mass_kg, kTiny, 1e3, "kg", "m1"),
+        field("upper_arm_com_m", &P::upper_arm_com_m, 0.0, 10.0, "m", "lc1"),
+        field("upper_arm_inertia_kg_m2", &P::upper_arm_inertia_kg_m2, 0.0, 1e3, "kg m^2", "I1"),
+        field("forearm_mass_kg", &P::forearm_mass_kg, kTiny, 1e3, "kg", "m2"),
+        field("forearm_com_m", &P::forearm_com_m, 0.0, 10.0, "m", "lc2"),
+        field("forearm_inertia_kg_m2", &P::forearm_inertia_kg_m2, 0.0, 1e3, "kg m^2", "I2"),
+        field("gravity_m_per_s2", &P::gravity_m_per_s2, 0.0, 100.0, "m/s^2", "g")}},
+      {"joints",  // spec §5
+       {field("shoulder_min_deg", &P::shoulder_min_rad, -180.0, 180.0, "deg", "lower shoulder stop")
+            .inDegrees(),
+        field("shoulder_max_deg", &P::shoulder_max_rad, -180.0, 180.0, "deg", "upper shoulder stop")
+            .inDegrees(),
+        field("elbow_min_deg", &P::elbow_min_rad, -180.0, 180.0, "deg", "lower elbow stop")
+            .inDegrees(),
+        field("elbow_max_deg", &P::elbow_max_rad, -180.0, 180.0, "deg", "upper elbow stop")
+            .inDegrees(),
+        field("stop_stiffness_Nm_per_rad", &P::stop_stiffness_Nm_per_rad, kTiny, 1e6, "Nm/rad",
+              "K_stop of the one-sided penalty stops"),
+        field("stop_damping_Nm_s_per_rad", &P::stop_damping_Nm_s_per_rad, 0.0, 1e4, "Nm s/rad",
+              "D_stop, only while moving into a stop"),
+        field("shoulder_viscous_Nm_s_per_rad", &P::shoulder_viscous_Nm_s_per_rad, 0.0, 1e3,
+              "Nm s/rad", "b_1, viscous joint friction"),
+        field("elbow_viscous_Nm_s_per_rad", &P::elbow_viscous_Nm_s_per_rad, 0.0, 1e3, "Nm s/rad",
+              "b_2"),
+        field("shoulder_coulomb_Nm", &P::shoulder_coulomb_Nm, 0.0, 1e3, "Nm", "tau_c,1"),
+        field("elbow_coulomb_Nm", &P::elbow_coulomb_Nm, 0.0, 1e3, "Nm", "tau_c,2"),
+        field("friction_element_stiffness_Nm_per_rad", &P::friction_element_stiffness_Nm_per_rad,
+              kTiny, 1e5, "Nm/rad", "k_b of both friction elements")}},
+      {"pam",  // spec §7.2, §8
+       {field("pressure_slope_N_per_bar", &P::pam_pressure_slope_N_per_bar, 0.0, 1e5, "N/bar",
+              "A0"),
+        field("membrane_offset_N", &P::pam_membrane_offset_N, 0.0, 1e5, "N", "B_m"),
+        field("membrane_contraction", &P::pam_membrane_contraction, kTiny, 1.0, "", "eps_B"),
+        field("zero_slope_contraction", &P::pam_zero_slope_contraction, kTiny, 1.0, "", "eps_A"),
+        field("stretch_linear_N", &P::pam_stretch_linear_N, 0.0, 1e8, "N", "k_1"),
+        field("stretch_quadratic_N", &P::pam_stretch_quadratic_N, 0.0, 1e9, "N", "k_2"),
+        field("contraction_min", &P::pam_contraction_min, -0.5, 0.0, "", "lower guard on eps"),
+        field("contraction_max", &P::pam_contraction_max, kTiny, 0.9, "", "upper guard on eps"),
+        field("damping_N_s_per_m", &P::pam_damping_N_s_per_m, kTiny, 1e6, "N s/m",
+              "internal damper")}},
+      {"hysteresis",  // spec §9
+       {field("friction_ratio", &P::hysteresis_friction_ratio, 0.0, 1.0, "", "mu_h"),
+        field("presliding_ratios", &P::hysteresis_presliding_ratios, kTiny, 1.0, "", "d_j"),
+        field("weights", &P::hysteresis_weights, 0.0, 1.0, "", "w_j")}},
+      {"valves",  // spec §10
+       {field("max_pressure_bar", &P::max_pressure_bar, kTiny, 100.0, "bar", "set point at u = 1"),
+        field("fill_time_constant_s", &P::valve_fill_time_constant_s, kTiny, 100.0, "s", "tau_in"),
+        field("vent_time_constant_s", &P::valve_vent_time_constant_s, kTiny, 100.0, "s",
+              "tau_out"),
+        field("dead_band_bar", &P::valve_dead_band_bar, kTiny, 10.0, "bar", "delta_p")}},
+      {"sensor",  // spec §11
+       {field("noise_sd_m", &P::sensor_noise_sd_m, 0.0, 1.0, "m", "sd per axis of the hand"),
+        field("temperature_drift_sd", &P::temperature_drift_sd, 0.0, 0.5, "",
+              "sd of the A0 drift per reset")}},
+      {"integration",  // spec §12
+       {field("time_step_s", &P::time_step_s, 1e-7, 0.001, "s", "semi-implicit Euler step")}},
+  };
+  return groups;
+}
+
+const std::vector<Field<PneumaticMsuParams>>& pneumaticMsuFields() {
+  using U = PneumaticMsuParams;
+  constexpr double kTiny = 1e-9;
+  static const std::vector<Field<U>> table{
+      field("force_scale", &U::force_scale, kTiny, 10.0, "", "s_i"),
+      field("rest_length_m", &U::rest_length_m, kTiny, 10.0, "m", "L0_i"),
+      field("spring_stiffness_N_per_m", &U::spring_stiffness_N_per_m, kTiny, 1e7, "N/m", "k_s,i"),
+      field("shoulder_moment_arm_m", &U::shoulder_moment_arm_m, -1.0, 1.0, "m", "R_i1"),
+      field("elbow_moment_arm_m", &U::elbow_moment_arm_m, -1.0, 1.0, "m", "R_i2"),
+      field("shoulder_anchor_deg", &U::shoulder_anchor_rad, -180.0, 180.0, "deg",
+            "q1 at which the path is longest")
+          .inDegrees(),
+      field("elbow_anchor_deg", &U::elbow_anchor_rad, -180.0, 180.0, "deg",
+            "q2 at which the path is longest")
+          .inDegrees(),
+  };
+  return table;
+}
+
 void validatePneumaticArmParams(const PneumaticArmParams& p) {
-  // links and inertia (spec §4)
-  checkRange("upper_arm_length_m", p.upper_arm_length_m, 0.0, 10.0, true);
-  checkRange("forearm_length_m", p.forearm_length_m, 0.0, 10.0, true);
-  checkRange("upper_arm_mass_kg", p.upper_arm_mass_kg, 0.0, 1e3, true);
-  checkRange("upper_arm_com_m", p.upper_arm_com_m, 0.0, 10.0, false);
-  checkRange("upper_arm_inertia_kg_m2", p.upper_arm_inertia_kg_m2, 0.0, 1e3, false);
-  checkRange("forearm_mass_kg", p.forearm_mass_kg, 0.0, 1e3, true);
-  checkRange("forearm_com_m", p.forearm_com_m, 0.0, 10.0, false);
-  checkRange("forearm_inertia_kg_m2", p.forearm_inertia_kg_m2, 0.0, 1e3, false);
-  checkRange("gravity_m_per_s2", p.gravity_m_per_s2, 0.0, 100.0, false);
-  // joint ranges, stops, friction (spec §5)
-  checkRange("shoulder_min_rad", p.shoulder_min_rad, -kPi, kPi, false);
-  checkRange("shoulder_max_rad", p.shoulder_max_rad, -kPi, kPi, false);
+  for (const FieldGroup<PneumaticArmParams>& g : pneumaticArmFieldGroups())
+    checkFields(g.fields, p, std::string("PneumaticArmParams.") + g.key);
   checkOrdered("shoulder_min_rad", p.shoulder_min_rad, "shoulder_max_rad", p.shoulder_max_rad);
-  checkRange("elbow_min_rad", p.elbow_min_rad, -kPi, kPi, false);
-  checkRange("elbow_max_rad", p.elbow_max_rad, -kPi, kPi, false);
   checkOrdered("elbow_min_rad", p.elbow_min_rad, "elbow_max_rad", p.elbow_max_rad);
-  checkRange("stop_stiffness_Nm_per_rad", p.stop_stiffness_Nm_per_rad, 0.0, 1e6, true);
-  checkRange("stop_damping_Nm_s_per_rad", p.stop_damping_Nm_s_per_rad, 0.0, 1e4, false);
-  checkRange("shoulder_viscous_Nm_s_per_rad", p.shoulder_viscous_Nm_s_per_rad, 0.0, 1e3, false);
-  checkRange("elbow_viscous_Nm_s_per_rad", p.elbow_viscous_Nm_s_per_rad, 0.0, 1e3, false);
-  checkRange("shoulder_coulomb_Nm", p.shoulder_coulomb_Nm, 0.0, 1e3, false);
-  checkRange("elbow_coulomb_Nm", p.elbow_coulomb_Nm, 0.0, 1e3, false);
-  checkRange("friction_element_stiffness_Nm_per_rad", p.friction_element_stiffness_Nm_per_rad, 0.0,
-             1e5, true);
-  // units (spec §6)
   for (int i = 0; i < 5; ++i) {
     const PneumaticMsuParams& m = p.msus[i];
-    const std::string f = "msus[" + std::to_string(i) + "].";
-    if (m.name.empty()) throw std::invalid_argument("PneumaticArmParams." + f + "name is empty");
-    checkRange(f + "force_scale", m.force_scale, 0.0, 10.0, true);
-    checkRange(f + "rest_length_m", m.rest_length_m, 0.0, 10.0, true);
-    checkRange(f + "spring_stiffness_N_per_m", m.spring_stiffness_N_per_m, 0.0, 1e7, true);
-    checkRange(f + "shoulder_moment_arm_m", m.shoulder_moment_arm_m, -1.0, 1.0, false);
-    checkRange(f + "elbow_moment_arm_m", m.elbow_moment_arm_m, -1.0, 1.0, false);
-    checkRange(f + "shoulder_anchor_rad", m.shoulder_anchor_rad, -kPi, kPi, false);
-    checkRange(f + "elbow_anchor_rad", m.elbow_anchor_rad, -kPi, kPi, false);
+    const std::string f = "PneumaticArmParams.msus[" + std::to_string(i) + "]";
+    if (m.name.empty()) throw std::invalid_argument(f + ".name is empty");
+    checkFields(pneumaticMsuFields(), m, f);
   }
-  // PAM law, damper, hysteresis (spec §7.2, §8, §9)
-  checkRange("pam_pressure_slope_N_per_bar", p.pam_pressure_slope_N_per_bar, 0.0, 1e5, false);
-  checkRange("pam_membrane_offset_N", p.pam_membrane_offset_N, 0.0, 1e5, false);
-  checkRange("pam_membrane_contraction", p.pam_membrane_contraction, 0.0, 1.0, true);
-  checkRange("pam_zero_slope_contraction", p.pam_zero_slope_contraction, 0.0, 1.0, true);
-  checkRange("pam_stretch_linear_N", p.pam_stretch_linear_N, 0.0, 1e8, false);
-  checkRange("pam_stretch_quadratic_N", p.pam_stretch_quadratic_N, 0.0, 1e9, false);
-  checkRange("pam_contraction_min", p.pam_contraction_min, -0.5, 0.0, false);
-  checkRange("pam_contraction_max", p.pam_contraction_max, 0.0, 0.9, true);
-  checkRange("pam_damping_N_s_per_m", p.pam_damping_N_s_per_m, 0.0, 1e6, true);
-  checkRange("hysteresis_friction_ratio", p.hysteresis_friction_ratio, 0.0, 1.0, false);
-  for (int j = 0; j < 4; ++j) {
-    const std::string idx = "[" + std::to_string(j) + "]";
-    checkRange("hysteresis_presliding_ratios" + idx, p.hysteresis_presliding_ratios[j], 0.0, 1.0,
-               true);
-    checkRange("hysteresis_weights" + idx, p.hysteresis_weights[j], 0.0, 1.0, false);
-  }
-  // valves, sensor, integration, settle (spec §10-§13)
-  checkRange("max_pressure_bar", p.max_pressure_bar, 0.0, 100.0, true);
-  checkRange("valve_fill_time_constant_s", p.valve_fill_time_constant_s, 0.0, 100.0, true);
-  checkRange("valve_vent_time_constant_s", p.valve_vent_time_constant_s, 0.0, 100.0, true);
-  checkRange("valve_dead_band_bar", p.valve_dead_band_bar, 0.0, 10.0, true);
-  checkRange("sensor_noise_sd_m", p.sensor_noise_sd_m, 0.0, 1.0, false);
-  checkRange("temperature_drift_sd", p.temperature_drift_sd, 0.0, 0.5, false);
-  checkRange("time_step_s", p.time_step_s, 0.0, 0.001, true);
-  checkRange("settle_speed_threshold_m_per_s", p.settle_speed_threshold_m_per_s, 0.0, 10.0, true);
-  checkRange("settle_hold_s", p.settle_hold_s, 0.0, 60.0, false);
-  checkRange("settle_timeout_s", p.settle_timeout_s, 0.0, 3600.0, true);
+  // the spec's settle criterion (§13), in the ranges of every settle object
+  SettleOptions settle;
+  settle.speed_threshold_m_per_s = p.settle_speed_threshold_m_per_s;
+  settle.hold_time_s = p.settle_hold_s;
+  settle.timeout_s = p.settle_timeout_s;
+  checkFields(settleFields(), settle, "PneumaticArmParams.settle");
 }
 
 PneumaticArmPlant::PneumaticArmPlant(const PneumaticArmParams& params)

@@ -25,21 +25,7 @@ std::string addressOf(const RobotConnection& c) {
 }
 
 void checkSettings(const RobotConnection& c) {
-  auto positive = [](const char* name, double v) {
-    if (!(v > 0.0 && std::isfinite(v)))
-      throw std::invalid_argument(std::string("RobotConnection.") + name + " = " + fmt(v) +
-                                  " must be > 0");
-  };
-  positive("connect_timeout_s", c.connect_timeout_s);
-  positive("reply_timeout_s", c.reply_timeout_s);
-  positive("reset_timeout_s", c.reset_timeout_s);
-  positive("watchdog_s", c.watchdog_s);
-  if (!(c.max_rate_per_s >= 0.0 && std::isfinite(c.max_rate_per_s)))
-    throw std::invalid_argument("RobotConnection.max_rate_per_s = " + fmt(c.max_rate_per_s) +
-                                " must be >= 0 (0 = no limit)");
-  if (c.port < 1 || c.port > 65535)
-    throw std::invalid_argument("RobotConnection.port = " + std::to_string(c.port) +
-                                " is out of range [1, 65535]");
+  checkFields(robotConnectionFields(), c, "RobotConnection");
   if (c.host.empty()) throw std::invalid_argument("RobotConnection.host is empty");
 }
 
@@ -68,6 +54,24 @@ RobotReply exchange(LineSocket& socket, const RobotConnection& c, const RobotReq
 RobotRequest zeroSet(const PlantInfo& info) { return RobotSet{info.control_min, 0.0}; }
 
 }  // namespace
+
+const std::vector<Field<RobotConnection>>& robotConnectionFields() {
+  using C = RobotConnection;
+  static const std::vector<Field<C>> table{
+      field("port", &C::port, 1, 65535, "", "TCP port of the robot server."),
+      field("connect_timeout_s", &C::connect_timeout_s, 0.01, 3600.0, "s",
+            "Give up connecting (and on the hello reply) after this."),
+      field("reply_timeout_s", &C::reply_timeout_s, 0.01, 3600.0, "s",
+            "Give up waiting for a reply this long beyond the requested hold time."),
+      field("reset_timeout_s", &C::reset_timeout_s, 0.01, 3600.0, "s",
+            "Give up waiting for the reply to a reset after this."),
+      field("watchdog_s", &C::watchdog_s, 0.05, 3600.0, "s",
+            "The server zeroes the stimulation when no message arrives for this long."),
+      field("max_rate_per_s", &C::max_rate_per_s, 0.0, 1e6, "1/s",
+            "Limit on how fast any stimulation may change; 0 = no limit."),
+  };
+  return table;
+}
 
 RobotConnection parseRobotAddress(const std::string& text, RobotConnection base) {
   const std::size_t colon = text.rfind(':');

@@ -1,9 +1,11 @@
 // Where a robot is and how carefully we talk to it: the settings of a RemotePlant
-// (docs/robot-protocol.md). Plain data, no dependencies, so core/project can hold it.
+// (docs/robot-protocol.md). Plain data and its settings table, so core/project can hold it.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "core/base/field_table.h"
 
 namespace eq {
 
@@ -35,6 +37,10 @@ struct RobotConnection {
   }
   bool operator!=(const RobotConnection& o) const { return !(*this == o); }
 };
+
+/// The settings table of RobotConnection (project "plant.connection"; the host is a string,
+/// expected_controls come from plant.controls). RemotePlant checks these ranges.
+const std::vector<Field<RobotConnection>>& robotConnectionFields();
 
 /// Parses "host:port" (e.g. "127.0.0.1:7130", "robot.local:7000") into a copy of `base` with
 /// host and port replaced. Throws std::invalid_argument naming the text if the form is wrong or

@@ -99,4 +99,33 @@ StiffnessResult measureStiffness(Plant& plant, const Eigen::VectorXd& u,
   return result;
 }
 
+const std::vector<Field<SettleOptions>>& settleFields() {
+  using S = SettleOptions;
+  static const std::vector<Field<S>> table{
+      field("speed_threshold_m_per_s", &S::speed_threshold_m_per_s, 1e-7, 1.0, "m/s",
+            "A reach has settled when the hand is slower than this for the hold time."),
+      field("hold_time_s", &S::hold_time_s, 1e-3, 100.0, "s",
+            "How long the hand must stay below the settle tolerance."),
+      field("timeout_s", &S::timeout_s, 1e-2, 1000.0, "s",
+            "A reach that has not settled by then is flagged unsettled."),
+      field("sample_interval_s", &S::sample_interval_s, 1e-5, 1.0, "s",
+            "Interval of the hand measurements of the criterion."),
+      flag("polish_static", &S::polish_static,
+           "After the criterion holds, move onto the exact static equilibrium where the plant "
+           "has one."),
+  };
+  return table;
+}
+
+const std::vector<Field<StiffnessOptions>>& stiffnessProbeFields() {
+  using S = StiffnessOptions;
+  static const std::vector<Field<S>> table{
+      field("probe_force_N", &S::probe_force_N, 1e-6, 100.0, "N",
+            "Force of each stiffness probe at the hand."),
+      field("probe_directions", &S::directions, 3, 360, "", "Probe directions around the hand."),
+      field("probe_hold_s", &S::hold_s, 0.01, 1000.0, "s", "How long each probe is held."),
+  };
+  return table;
+}
+
 }  // namespace eq

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/field_table.h"
 #include "core/plant/plant.h"
 
 namespace eq {
@@ -60,5 +61,10 @@ struct StiffnessOptions {
 };
 StiffnessResult measureStiffness(Plant& plant, const Eigen::VectorXd& u,
                                  const StiffnessOptions& options = {});
+
+/// The settings tables of SettleOptions (project "plant.settle"; record_trajectory is not a
+/// setting) and of the stiffness probe (keys probe_*, read from "evaluation.stiffness").
+const std::vector<Field<SettleOptions>>& settleFields();
+const std::vector<Field<StiffnessOptions>>& stiffnessProbeFields();
 
 }  // namespace eq

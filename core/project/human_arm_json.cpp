@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/project/field_json.h"
+
 namespace eq {
 namespace {
 
@@ -44,25 +46,16 @@ Eigen::Vector2d degrees2(JsonReader& r, const char* key, const Eigen::Vector2d& 
 }  // namespace
 
 SettleOptions settleFromJson(JsonReader& r, const SettleOptions& d) {
-  SettleOptions s;
-  s.speed_threshold_m_per_s = r.number("speed_threshold_m_per_s", d.speed_threshold_m_per_s, 1e-7, 1.0);
-  s.hold_time_s = r.number("hold_time_s", d.hold_time_s, 1e-3, 100.0);
-  s.timeout_s = r.number("timeout_s", d.timeout_s, 1e-2, 1000.0);
-  s.sample_interval_s = r.number("sample_interval_s", d.sample_interval_s, 1e-5, 1.0);
-  s.polish_static = r.boolean("polish_static", d.polish_static);
+  SettleOptions s = d;
+  s.record_trajectory = SettleOptions{}.record_trajectory;  // not a setting
+  readFields(r, settleFields(), s);
   r.finish();
   if (s.hold_time_s >= s.timeout_s) r.fail("hold_time_s", "must be below timeout_s");
   if (s.sample_interval_s > s.hold_time_s) r.fail("sample_interval_s", "must not exceed hold_time_s");
   return s;
 }
 
-QJsonObject settleToJson(const SettleOptions& s) {
-  return {{"speed_threshold_m_per_s", s.speed_threshold_m_per_s},
-          {"hold_time_s", s.hold_time_s},
-          {"timeout_s", s.timeout_s},
-          {"sample_interval_s", s.sample_interval_s},
-          {"polish_static", s.polish_static}};
-}
+QJsonObject settleToJson(const SettleOptions& s) { return fieldsToJson(settleFields(), s); }
 
 HumanArmParams humanArmFromJson(JsonReader& plant) {
   const HumanArmParams d = defaultHumanArmParams();

@@ -9,8 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/eval/evaluation.h"
-#include "core/eval/tracking.h"
+#include "core/eval/evaluation_config.h"
 #include "core/learn/babbler.h"
 #include "core/plant/human_arm_params.h"
 #include "core/plant/pneumatic_arm_params.h"
@@ -21,29 +20,6 @@ namespace eq {
 
 constexpr const char* kProjectFormat = "equilibria-project";
 constexpr int kProjectSchemaVersion = 1;
-
-/// Where and how the policy is evaluated (paper Sec. V-A).
-struct EvaluationConfig {
-  Eigen::Vector2d grid_center_offset_m{0.0, 0.0};  ///< grid centre relative to x0
-  double grid_half_width_x_m{0.1};
-  double grid_half_width_y_m{0.1};
-  int grid_nx{6};
-  int grid_ny{6};
-  bool grid_from_rest{false};          ///< robot: every evaluation reach from rest
-  int evaluate_every{100};             ///< grid evaluation during babbling every k samples (0: off)
-  double circle_radius_m{0.05};
-  int circle_targets{50};
-  double circle_duration_s{5.0};
-  bool circle_enabled{true};
-  StiffnessModulationConfig stiffness;  ///< the paper's rows run with drift_control off
-  bool stiffness_enabled{true};
-  /// Beyond the paper (issue 13): the drift-free nullspace run beside the paper's two
-  /// (stiffness.drift_control), the tracking circle beside the static one, and the request of
-  /// stiffness on command (`equilibria stiffen`, the Co-contraction panel).
-  bool drift_free_enabled{true};
-  TrackingConfig tracking;
-  StiffenRequest stiffen;
-};
 
 /// A babbling history entry (error vs samples, setting changes).
 struct HistoryEntry {
@@ -73,11 +49,6 @@ struct Project {
   Eigen::Vector2d x0_m{Eigen::Vector2d::Zero()};
   std::vector<HistoryEntry> history;
 };
-
-/// The evaluation grid of a project around x0, shifted (at most 5 mm) so that no grid target lies
-/// within 2 mm of a training target (the grid must test generalisation, paper Sec. V).
-TargetList projectEvaluationGrid(const EvaluationConfig& e, const Eigen::Vector2d& x0_m,
-                                 const TargetList& training_path);
 
 /// Parses and validates a project document; `file` names it in errors.
 /// Throws ProjectError("file: field: problem (allowed range)").

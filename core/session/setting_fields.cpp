@@ -1,5 +1,6 @@
 #include "core/session/setting_fields.h"
 
+#include "core/project/project_settings.h"
 #include "core/session/session_types.h"
 
 #include <QJsonArray>
@@ -12,80 +13,67 @@ namespace {
 
 using K = SettingField::Kind;
 
-QString rangeText(const SettingField& f) {
-  const QString lo = QString::number(f.min, 'g', 10), hi = QString::number(f.max, 'g', 10);
-  const bool list = f.kind == K::NumberList || f.kind == K::IntegerList;
-  const bool integer = f.kind == K::Integer || f.kind == K::IntegerList;
-  return QString("%1%2 in [%3, %4]").arg(list ? "comma-separated, each " : "")
-      .arg(integer ? "an integer" : "a number").arg(lo, hi);
+K kindOf(FieldKind kind) {
+  switch (kind) {
+    case FieldKind::Integer: return K::Integer;
+    case FieldKind::NumberList: return K::NumberList;
+    case FieldKind::IntegerList: return K::IntegerList;
+    default: return K::Number;
+  }
 }
 
-QJsonValue lookup(const QJsonObject& root, const QStringList& keys) {
-  QJsonValue v = root;
-  for (const QString& k : keys) {
-    if (!v.isObject()) return QJsonValue(QJsonValue::Undefined);
-    v = v.toObject().value(k);
-  }
-  return v;
-}
+// what the panels show: key, label and section; kind, range and help come from the settings
+// tables (findProjectSetting), so a panel states no range of its own
+struct PanelEntry {
+  const char* key;
+  const char* label;
+  const char* group;
+};
+const PanelEntry kPanel[] = {
+    {"policy.lambda", "lambda", "Policy"},
+    {"policy.weights", "W (diagonal)", "Policy"},
+    {"policy.u0", "u0", "Policy"},
+    {"babbling.noise.sigma1", "sigma1", "Exploration"},
+    {"babbling.noise.sigma2", "sigma2", "Exploration"},
+    {"babbling.noise.schedule_full_until", "beta n1", "Exploration"},
+    {"babbling.noise.schedule_zero_at", "beta n2", "Exploration"},
+    {"babbling.samples", "budget", "Exploration"},
+    {"model.training.epochs", "epochs", "Network"},
+    {"model.training.batch_size", "batch", "Network"},
+    {"model.training.learning_rate", "learning rate", "Network"},
+    {"model.training.final_learning_rate", "final learning rate", "Network"},
+    {"model.training.decay_from_samples", "decay from n", "Network"},
+    {"model.training.decay_until_samples", "decay until n", "Network"},
+    {"model.hidden_sizes", "hidden sizes", "Network"},
+    {"seed", "seed", "Run"},
+    {"plant.settle.speed_threshold_m_per_s", "settle tolerance (m/s)", "Run"},
+    {"plant.settle.hold_time_s", "settle hold (s)", "Run"},
+    {"evaluation.evaluate_every", "evaluate every K", "Run"},
+};
 
-QJsonObject assign(QJsonObject o, const QStringList& keys, int depth, const QJsonValue& value) {
-  if (depth == keys.size() - 1) {
-    o.insert(keys[depth], value);
-    return o;
-  }
-  o.insert(keys[depth], assign(o.value(keys[depth]).toObject(), keys, depth + 1, value));
-  return o;
+FieldInfo infoOf(const SettingField& f) {
+  const ProjectSetting* s = findProjectSetting(f.key.toStdString());
+  return s ? s->info : FieldInfo{};
 }
 
 }  // namespace
 
 QString SettingField::tooltip() const {
-  return QString("<b>%1</b> (<code>%2</code>)<br>%3<br>Allowed: %4.").arg(label, key, help,
-                                                                          rangeText(*this));
+  return QString("<b>%1</b> (<code>%2</code>)<br>%3<br>Allowed: %4.")
+      .arg(label, key, help, QString::fromStdString(infoOf(*this).rangeText()));
 }
 
 const std::vector<SettingField>& editableSettings() {
-  static const std::vector<SettingField> fields{
-      {"policy.lambda", "lambda", "Policy", K::Number, 0, 1e6,
-       "Weight of ||u - u0||^2 in the policy objective (eq. 4a); 0 turns the regulariser off."},
-      {"policy.weights", "W (diagonal)", "Policy", K::NumberList, 0, 1e6,
-       "Per-muscle weight of ||u||_W^2 in eq. 4a, one entry per muscle."},
-      {"policy.u0", "u0", "Policy", K::NumberList, 0, 1,
-       "Regulariser centre and start of the policy solve; its equilibrium x0 centres the training "
-       "targets (takes effect for the targets at the next reset)."},
-      {"babbling.noise.sigma1", "sigma1", "Exploration", K::Number, 0, 1,
-       "Noise std along (-1, 1) of an antagonist pair (eq. 12)."},
-      {"babbling.noise.sigma2", "sigma2", "Exploration", K::Number, 0, 1,
-       "Noise std along (1, 1) of an antagonist pair: co-contraction (eq. 12)."},
-      {"babbling.noise.schedule_full_until", "beta n1", "Exploration", K::Integer, 0, 1e7,
-       "beta(n) = 1 for samples n < n1 (eq. 11)."},
-      {"babbling.noise.schedule_zero_at", "beta n2", "Exploration", K::Integer, 0, 1e7,
-       "beta(n) decays exponentially to 0 at n2; no noise from n2 on. Must be >= n1."},
-      {"babbling.samples", "budget", "Exploration", K::Integer, 1, 1e6,
-       "Total number of babbling samples (the u0 sample included)."},
-      {"model.training.epochs", "epochs", "Network", K::Integer, 0, 100000,
-       "Training epochs after each new sample (warm start)."},
-      {"model.training.batch_size", "batch", "Network", K::Integer, 1, 1e6, "Minibatch size."},
-      {"model.training.learning_rate", "learning rate", "Network", K::Number, 1e-9, 10,
-       "Step size of the optimiser (up to the decay start)."},
-      {"model.training.final_learning_rate", "final learning rate", "Network", K::Number, 0, 10,
-       "Step size reached at the decay end (geometric decay over the dataset size); 0: no decay."},
-      {"model.training.decay_from_samples", "decay from n", "Network", K::Integer, 0, 1e7,
-       "Dataset size at which the learning rate starts to decay."},
-      {"model.training.decay_until_samples", "decay until n", "Network", K::Integer, 0, 1e7,
-       "Dataset size at which the final learning rate is reached."},
-      {"model.hidden_sizes", "hidden sizes", "Network", K::IntegerList, 1, 100000,
-       "ReLU hidden layer widths; a change rebuilds the network and retrains it on the dataset."},
-      {"seed", "seed", "Run", K::Integer, 0, 9007199254740992.0,
-       "Seed of every random stream (weights, noise, training); applies at the next reset."},
-      {"plant.settle.speed_threshold_m_per_s", "settle tolerance (m/s)", "Run", K::Number, 1e-7, 1,
-       "A reach has settled when the hand is slower than this for the hold time."},
-      {"plant.settle.hold_time_s", "settle hold (s)", "Run", K::Number, 1e-3, 100,
-       "How long the hand must stay below the settle tolerance."},
-      {"evaluation.evaluate_every", "evaluate every K", "Run", K::Integer, 0, 1e6,
-       "Grid evaluation every K samples while babbling (error curve); 0 turns it off."},
-  };
+  static const std::vector<SettingField> fields = [] {
+    std::vector<SettingField> out;
+    for (const PanelEntry& e : kPanel) {
+      const ProjectSetting* s = findProjectSetting(e.key);
+      if (!s) continue;  // test_setting_fields checks that every entry has a table row
+      out.push_back({e.key, e.label, e.group, kindOf(s->info.kind), s->info.min, s->info.max,
+                     s->info.help});
+    }
+    return out;
+  }();
   return fields;
 }
 
@@ -96,7 +84,7 @@ const SettingField* findSetting(const QString& key) {
 }
 
 QJsonValue settingValue(const Project& settings, const QString& key) {
-  return lookup(projectToJson(settingsOnly(settings)), key.split('.'));
+  return jsonValueAt(projectToJson(settingsOnly(settings)), key.split('.'));
 }
 
 QString settingText(const QJsonValue& value) {
@@ -111,30 +99,19 @@ QString settingText(const QJsonValue& value) {
 }
 
 QJsonValue parseSettingText(const SettingField& field, const QString& text, QString* error) {
-  const bool list = field.kind == K::NumberList || field.kind == K::IntegerList;
-  const bool integer = field.kind == K::Integer || field.kind == K::IntegerList;
-  QJsonArray values;
-  const QStringList parts = text.split(',', Qt::SkipEmptyParts);
-  if (parts.isEmpty() || (!list && parts.size() != 1)) {
-    if (error) *error = QString("%1: expected %2").arg(field.key, rangeText(field));
+  const ProjectSetting* setting = findProjectSetting(field.key.toStdString());
+  if (!setting) {
+    if (error) *error = field.key + ": not a setting of the project file";
     return QJsonValue(QJsonValue::Undefined);
   }
-  for (const QString& part : parts) {
-    bool ok = false;
-    const double v = part.trimmed().toDouble(&ok);
-    if (!ok || !std::isfinite(v) || (integer && v != std::floor(v))) {
-      if (error)
-        *error = QString("%1: '%2' is not %3").arg(field.key, part.trimmed(),
-                                                   integer ? "an integer" : "a number");
-      return QJsonValue(QJsonValue::Undefined);
-    }
-    values.append(v);
-  }
-  return list ? QJsonValue(values) : values.first();
+  std::string message;
+  const QJsonValue value = parseSettingValue(*setting, text, &message);
+  if (value.isUndefined() && error) *error = QString::fromStdString(message);
+  return value;
 }
 
 Project withSetting(const Project& settings, const QString& key, const QJsonValue& value) {
-  const QJsonObject doc = assign(projectToJson(settingsOnly(settings)), key.split('.'), 0, value);
+  const QJsonObject doc = withJsonValueAt(projectToJson(settingsOnly(settings)), key.split('.'), value);
   try {
     Project p = projectFromJson(doc, "");
     p.x0_m = settings.x0_m;
