@@ -6,34 +6,38 @@
 #include <string>
 
 namespace eq {
-namespace {
-
-void requirePositive(double v, const char* field) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string(field) + ": " + std::to_string(v) +
-                                " is out of range (must be > 0)");
+const std::vector<Field<Arm2Params>>& arm2Fields() {
+  using A = Arm2Params;
+  static const std::vector<Field<A>> table{
+      field("upper_arm_length_m", &A::upper_arm_length_m, 1e-3, 5.0, "m", "l1"),
+      field("forearm_length_m", &A::forearm_length_m, 1e-3, 5.0, "m", "l2, elbow to hand"),
+      field("upper_arm_mass_kg", &A::upper_arm_mass_kg, 1e-3, 1e3, "kg", "m1"),
+      field("forearm_mass_kg", &A::forearm_mass_kg, 1e-3, 1e3, "kg", "m2"),
+      field("upper_arm_com_m", &A::upper_arm_com_m, 0.0, 5.0, "m", "r1, shoulder to COM"),
+      field("forearm_com_m", &A::forearm_com_m, 0.0, 5.0, "m", "r2, elbow to COM"),
+      field("upper_arm_inertia_kg_m2", &A::upper_arm_inertia_kg_m2, 1e-6, 100.0, "kg m^2",
+            "I1 about the COM"),
+      field("forearm_inertia_kg_m2", &A::forearm_inertia_kg_m2, 1e-6, 100.0, "kg m^2",
+            "I2 about the COM"),
+      field("gravity_m_per_s2", &A::gravity_m_per_s2, 0.0, 100.0, "m/s^2", "g"),
+      field("joint_min_deg", &A::joint_min_rad, -360, 360, "deg",
+            "lower end of the joint range (shoulder, elbow)")
+          .inDegrees(),
+      field("joint_max_deg", &A::joint_max_rad, -360, 360, "deg",
+            "upper end of the joint range (shoulder, elbow)")
+          .inDegrees(),
+      field("limit_stiffness_Nm_per_rad", &A::limit_stiffness_Nm_per_rad, 0.0, 1e6, "Nm/rad",
+            "one-sided spring outside the range"),
+      field("limit_damping_Nms_per_rad", &A::limit_damping_Nms_per_rad, 0.0, 1e4, "Nm s/rad",
+            "damping outside the range"),
+      field("joint_damping_Nms_per_rad", &A::joint_damping_Nms_per_rad, 0.0, 1e4, "Nm s/rad",
+            "viscous joint damping"),
+  };
+  return table;
 }
-void requireNonNegative(double v, const char* field) {
-  if (!(v >= 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string(field) + ": " + std::to_string(v) +
-                                " is out of range (must be >= 0)");
-}
-
-}  // namespace
 
 void validateArm2Params(const Arm2Params& p) {
-  requirePositive(p.upper_arm_length_m, "upper_arm_length_m");
-  requirePositive(p.forearm_length_m, "forearm_length_m");
-  requirePositive(p.upper_arm_mass_kg, "upper_arm_mass_kg");
-  requirePositive(p.forearm_mass_kg, "forearm_mass_kg");
-  requireNonNegative(p.upper_arm_com_m, "upper_arm_com_m");
-  requireNonNegative(p.forearm_com_m, "forearm_com_m");
-  requirePositive(p.upper_arm_inertia_kg_m2, "upper_arm_inertia_kg_m2");
-  requirePositive(p.forearm_inertia_kg_m2, "forearm_inertia_kg_m2");
-  requireNonNegative(p.gravity_m_per_s2, "gravity_m_per_s2");
-  requireNonNegative(p.limit_stiffness_Nm_per_rad, "limit_stiffness_Nm_per_rad");
-  requireNonNegative(p.limit_damping_Nms_per_rad, "limit_damping_Nms_per_rad");
-  requireNonNegative(p.joint_damping_Nms_per_rad, "joint_damping_Nms_per_rad");
+  checkFields(arm2Fields(), p, "skeleton");
   for (int j = 0; j < 2; ++j)
     if (!(p.joint_min_rad[j] < p.joint_max_rad[j]))
       throw std::invalid_argument("joint_limits[" + std::to_string(j) +

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
+
+#include "core/base/field_table.h"
 
 namespace eq {
 
@@ -24,7 +27,11 @@ struct Arm2Params {
   double joint_damping_Nms_per_rad{0.0};     ///< viscous joint damping (none in the sources)
 };
 
-/// Throws std::invalid_argument naming the field if a value is out of range.
+/// The settings table of Arm2Params (project "plant.skeleton" of a human arm).
+const std::vector<Field<Arm2Params>>& arm2Fields();
+
+/// Throws std::invalid_argument naming the field if a value is out of the range of
+/// arm2Fields() or a joint's min is not below its max.
 void validateArm2Params(const Arm2Params& p);
 
 /// M(q) [kg m^2], depends on the elbow angle only.

@@ -42,6 +42,14 @@ struct IntegratorParams {
   int max_steps_per_advance{20000};
 };
 
+/// The settings tables of a human arm's project "plant" object beside arm2Fields() and
+/// settleFields(): "activation" (HatzeParams), each "muscles[i]" (MtuParams; the primary three
+/// are required there), "integrator" and the plant's own scalars. validateHumanArmParams
+/// checks these ranges.
+const std::vector<Field<HatzeParams>>& hatzeFields();
+const std::vector<Field<MtuParams>>& mtuFields();
+const std::vector<Field<IntegratorParams>>& integratorFields();
+
 struct HumanArmParams {
   Arm2Params skeleton;
   HatzeParams activation;
@@ -63,5 +71,8 @@ void validateHumanArmParams(const HumanArmParams& p);
 /// l_MTU [m] and dl_MTU/dq [m/rad] of one path at q.
 double musclePathLength_m(const MusclePath& path, const Eigen::Vector2d& q_rad);
 Eigen::Vector2d musclePathGradient_m_per_rad(const MusclePath& path, const Eigen::Vector2d& q_rad);
+
+/// The plant-level scalars of a human arm (min_fiber_length_rel).
+const std::vector<Field<HumanArmParams>>& humanArmFields();
 
 }  // namespace eq

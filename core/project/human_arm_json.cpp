@@ -8,35 +8,6 @@ namespace eq {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-constexpr double kBig = 1e9;
-
-struct MtuField {
-  const char* key;
-  double MtuParams::*member;
-  double min, max;
-};
-// primary MTU parameters with their plausible ranges (muscle-model.md §6)
-const MtuField kMtuFields[] = {
-    {"max_isometric_force_N", &MtuParams::max_isometric_force_N, 1e-3, 1e5},
-    {"optimal_fiber_length_m", &MtuParams::optimal_fiber_length_m, 1e-3, 1.0},
-    {"tendon_slack_length_m", &MtuParams::tendon_slack_length_m, 1e-4, 2.0},
-    {"width_descending", &MtuParams::width_descending, 1e-3, 5.0},
-    {"width_ascending", &MtuParams::width_ascending, 1e-3, 5.0},
-    {"exponent_descending", &MtuParams::exponent_descending, 1.0, 10.0},
-    {"exponent_ascending", &MtuParams::exponent_ascending, 1.0, 10.0},
-    {"hill_a_rel0", &MtuParams::hill_a_rel0, 1e-3, 10.0},
-    {"hill_b_rel0_per_s", &MtuParams::hill_b_rel0_per_s, 1e-3, 100.0},
-    {"eccentric_slope_factor", &MtuParams::eccentric_slope_factor, 1.0, 10.0},
-    {"eccentric_force_factor", &MtuParams::eccentric_force_factor, 1.0001, 10.0},
-    {"pee_rest_length_rel", &MtuParams::pee_rest_length_rel, 0.1, 3.0},
-    {"pee_exponent", &MtuParams::pee_exponent, 1.0, 10.0},
-    {"pee_force_rel", &MtuParams::pee_force_rel, 0.0, 100.0},
-    {"sde_damping_scale", &MtuParams::sde_damping_scale, 0.0, 100.0},
-    {"sde_min_damping_rel", &MtuParams::sde_min_damping_rel, 0.0, 1.0},
-    {"see_nonlinear_strain", &MtuParams::see_nonlinear_strain, 1e-5, 1.0},
-    {"see_linear_strain", &MtuParams::see_linear_strain, 1e-5, 1.0},
-    {"see_transition_force_N", &MtuParams::see_transition_force_N, 1e-3, 1e5},
-};
 
 Eigen::Vector2d degrees2(JsonReader& r, const char* key, const Eigen::Vector2d& fallback_rad,
                          double min_deg, double max_deg) {
@@ -63,33 +34,14 @@ HumanArmParams humanArmFromJson(JsonReader& plant) {
 
   JsonReader sk = plant.object("skeleton");
   Arm2Params& a = p.skeleton;
-  a.upper_arm_length_m = sk.number("upper_arm_length_m", a.upper_arm_length_m, 1e-3, 5.0);
-  a.forearm_length_m = sk.number("forearm_length_m", a.forearm_length_m, 1e-3, 5.0);
-  a.upper_arm_mass_kg = sk.number("upper_arm_mass_kg", a.upper_arm_mass_kg, 1e-3, 1e3);
-  a.forearm_mass_kg = sk.number("forearm_mass_kg", a.forearm_mass_kg, 1e-3, 1e3);
-  a.upper_arm_com_m = sk.number("upper_arm_com_m", a.upper_arm_com_m, 0.0, 5.0);
-  a.forearm_com_m = sk.number("forearm_com_m", a.forearm_com_m, 0.0, 5.0);
-  a.upper_arm_inertia_kg_m2 = sk.number("upper_arm_inertia_kg_m2", a.upper_arm_inertia_kg_m2, 1e-6, 100.0);
-  a.forearm_inertia_kg_m2 = sk.number("forearm_inertia_kg_m2", a.forearm_inertia_kg_m2, 1e-6, 100.0);
-  a.gravity_m_per_s2 = sk.number("gravity_m_per_s2", a.gravity_m_per_s2, 0.0, 100.0);
-  a.joint_min_rad = degrees2(sk, "joint_min_deg", a.joint_min_rad, -360, 360);
-  a.joint_max_rad = degrees2(sk, "joint_max_deg", a.joint_max_rad, -360, 360);
-  a.limit_stiffness_Nm_per_rad = sk.number("limit_stiffness_Nm_per_rad", a.limit_stiffness_Nm_per_rad, 0.0, 1e6);
-  a.limit_damping_Nms_per_rad = sk.number("limit_damping_Nms_per_rad", a.limit_damping_Nms_per_rad, 0.0, 1e4);
-  a.joint_damping_Nms_per_rad = sk.number("joint_damping_Nms_per_rad", a.joint_damping_Nms_per_rad, 0.0, 1e4);
+  readFields(sk, arm2Fields(), a);
   sk.finish();
   for (int j = 0; j < 2; ++j)
     if (!(a.joint_min_rad[j] < a.joint_max_rad[j]))
       sk.fail("joint_min_deg", "joint " + std::to_string(j) + ": min must be below joint_max_deg");
 
   JsonReader act = plant.object("activation");
-  HatzeParams& h = p.activation;
-  h.rate_per_s = act.number("rate_per_s", h.rate_per_s, 1e-3, 1e4);
-  h.calcium_c_mol_per_l = act.number("calcium_c_mol_per_l", h.calcium_c_mol_per_l, 1e-12, 1.0);
-  h.eta_l_per_mol = act.number("eta_l_per_mol", h.eta_l_per_mol, 1e-3, 1e12);
-  h.length_pole_k = act.number("length_pole_k", h.length_pole_k, 1.0001, 100.0);
-  h.activity_min = act.number("activity_min", h.activity_min, 1e-6, 0.5);
-  h.exponent_nu = act.number("exponent_nu", h.exponent_nu, 0.1, 20.0);
+  readFields(act, hatzeFields(), p.activation);
   act.finish();
 
   if (plant.has("muscles")) {
@@ -102,12 +54,12 @@ HumanArmParams humanArmFromJson(JsonReader& plant) {
       muscle.name = m.string("name", "");
       if (muscle.name.empty()) m.fail("name", "is missing (a non-empty string)");
       MtuParams& mtu = muscle.mtu;
-      for (const MtuField& f : kMtuFields) {
-        const bool required = f.member == &MtuParams::max_isometric_force_N ||
-                              f.member == &MtuParams::optimal_fiber_length_m ||
-                              f.member == &MtuParams::tendon_slack_length_m;
-        mtu.*f.member = required ? m.requiredNumber(f.key, f.min, f.max)
-                                 : m.number(f.key, mtu.*f.member, f.min, f.max);
+      for (const Field<MtuParams>& f : mtuFields()) {
+        const bool required = f.number == &MtuParams::max_isometric_force_N ||
+                              f.number == &MtuParams::optimal_fiber_length_m ||
+                              f.number == &MtuParams::tendon_slack_length_m;
+        if (required && !m.has(f.key)) m.requiredNumber(f.key, f.min, f.max);  // names it
+        f.set(mtu, readFieldValues(m, f, f.values(mtu), -1));
       }
       // the generic set scales the SEE transition force with F_max (arm-model.md §9)
       if (!m.raw().contains("see_transition_force_N"))
@@ -159,17 +111,10 @@ HumanArmParams humanArmFromJson(JsonReader& plant) {
       p.antagonist_pairs.emplace_back(a0, b0);
     }
   }
-  p.min_fiber_length_rel = plant.number("min_fiber_length_rel", p.min_fiber_length_rel, 1e-3, 0.99);
+  readFields(plant, humanArmFields(), p);
 
   JsonReader ig = plant.object("integrator");
-  IntegratorParams& i = p.integrator;
-  i.relative_tolerance = ig.number("relative_tolerance", i.relative_tolerance, 1e-13, 1e-2);
-  i.absolute_tolerance_angle_rad = ig.number("absolute_tolerance_angle_rad", i.absolute_tolerance_angle_rad, 1e-15, 1e-2);
-  i.absolute_tolerance_velocity_rad_per_s = ig.number("absolute_tolerance_velocity_rad_per_s", i.absolute_tolerance_velocity_rad_per_s, 1e-15, 1e-1);
-  i.absolute_tolerance_fiber_m = ig.number("absolute_tolerance_fiber_m", i.absolute_tolerance_fiber_m, 1e-16, 1e-3);
-  i.absolute_tolerance_calcium = ig.number("absolute_tolerance_calcium", i.absolute_tolerance_calcium, 1e-16, 1e-2);
-  i.max_step_s = ig.number("max_step_s", i.max_step_s, 1e-6, 1.0);
-  i.max_steps_per_advance = ig.integer("max_steps_per_advance", i.max_steps_per_advance, 10, 100000000);
+  readFields(ig, integratorFields(), p.integrator);
   ig.finish();
 
   JsonReader st = plant.object("settle");
@@ -183,29 +128,12 @@ HumanArmParams humanArmFromJson(JsonReader& plant) {
 }
 
 QJsonObject humanArmToJson(const HumanArmParams& p) {
-  const Arm2Params& a = p.skeleton;
-  QJsonObject sk{{"upper_arm_length_m", a.upper_arm_length_m},
-                 {"forearm_length_m", a.forearm_length_m},
-                 {"upper_arm_mass_kg", a.upper_arm_mass_kg},
-                 {"forearm_mass_kg", a.forearm_mass_kg},
-                 {"upper_arm_com_m", a.upper_arm_com_m},
-                 {"forearm_com_m", a.forearm_com_m},
-                 {"upper_arm_inertia_kg_m2", a.upper_arm_inertia_kg_m2},
-                 {"forearm_inertia_kg_m2", a.forearm_inertia_kg_m2},
-                 {"gravity_m_per_s2", a.gravity_m_per_s2},
-                 {"joint_min_deg", toJsonArray(Eigen::VectorXd(a.joint_min_rad / kDeg))},
-                 {"joint_max_deg", toJsonArray(Eigen::VectorXd(a.joint_max_rad / kDeg))},
-                 {"limit_stiffness_Nm_per_rad", a.limit_stiffness_Nm_per_rad},
-                 {"limit_damping_Nms_per_rad", a.limit_damping_Nms_per_rad},
-                 {"joint_damping_Nms_per_rad", a.joint_damping_Nms_per_rad}};
-  const HatzeParams& h = p.activation;
-  QJsonObject act{{"rate_per_s", h.rate_per_s},       {"calcium_c_mol_per_l", h.calcium_c_mol_per_l},
-                  {"eta_l_per_mol", h.eta_l_per_mol}, {"length_pole_k", h.length_pole_k},
-                  {"activity_min", h.activity_min},   {"exponent_nu", h.exponent_nu}};
+  const QJsonObject sk = fieldsToJson(arm2Fields(), p.skeleton);
+  const QJsonObject act = fieldsToJson(hatzeFields(), p.activation);
   QJsonArray muscles;
   for (const ArmMuscle& m : p.muscles) {
-    QJsonObject o{{"name", QString::fromStdString(m.name)}};
-    for (const MtuField& f : kMtuFields) o.insert(f.key, m.mtu.*f.member);
+    QJsonObject o = fieldsToJson(mtuFields(), m.mtu);
+    o.insert("name", QString::fromStdString(m.name));
     o.insert("path", QJsonObject{
                          {"linear_m_per_rad", toJsonArray(Eigen::VectorXd(m.path.linear_m_per_rad))},
                          {"quadratic_m_per_rad2", toJsonArray(Eigen::VectorXd(m.path.quadratic_m_per_rad2))},
@@ -216,18 +144,13 @@ QJsonObject humanArmToJson(const HumanArmParams& p) {
   }
   QJsonArray pairs;
   for (const auto& [x, y] : p.antagonist_pairs) pairs.append(QJsonArray{x, y});
-  const IntegratorParams& i = p.integrator;
-  QJsonObject ig{{"relative_tolerance", i.relative_tolerance},
-                 {"absolute_tolerance_angle_rad", i.absolute_tolerance_angle_rad},
-                 {"absolute_tolerance_velocity_rad_per_s", i.absolute_tolerance_velocity_rad_per_s},
-                 {"absolute_tolerance_fiber_m", i.absolute_tolerance_fiber_m},
-                 {"absolute_tolerance_calcium", i.absolute_tolerance_calcium},
-                 {"max_step_s", i.max_step_s},
-                 {"max_steps_per_advance", i.max_steps_per_advance}};
-  return {{"kind", "human_arm"},        {"skeleton", sk},
-          {"activation", act},          {"muscles", muscles},
-          {"antagonist_pairs", pairs},  {"min_fiber_length_rel", p.min_fiber_length_rel},
-          {"integrator", ig},           {"settle", settleToJson(p.settle)}};
+  const QJsonObject ig = fieldsToJson(integratorFields(), p.integrator);
+  QJsonObject o{{"kind", "human_arm"},       {"skeleton", sk},
+                {"activation", act},         {"muscles", muscles},
+                {"antagonist_pairs", pairs}, {"integrator", ig},
+                {"settle", settleToJson(p.settle)}};
+  writeFields(o, humanArmFields(), p);
+  return o;
 }
 
 }  // namespace eq

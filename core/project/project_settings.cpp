@@ -5,6 +5,7 @@
 
 #include "core/eval/evaluation_config.h"
 #include "core/learn/babbler.h"
+#include "core/plant/human_arm_params.h"
 #include "core/plant/pneumatic_arm_params.h"
 #include "core/plant/robot_connection.h"
 #include "core/plant/settle.h"
@@ -29,6 +30,10 @@ std::vector<ProjectSetting> gather() {
   seed.help = "Seed of every random stream (weights, noise, training); applies at the next reset.";
   out.push_back({"seed", seed});
   // the sections in the order of the file (project_sections.h reads them the same way)
+  add(out, "plant", humanArmFields());  // kind "human_arm"
+  add(out, "plant.skeleton", arm2Fields());
+  add(out, "plant.activation", hatzeFields());
+  add(out, "plant.integrator", integratorFields());
   add(out, "plant.settle", settleFields());
   add(out, "plant.connection", robotConnectionFields());
   for (const FieldGroup<PneumaticArmParams>& g : pneumaticArmFieldGroups())
