@@ -49,12 +49,6 @@ bool toNumber(const std::string& s, double* v) {
   return ok;
 }
 
-QJsonArray stringArray(const std::vector<std::string>& v) {
-  QJsonArray a;
-  for (const std::string& s : v) a.append(QString::fromStdString(s));
-  return a;
-}
-
 std::vector<std::string> stringsOf(const QJsonValue& v) {
   std::vector<std::string> out;
   for (const QJsonValue& s : v.toArray()) out.push_back(s.toString().toStdString());
@@ -207,7 +201,7 @@ void saveSweepPlan(const SweepPlan& plan, const QString& dir) {
   QJsonArray axes, runs, submissions, seeds;
   for (const SweepAxis& a : plan.axes)
     axes.append(
-        QJsonObject{{"key", QString::fromStdString(a.key)}, {"values", stringArray(a.values)}});
+        QJsonObject{{"key", QString::fromStdString(a.key)}, {"values", toJsonArray(a.values)}});
   for (std::uint64_t s : plan.seeds) seeds.append(static_cast<double>(s));
   for (const SweepRun& r : plan.runs) {
     QJsonObject setting;
@@ -218,7 +212,7 @@ void saveSweepPlan(const SweepPlan& plan, const QString& dir) {
                             {"method", QString::fromStdString(r.method)},
                             {"seed", static_cast<double>(r.seed)},
                             {"setting", setting},
-                            {"overrides", stringArray(r.overrides)},
+                            {"overrides", toJsonArray(r.overrides)},
                             {"dir", r.dir()}});
   }
   for (const SweepSubmission& s : plan.submissions)
@@ -228,9 +222,9 @@ void saveSweepPlan(const SweepPlan& plan, const QString& dir) {
                          {"version", 1},
                          {"project_file", QString::fromStdString(plan.project_file)},
                          {"project", QString::fromStdString(plan.project_name)},
-                         {"common_overrides", stringArray(plan.common_overrides)},
+                         {"common_overrides", toJsonArray(plan.common_overrides)},
                          {"axes", axes},
-                         {"methods", stringArray(plan.methods)},
+                         {"methods", toJsonArray(plan.methods)},
                          {"seeds", seeds},
                          {"backend", QString::fromStdString(plan.backend)},
                          {"executable", QString::fromStdString(plan.executable)},

@@ -304,11 +304,7 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
                .arg(mean(s.within_sd)).arg(s.stim_mean()).arg(sd(s.stimulation)).arg(ratio)
                .arg(mean(s.zero)).arg(s.grid_targets).arg(mean(s.dataset_zero)).arg(s.samples)
                .arg(s.error_300.empty() ? NAN : mean(s.error_300)).arg(s.failed_reaches).arg(s.failed_samples);
-    auto arr = [](const std::vector<double>& v) {
-      QJsonArray a;
-      for (double x : v) a.append(x);
-      return a;
-    };
+    constexpr auto arr = [](const std::vector<double>& v) { return toJsonArray(v); };
     summary_json.append(QJsonObject{
         {"method", QString::fromStdString(d.name)}, {"label", QString::fromStdString(d.label)},
         {"runs", s.runs}, {"error_mm", arr(s.error)}, {"within_run_sd_mm", arr(s.within_sd)},
@@ -364,11 +360,7 @@ QString writeCompareReport(const QString& dir, const CompareSetup& setup,
       {"project_file", QFileInfo(QString::fromStdString(setup.file)).absoluteFilePath()},
       {"samples", setup.base.babbling.samples}, {"methods", method_names}, {"seeds", seed_values},
       {"evaluate_every", setup.base.evaluation.evaluate_every},
-      {"overrides", [&] {
-         QJsonArray a;
-         for (const std::string& o : setup.overrides) a.append(QString::fromStdString(o));
-         return a;
-       }()},
+      {"overrides", toJsonArray(setup.overrides)},
       {"jobs", setup.jobs}, {"wall_s", setup.wall_s}, {"sum_of_run_s", serial_s}, {"cpu_s", cpu_s},
       {"summary", summary_json}, {"checks", checks_json}, {"runs", runs_json}};
   writeTextFile(dir + "/compare.json", QJsonDocument(report).toJson());

@@ -1,7 +1,8 @@
 #include "core/base/field_table.h"
 
+#include "core/base/number_text.h"
+
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace eq {
@@ -13,18 +14,11 @@ double toFile(const FieldInfo& f, double v) { return f.degrees ? v / kRadPerDeg 
 double fromFile(const FieldInfo& f, double v) { return f.degrees ? v * kRadPerDeg : v; }
 }  // namespace field_detail
 
-std::string fieldNumberText(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 std::string FieldInfo::rangeText() const {
   if (kind == FieldKind::Flag) return "true or false";
   std::string text = isList() ? "comma-separated, each " : "";
   text += isInteger() ? "an integer" : "a number";
-  text += " in [" + fieldNumberText(min) + ", " + fieldNumberText(max) + "]";
+  text += " in [" + numberText(min) + ", " + numberText(max) + "]";
   if (*unit) text += std::string(" (") + unit + ")";
   return text;
 }
@@ -36,9 +30,9 @@ void checkFieldValues(const FieldInfo& f, const std::vector<double>& values,
     const double v = values[i];
     if (std::isfinite(v) && v >= f.min && v <= f.max) continue;
     const std::string index = f.isList() ? "[" + std::to_string(i) + "]" : "";
-    throw std::invalid_argument(prefix + "." + f.key + index + " = " + fieldNumberText(v) +
-                                " is out of range [" + fieldNumberText(f.min) + ", " +
-                                fieldNumberText(f.max) + "]" +
+    throw std::invalid_argument(prefix + "." + f.key + index + " = " + numberText(v) +
+                                " is out of range [" + numberText(f.min) + ", " +
+                                numberText(f.max) + "]" +
                                 (*f.unit ? std::string(" ") + f.unit : std::string()));
   }
 }

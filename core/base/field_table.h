@@ -189,7 +189,4 @@ void checkFields(const std::vector<Field<S>>& table, const S& s, const std::stri
   for (const Field<S>& f : table) checkFieldValues(f, f.values(s), prefix);
 }
 
-/// A number as the tables' messages write it (up to 10 significant digits: 1e-07, 0.001).
-std::string fieldNumberText(double v);
-
 }  // namespace eq

@@ -1,5 +1,7 @@
 #include "core/plant/remote_plant.h"
 
+#include "core/base/number_text.h"
+
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <algorithm>
@@ -9,7 +11,7 @@
 namespace eq {
 namespace {
 
-constexpr auto fmt = &robotNumberText;  // the robot texts' number format
+constexpr auto fmt = &numberText;  // the one number format of messages (core/base)
 
 constexpr double kRampChunk_s = 0.01;    // longest hold while a set point is still ramping
 constexpr double kFarewell_s = 0.2;      // deadline of the best-effort zero on failure/exit

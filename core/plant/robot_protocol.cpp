@@ -1,6 +1,8 @@
 #include "core/plant/robot_protocol.h"
 
-#include "core/plant/json_duplicate_keys.h"
+#include "core/base/json_arrays.h"
+#include "core/base/json_text_scan.h"
+#include "core/base/number_text.h"
 #include "core/plant/robot_socket.h"
 
 #include <QJsonArray>
@@ -13,7 +15,7 @@
 namespace eq {
 namespace {
 
-constexpr auto fmt = &robotNumberText;  // the robot texts' number format
+constexpr auto fmt = &numberText;  // the one number format of messages (core/base)
 
 // the commands, in the order of RobotRequest's alternatives
 constexpr const char* kCommandNames[] = {"hello", "reset", "set", "read", "status", "stop"};
@@ -27,12 +29,6 @@ constexpr double kTwoTo53 = 9007199254740992.0;
 
 bool sameVector(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() && (a.size() == 0 || a == b);
-}
-
-QJsonArray toArray(const Eigen::VectorXd& v) {
-  QJsonArray a;
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.append(v[i]);
-  return a;
 }
 
 QJsonObject refusalObject(const RobotRefusal& r) {
@@ -276,16 +272,16 @@ QJsonObject toJson(const RobotHelloReply& h) {
 QJsonObject toJson(const RobotResetReply& r) { return {{"ok", true}, {"t", r.t_s}}; }
 QJsonObject toJson(const RobotSetReply& r) {
   QJsonObject o{{"ok", true}, {"t", r.t_s}, {"speed", r.speed_m_per_s}, {"ready", r.ready}};
-  if (r.q_rad.size() > 0) o.insert("q", toArray(r.q_rad));
+  if (r.q_rad.size() > 0) o.insert("q", toJsonArray(r.q_rad));
   return o;
 }
 QJsonObject toJson(const RobotReadReply& r) {
-  return {{"ok", true}, {"t", r.t_s}, {"x", toArray(r.x_m)}};
+  return {{"ok", true}, {"t", r.t_s}, {"x", toJsonArray(r.x_m)}};
 }
 QJsonObject toJson(const RobotStatusReply& r) {
   return {{"ok", true},
           {"t", r.t_s},
-          {"u", toArray(r.u)},
+          {"u", toJsonArray(r.u)},
           {"speed", r.speed_m_per_s},
           {"ready", r.ready},
           {"stopped", r.stopped},
@@ -348,13 +344,6 @@ bool parseObject(const std::string& line, QJsonObject* out, std::string* error) 
 }  // namespace
 
 // ---- refusal codes and texts ------------------------------------------------------------
-
-std::string robotNumberText(double value) {
-  std::ostringstream s;
-  s.precision(10);
-  s << value;
-  return s.str();
-}
 
 const std::vector<RobotErrorInfo>& robotErrors() {
   static const std::vector<RobotErrorInfo> kErrors{
@@ -476,7 +465,7 @@ std::string encodeRobotRequest(const RobotRequest& request, const QJsonValue& id
   } else if (const auto* r = std::get_if<RobotReset>(&request)) {
     o.insert("seed", QString::number(static_cast<qulonglong>(r->seed)));
   } else if (const auto* s = std::get_if<RobotSet>(&request)) {
-    o.insert("u", toArray(s->u));
+    o.insert("u", toJsonArray(s->u));
     o.insert("hold_s", s->hold_s);
   }
   return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString();
@@ -492,7 +481,10 @@ bool decodeRobotRequest(const std::string& line, RobotRequest* request, QJsonVal
                                             : robot_refusal::notJson(error);
     return false;
   }
-  const std::string duplicate = firstDuplicateJsonKey(line);
+  // JSON allows a key twice and readers disagree on which counts (Qt keeps the last): refused
+  const JsonTextIssue issue = scanJsonText(QByteArray::fromStdString(line));
+  const std::string duplicate =
+      issue.kind == JsonTextIssue::Kind::DuplicateKey ? issue.path : std::string();
   if (duplicate != "id") *id = o.value("id");  // a repeated id is echoed by none of its copies
   if (!duplicate.empty()) {
     *refusal = robot_refusal::duplicateKey(duplicate);

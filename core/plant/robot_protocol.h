@@ -49,11 +49,8 @@ struct RobotRefusal {
   }
 };
 
-/// A number as the robot's texts (refusals, client messages, logs) write it: up to 10
-/// significant digits ("1.5", "0.2").
-std::string robotNumberText(double value);
-
-/// The refusal texts, all in one place (robot_protocol.cpp). Numbers as robotNumberText().
+/// The refusal texts, all in one place (robot_protocol.cpp). Numbers as numberText()
+/// (core/base/number_text.h).
 namespace robot_refusal {
 RobotRefusal notJson(const std::string& parser_error);             // malformed
 RobotRefusal notAnObject();                                        // malformed

@@ -1,5 +1,7 @@
 #include "core/plant/robot_server.h"
 
+#include "core/base/number_text.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -14,7 +16,7 @@
 namespace eq {
 namespace {
 
-constexpr auto fmt = &robotNumberText;  // the robot texts' number format
+constexpr auto fmt = &numberText;  // the one number format of messages (core/base)
 
 constexpr int kPollMs = 20;               // longest sleep of the loop (stop flag, timeouts)
 constexpr int kLinesPerTurn = 16;         // lines answered per client and turn of the loop ...

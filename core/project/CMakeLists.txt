@@ -8,4 +8,4 @@ add_library(eq_project STATIC json_reader.h json_reader.cpp field_json.h field_j
   project_checks.h project_checks.cpp)
 add_library(eq::project ALIAS eq_project)
 target_include_directories(eq_project PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(eq_project PUBLIC eq::eval eq::learn eq::plant eq::remote Qt5::Core)
+target_link_libraries(eq_project PUBLIC eq::eval eq::learn eq::plant eq::remote eq::json_text Qt5::Core)

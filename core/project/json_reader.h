@@ -7,6 +7,8 @@
 #include <QJsonObject>
 #include <QString>
 #include <Eigen/Core>
+
+#include "core/base/json_arrays.h"  // toJsonArray, for the writers of project files
 #include <cstdint>
 #include <set>
 #include <stdexcept>
@@ -70,7 +72,5 @@ constexpr int kMaxJsonDepth = 256;
 /// is not echoed whole.
 std::string quoteForMessage(const std::string& text, size_t max_chars = 80);
 
-QJsonArray toJsonArray(const Eigen::VectorXd& v);
-QJsonArray toJsonArray(const std::vector<int>& v);
 
 }  // namespace eq

@@ -364,10 +364,11 @@ class TestPneumaticArmPlant : public QObject {
   void invalidParamsThrowNamingField_data() {
     QTest::addColumn<QString>("field");
     QTest::addColumn<double>("value");
-    QTest::newRow("length") << "upper_arm_length_m" << -0.3;
-    QTest::newRow("dead band") << "valve_dead_band_bar" << 0.0;
-    QTest::newRow("dt") << "time_step_s" << 0.01;
-    QTest::newRow("noise") << "sensor_noise_sd_m" << std::nan("");
+    // the fields are named by their project-file keys (the settings table of the params)
+    QTest::newRow("length") << "links.upper_arm_length_m" << -0.3;
+    QTest::newRow("dead band") << "valves.dead_band_bar" << 0.0;
+    QTest::newRow("dt") << "integration.time_step_s" << 0.01;
+    QTest::newRow("noise") << "sensor.noise_sd_m" << std::nan("");
     QTest::newRow("elbow range") << "elbow_max_rad" << 1.0;
     QTest::newRow("unit") << "msus[2].rest_length_m" << 0.0;
   }
@@ -375,10 +376,10 @@ class TestPneumaticArmPlant : public QObject {
     QFETCH(QString, field);
     QFETCH(double, value);
     PneumaticArmParams p;
-    if (field == "upper_arm_length_m") p.upper_arm_length_m = value;
-    if (field == "valve_dead_band_bar") p.valve_dead_band_bar = value;
-    if (field == "time_step_s") p.time_step_s = value;
-    if (field == "sensor_noise_sd_m") p.sensor_noise_sd_m = value;
+    if (field == "links.upper_arm_length_m") p.upper_arm_length_m = value;
+    if (field == "valves.dead_band_bar") p.valve_dead_band_bar = value;
+    if (field == "integration.time_step_s") p.time_step_s = value;
+    if (field == "sensor.noise_sd_m") p.sensor_noise_sd_m = value;
     if (field == "elbow_max_rad") p.elbow_max_rad = value;
     if (field == "msus[2].rest_length_m") p.msus[2].rest_length_m = value;
     try {

@@ -9,7 +9,6 @@
 #include <sys/socket.h>
 #include <thread>
 
-#include "core/plant/json_duplicate_keys.h"
 #include "core/plant/robot_protocol.h"
 #include "core/plant/robot_socket.h"
 
@@ -238,16 +237,6 @@ class TestRobotProtocol : public QObject {
     QVERIFY(id.isUndefined());
     refusalOf(R"({"cmd": "read", "cmd": "stop", "id": 4})", &id);
     QCOMPARE(id, QJsonValue(4));
-  }
-
-  void duplicateKeyScanNamesThePath() {
-    QCOMPARE(firstDuplicateJsonKey(R"({"a": 1, "b": [{"c": 1}, {"c": 2, "c": 3}]})"),
-             std::string("b[1].c"));
-    // keys inside strings, and keys that differ by an escaped quote, are no duplicates
-    const std::string quoted = "{\"a\": {\"x\": 1}, \"b\": {\"x\": 1}, \"s\": \"\\\"a\\\": 1\"}";
-    QCOMPARE(firstDuplicateJsonKey(quoted), std::string());
-    const std::string escaped = "{\"k\\\"\": 1, \"k\": 2}";
-    QCOMPARE(firstDuplicateJsonKey(escaped), std::string());
   }
 
   void replyDecodingNamesWhatIsWrong() {

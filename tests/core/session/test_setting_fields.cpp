@@ -13,6 +13,8 @@ class TestSettingFields : public QObject {
   void initTestCase() { base_ = loadProject(EQ_PROJECTS_DIR "/human-arm-fast.json"); }
 
   void everyFieldHasAValueInTheBundledProject() {
+    // every panel entry found its row in the settings tables (none was dropped)
+    QCOMPARE(editableSettings().size(), size_t(19));
     for (const SettingField& f : editableSettings()) {
       QVERIFY2(!settingValue(base_, f.key).isUndefined(), qPrintable(f.key));
       QVERIFY(f.tooltip().contains("Allowed"));
