@@ -43,7 +43,8 @@ class TestJsonTextScan : public QObject {
     QCOMPARE(int(scanJsonText(deep, 10).kind), int(Kind::None));
   }
   void malformedTextIsLeftToTheParser() {
-    QCOMPARE(int(scanJsonText(R"({"a": 1, "a")").kind), int(Kind::None));
+    // malformed before the second "a": the parser names the byte, the scan says nothing
+    QCOMPARE(int(scanJsonText(R"({"a": 1,, "a": 2})").kind), int(Kind::None));
     QCOMPARE(int(scanJsonText("{\"a\": \"unterminated").kind), int(Kind::None));
   }
 };

@@ -28,6 +28,8 @@ class TestProjectSettings : public QObject {
     Project human = loadProject(EQ_PROJECTS_DIR "/human-arm.json");
     Project robot = loadProject(EQ_PROJECTS_DIR "/pneumatic-robot.json");
     human.robot.port = 7131;  // a non-default connection is written (plant.connection)
+    human.babbling.targets.workspace_min_m = Eigen::Vector2d(-1, -1);  // written when set
+    human.babbling.targets.workspace_max_m = Eigen::Vector2d(1, 1);
     const QJsonObject a = projectToJson(human), b = projectToJson(robot);
     QVERIFY(projectSettings().size() > 100);
     for (const ProjectSetting& s : projectSettings()) {
