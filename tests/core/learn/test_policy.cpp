@@ -300,7 +300,8 @@ class TestPolicy : public QObject {
   void badConfigThrowsNamingTheField_data() {
     QTest::addColumn<QString>("field");
     QTest::newRow("u0") << "u0";
-    QTest::newRow("weight_diag") << "weight_diag";
+    // ranges are named by the project-file key (the policy's settings table): "weights"
+    QTest::newRow("weight_diag") << "weights";
     QTest::newRow("u_min") << "u_min";
     QTest::newRow("lambda") << "lambda";
     QTest::newRow("max_iterations") << "max_iterations";
@@ -310,7 +311,7 @@ class TestPolicy : public QObject {
     QFETCH(QString, field);
     eq::PolicyConfig cfg = baseConfig(1.0, false);
     if (field == "u0") cfg.u0 = Eigen::VectorXd::Zero(5);
-    if (field == "weight_diag") cfg.weight_diag = Eigen::VectorXd::Constant(6, -1.0);
+    if (field == "weights") cfg.weight_diag = Eigen::VectorXd::Constant(6, -1.0);
     if (field == "u_min") cfg.u_min = Eigen::VectorXd::Zero(3);
     if (field == "lambda") cfg.lambda = -1.0;
     if (field == "max_iterations") cfg.max_iterations = 0;
