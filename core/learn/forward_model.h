@@ -131,6 +131,19 @@ class ForwardModel final : public DifferentiableMap {
                    const TrainConfig& config, std::mt19937_64& rng,
                    const Eigen::VectorXd* sample_weights = nullptr);
 
+  /// Trains this network pi through the frozen network `outer` (phi: pi's outputs in physical
+  /// units are phi's inputs): minimises the mean over rows i and components k of
+  /// residual_weight_k (phi(pi(x_i))_k - t_ik)^2, x_i the rows of `inputs` (n x pi's inputs),
+  /// t_i of `targets` (n x phi's outputs), in physical units; phi is not changed. The distal
+  /// teacher's training (InverseModel::trainDistal), on the same kernels and threads as train()
+  /// (same bits with every kernel set and team size), with train()'s schedule, warm start and
+  /// optimiser state; each minibatch's samples are also put in an order drawn from rng (so the
+  /// rng advances as the former one-minibatch train() calls made it). Throws
+  /// std::invalid_argument on mismatched sizes, bad settings, non-finite data or weights < 0.
+  TrainStats trainThrough(const ForwardModel& outer, const Eigen::MatrixXd& inputs,
+                          const Eigen::MatrixXd& targets, const Eigen::VectorXd& residual_weight,
+                          const TrainConfig& config, std::mt19937_64& rng);
+
   /// Mean over the rows of ||phi(u_i) - x_i||^2 in physical units (sqrt: RMS distance error).
   double meanSquaredError(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) const;
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "core/learn/forward_model.h"
@@ -78,6 +79,26 @@ struct ForwardModel::Impl {
   Eigen::MatrixXd forwardColumns(const Eigen::MatrixXd& z) const;
   double step(const int* idx, int B, const mlp::OptStep& o, float loss_scale,
               const mlp::Kernels& kernels, mlp::TeamShare share = {});
+  /// The phases of step(), shared with the distal step (trainThrough): the forward pass from
+  /// act[0] to the output layer (pre-sigmoid), and the backward pass from delta[L], updating the
+  /// weights with `o` (nullptr: frozen, only the deltas) and, if `input_delta`, writing dX of
+  /// the input layer there (feature-major, stride P). Each ends with every member in step.
+  void forwardLayers(int B, const mlp::Kernels& kernels, const mlp::TeamShare& share);
+  void backwardLayers(int B, const mlp::OptStep* o, const mlp::Kernels& kernels,
+                      const mlp::TeamShare& share, float* input_delta);
+  /// The epoch loop of train() and trainThrough(): per epoch a shuffle of [0, n) from rng, then
+  /// minibatches of cfg.batch_size (Adam's step count and bias corrections per minibatch), each
+  /// run by stepFn(idx, b, OptStep, TeamShare) -> loss sum on one or two threads; with
+  /// `shuffle_within_batches` each minibatch's b indices are first put in an order drawn from rng.
+  template <class StepFn>
+  void runEpochs(Eigen::Index n, const TrainConfig& cfg, std::mt19937_64& rng, double loss_norm,
+                 bool shuffle_within_batches, TrainStats& stats, StepFn stepFn);
+  /// The constants of distalStep (see ForwardModel::trainThrough).
+  struct DistalScales {
+    Eigen::ArrayXf z_scale, z_offset, q;
+  };
+  double distalStep(Impl& phi, const int* idx, int B, const mlp::OptStep& o,
+                    const DistalScales& c, const mlp::Kernels& kernels, mlp::TeamShare share);
 };
 
 }  // namespace eq

@@ -137,14 +137,18 @@ TrainStats InverseModel::trainDistal(const DifferentiableMap& phi, const Eigen::
     throw std::invalid_argument("InverseModel::trainDistal: x_scale must have size d, all > 0");
   if (cfg.epochs < 0 || cfg.batch_size < 1)
     throw std::invalid_argument("InverseModel::trainDistal: need epochs >= 0, batch_size >= 1");
+  const Eigen::VectorXd w = x_scale.array().square().inverse().matrix();
+  // a ForwardModel phi: the fused step on the training kernels (same bits with every set)
+  if (const auto* fm = dynamic_cast<const ForwardModel*>(&phi))
+    return net_.trainThrough(*fm, X, X, w, cfg, rng);
   TrainStats stats;
   const int n = static_cast<int>(X.rows());
   if (n == 0 || cfg.epochs == 0) return stats;
 
+  // any other map, one minibatch at a time through train():
   // the distal loss (1 / (n d)) sum ((phi(pi(x)) - x) / s)^2 has the u-gradient (2 / (n d)) g
   // with g = J^T diag(s^-2) r; train's loss (1 / (n m)) sum ((pi - t) / s_u)^2 has (2 / (n m))
   // (pi - t) / s_u^2, so the target t = pi - (m / d) s_u^2 g matches it exactly
-  const Eigen::VectorXd w = x_scale.array().square().inverse().matrix();
   const Eigen::RowVectorXd step = (static_cast<double>(m) / d) * u_scale_.array().square().matrix().transpose();
   const int B = std::min(cfg.batch_size, n);
   TrainConfig one = cfg;

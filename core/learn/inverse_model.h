@@ -37,13 +37,15 @@ class InverseModel {
                            const Eigen::VectorXd* weights = nullptr);
 
   /// Distal teacher: with phi frozen, minimises the mean over rows x_i of X and components k of
-  /// ((phi_k(pi(x_i)) - x_ik) / x_scale_k)^2 by minibatch training of pi's weights only. Each
-  /// minibatch gets the exact gradient: the residual is propagated back through phi to u
-  /// (g_i = J(u_i)^T diag(x_scale^-2) r_i, batched through the weights when phi is a
-  /// ForwardModel) and then through pi by ForwardModel::train on the target u_i - c g_i, whose
-  /// squared-error gradient at the current weights equals the distal loss gradient. x_scale
-  /// empty: phi's output normalisation scale if phi is a ForwardModel, else 1. Returns the distal
-  /// loss (first and last epoch). Throws std::invalid_argument on mismatched sizes.
+  /// ((phi_k(pi(x_i)) - x_ik) / x_scale_k)^2 by minibatch training of pi's weights only, with
+  /// the exact gradient of each minibatch (the residual propagated back through phi to u, then
+  /// through pi). phi a ForwardModel: one fused step per minibatch on the training kernels
+  /// (ForwardModel::trainThrough: same bits with every kernel set and team size). Any other
+  /// map: g_i = J(u_i)^T diag(x_scale^-2) r_i row by row, and ForwardModel::train on the target
+  /// u_i - c g_i, whose squared-error gradient at the current weights is the distal one; both
+  /// draw the same minibatches from rng. x_scale empty: phi's output normalisation scale if phi
+  /// is a ForwardModel, else 1. Returns the distal loss (first and last epoch). Throws
+  /// std::invalid_argument on mismatched sizes.
   TrainStats trainDistal(const DifferentiableMap& phi, const Eigen::MatrixXd& X,
                          const TrainConfig& cfg, std::mt19937_64& rng,
                          Eigen::VectorXd x_scale = {});

@@ -104,6 +104,11 @@ struct Kernels {
 void combineDeltas(const float* p0, const float* p1, const float* X, float* dX, int P, int B,
                    int k_begin, int k_end);
 
+/// dX[k P + j] = p0[k P + j] (+ p1[k P + j] if p1), k in [k_begin, k_end): combineDeltas without
+/// the mask, for the delta at a network's input (the distal teacher's path through phi to u).
+void sumPartials(const float* p0, const float* p1, float* dX, int P, int B, int k_begin,
+                 int k_end);
+
 extern const Kernels kPortableKernels;
 /// The portable transpose (also the AVX2 set's: it is a copy and one sequential sum).
 void transposePortable(const float* D, int M, int P, int B, float* DT, float* db, int i_begin,

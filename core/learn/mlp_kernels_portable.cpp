@@ -127,6 +127,15 @@ void combineDeltas(const float* p0, const float* p1, const float* X, float* dX, 
   }
 }
 
+void sumPartials(const float* p0, const float* p1, float* dX, int P, int B, int k_begin,
+                 int k_end) {
+  const int n = padded(B);
+  for (int k = k_begin; k < k_end; ++k) {
+    const std::size_t at = static_cast<std::size_t>(k) * P;
+    for (int j = 0; j < n; ++j) dX[at + j] = p1 ? p0[at + j] + p1[at + j] : p0[at + j];
+  }
+}
+
 const Kernels kPortableKernels{"portable", forwardPortable, backwardPartialPortable,
                                transposePortable, gradientPortable, narrowGradientPortable};
 

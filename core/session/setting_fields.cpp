@@ -64,8 +64,13 @@ const std::vector<SettingField>& editableSettings() {
        "beta(n) decays exponentially to 0 at n2; no noise from n2 on. Must be >= n1."},
       {"babbling.samples", "budget", "Exploration", K::Integer, 1, 1e6,
        "Total number of babbling samples (the u0 sample included)."},
-      {"model.training.epochs", "epochs", "Network", K::Integer, 0, 100000,
-       "Training epochs after each new sample (warm start)."},
+      {"model.training.epochs", "epochs (not 20: changes the method)", "Network", K::Integer, 0, 100000,
+       "Training epochs over the whole dataset at each retrain (warm start). The paper: 20; "
+       "fewer is faster but changes the method."},
+      {"babbling.retrain_every", "retrain every k (changes the method)", "Network", K::Integer, 1,
+       1000000,
+       "Retrain after every k-th sample only (and after the last). The paper: 1; k > 1 is a "
+       "speed option that changes the method (the policy babbles k samples on a stale model)."},
       {"model.training.batch_size", "batch", "Network", K::Integer, 1, 1e6, "Minibatch size."},
       {"model.training.learning_rate", "learning rate", "Network", K::Number, 1e-9, 10,
        "Step size of the optimiser (up to the decay start)."},

@@ -24,8 +24,8 @@ struct SettingField {
   QString tooltip() const;
 };
 
-/// The settings of the parameter panels (lambda, W, u0, sigma1, sigma2, n1, n2, epochs, batch,
-/// learning rate, network sizes, seed, settle tolerance, evaluation period, budget).
+/// The settings of the parameter panels (lambda, W, u0, sigma1, sigma2, n1, n2, epochs, retrain
+/// period, batch, learning rate, network sizes, seed, settle tolerance, evaluation period, budget).
 const std::vector<SettingField>& editableSettings();
 /// The field with this key, or nullptr.
 const SettingField* findSetting(const QString& key);

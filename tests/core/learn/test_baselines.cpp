@@ -4,6 +4,8 @@
 // method learning a redundant linear plant inside the babbler's loop.
 #include <QtTest>
 #include <cmath>
+#include <cstring>
+#include <thread>
 
 #include "core/eval/evaluation.h"
 #include "core/learn/baselines.h"
@@ -41,6 +43,54 @@ BabblingConfig linearConfig(int samples) {
   c.settle.sample_interval_s = 0.005;
   c.seed = 5;
   return c;
+}
+
+/// A ForwardModel seen only through DifferentiableMap: trainDistal then takes the row-by-row
+/// path (float64 Jacobians, ForwardModel::train per minibatch), the reference of the fused one.
+class OpaqueMap final : public DifferentiableMap {
+ public:
+  explicit OpaqueMap(const ForwardModel& f) : f_(f) {}
+  int inputDim() const override { return f_.inputDim(); }
+  int outputDim() const override { return f_.outputDim(); }
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& u, Eigen::MatrixXd* J) const override {
+    return f_.evaluate(u, J);
+  }
+
+ private:
+  const ForwardModel& f_;
+};
+
+/// A trained-looking 6-64-64-2 forward model (random weights from a seed) and hand positions
+/// around its outputs, for the distal tests.
+ForwardModel distalPhi() {
+  Normalisation norm;
+  norm.input_offset = Eigen::VectorXd::Constant(6, 0.5);
+  norm.input_scale = Eigen::VectorXd::Constant(6, 0.5);
+  norm.output_offset = Eigen::Vector2d(0.5, 0.0);
+  norm.output_scale = Eigen::Vector2d(0.1, 0.1);
+  MlpConfig cfg;
+  cfg.hidden_sizes = {64, 64};
+  return ForwardModel(6, 2, cfg, norm, 21);
+}
+
+Eigen::MatrixXd handPositions(int n, std::uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd X(n, 2);
+  for (int i = 0; i < n; ++i) X.row(i) << 0.5 + 0.05 * rng.normal(), 0.05 * rng.normal();
+  return X;
+}
+
+InverseModel distalPi() {
+  return InverseModel(Eigen::Vector2d(0.5, 0.0), 0.1, Eigen::VectorXd::Zero(6),
+                      Eigen::VectorXd::Ones(6), {64, 64}, 8);
+}
+
+bool sameWeights(const MlpWeights& a, const MlpWeights& b) {
+  for (size_t l = 0; l < a.W.size(); ++l)
+    if (std::memcmp(a.W[l].data(), b.W[l].data(), sizeof(float) * a.W[l].size()) != 0 ||
+        std::memcmp(a.b[l].data(), b.b[l].data(), sizeof(float) * a.b[l].size()) != 0)
+      return false;
+  return true;
 }
 
 }  // namespace
@@ -113,6 +163,81 @@ class TestBaselines : public QObject {
           worst_u, worst_x_mm);
     QVERIFY(worst_u < 0.015);
     QVERIFY(worst_x_mm < 3.0);
+  }
+
+  void fusedDistalStepFollowsTheRowByRowGradient() {
+    // the same minibatches through the fused float32 step and the float64 Jacobian path: one
+    // epoch of SGD from the same weights must give the same weights up to float rounding
+    const ForwardModel phi = distalPhi();
+    const OpaqueMap opaque(phi);
+    const Eigen::MatrixXd X = handPositions(75, 3);  // 2 full minibatches and a short one
+    TrainConfig cfg;
+    cfg.epochs = 1;
+    cfg.learning_rate = 0.05;
+    cfg.threads = 1;
+    InverseModel fused = distalPi(), reference = distalPi();
+    std::mt19937_64 rng_a(11), rng_b(11);
+    const Eigen::Vector2d x_scale(0.1, 0.1);  // phi's output scale, the fused path's default
+    const TrainStats a = fused.trainDistal(phi, X, cfg, rng_a);
+    const TrainStats b = reference.trainDistal(opaque, X, cfg, rng_b, x_scale);
+    QCOMPARE(a.minibatch_steps, 3LL);
+    QCOMPARE(b.minibatch_steps, 3LL);
+    QVERIFY2(rng_a() == rng_b(), "the two paths drew different amounts from rng");
+    QVERIFY2(std::abs(a.final_loss - b.final_loss) < 1e-5 * b.final_loss,
+             qPrintable(QString("loss %1 vs %2").arg(a.final_loss).arg(b.final_loss)));
+    const InverseModel untrained = distalPi();
+    const MlpWeights& w0 = untrained.network().weights();
+    const MlpWeights& wa = fused.network().weights();
+    const MlpWeights& wb = reference.network().weights();
+    double moved = 0.0, differ = 0.0;
+    for (size_t l = 0; l < wa.W.size(); ++l) {
+      moved = std::max(moved, double((wb.W[l] - w0.W[l]).cwiseAbs().maxCoeff()));
+      differ = std::max(differ, double((wa.W[l] - wb.W[l]).cwiseAbs().maxCoeff()));
+    }
+    qInfo("one distal epoch: weights moved up to %.3g, fused vs row by row differ by %.3g",
+          moved, differ);
+    QVERIFY(moved > 1e-4);
+    QVERIFY(differ < 1e-3 * moved);
+  }
+
+  void distalAndWeightedGiveTheSameBitsWithEveryKernelSetAndTeamSize() {
+    const ForwardModel phi = distalPhi();
+    const Eigen::MatrixXd X = handPositions(100, 4);
+    Eigen::MatrixXd U(100, 6);
+    Rng r(6);
+    for (int i = 0; i < U.size(); ++i) U.data()[i] = r.uniform01();
+    TrainConfig cfg;
+    cfg.epochs = 3;
+    cfg.optimizer = OptimizerKind::Adam;
+    cfg.learning_rate = 1e-3;
+    const QByteArray saved = qgetenv("EQ_LEARN_KERNELS");
+    MlpWeights ref_distal, ref_weighted;
+    bool first = true;
+    for (const std::string& set : ForwardModel::availableTrainingKernels())
+      for (int threads : {1, 2}) {
+        qputenv("EQ_LEARN_KERNELS", set.c_str());
+        cfg.threads = threads;
+        InverseModel d = distalPi(), w = distalPi();
+        std::mt19937_64 rng_d(1), rng_w(1);
+        const TrainStats sd = d.trainDistal(phi, X, cfg, rng_d);
+        w.trainWeighted(X, U, cfg, rng_w);
+        QCOMPARE(sd.threads, std::thread::hardware_concurrency() >= 2 ? threads : 1);
+        if (first) {
+          ref_distal = d.network().weights();
+          ref_weighted = w.network().weights();
+          first = false;
+          continue;
+        }
+        QVERIFY2(sameWeights(d.network().weights(), ref_distal),
+                 qPrintable(QString("distal: %1, %2 threads").arg(set.c_str()).arg(threads)));
+        QVERIFY2(sameWeights(w.network().weights(), ref_weighted),
+                 qPrintable(QString("weighted: %1, %2 threads").arg(set.c_str()).arg(threads)));
+        qInfo("%s, %d thread(s): same bits", set.c_str(), threads);
+      }
+    if (saved.isEmpty())
+      qunsetenv("EQ_LEARN_KERNELS");
+    else
+      qputenv("EQ_LEARN_KERNELS", saved);
   }
 
   void weightingOfEq13FavoursTheLowStimulationBranch() {
