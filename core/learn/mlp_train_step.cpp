@@ -576,7 +576,8 @@ TrainStats ForwardModel::trainThrough(const ForwardModel& outer, const Eigen::Ma
   if (!inputs.allFinite() || !targets.allFinite())
     throw std::invalid_argument("ForwardModel::trainThrough: non-finite training data");
   if (!residual_weight.allFinite() || (residual_weight.array() < 0.0).any())
-    throw std::invalid_argument("ForwardModel::trainThrough: residual weights must be finite, >= 0");
+    throw std::invalid_argument(
+        "ForwardModel::trainThrough: residual weights must be finite, >= 0");
   TrainStats stats;
   if (n == 0 || cfg.epochs == 0) return stats;
 

@@ -64,7 +64,8 @@ const std::vector<SettingField>& editableSettings() {
        "beta(n) decays exponentially to 0 at n2; no noise from n2 on. Must be >= n1."},
       {"babbling.samples", "budget", "Exploration", K::Integer, 1, 1e6,
        "Total number of babbling samples (the u0 sample included)."},
-      {"model.training.epochs", "epochs (not 20: changes the method)", "Network", K::Integer, 0, 100000,
+      {"model.training.epochs", "epochs (not 20: changes the method)", "Network", K::Integer, 0,
+       100000,
        "Training epochs over the whole dataset at each retrain (warm start). The paper: 20; "
        "fewer is faster but changes the method."},
       {"babbling.retrain_every", "retrain every k (changes the method)", "Network", K::Integer, 1,

@@ -68,6 +68,24 @@ class TestSettingFields : public QObject {
     }
   }
 
+  void speedOptionsAreLabelledAndValidated() {
+    // retrain_every and epochs change the paper's method: the panel says so, the loader checks
+    for (const char* key : {"babbling.retrain_every", "model.training.epochs"}) {
+      const SettingField* f = findSetting(key);
+      QVERIFY2(f, key);
+      QVERIFY2(f->label.contains("changes the method"), qPrintable(f->label));
+    }
+    QCOMPARE(withSetting(base_, "babbling.retrain_every", 4.0).babbling.retrain_every, 4);
+    try {
+      withSetting(base_, "babbling.retrain_every", 0.0);
+      QFAIL("accepted retrain_every = 0");
+    } catch (const ProjectError& e) {
+      const QString what = e.what();
+      QVERIFY2(what.startsWith("babbling.retrain_every"), qPrintable(what));
+      QVERIFY2(what.contains("allowed range [1, 1000000]"), qPrintable(what));
+    }
+  }
+
   void crossFieldRuleIsChecked() {
     // n1 must not exceed n2
     QVERIFY_EXCEPTION_THROWN(withSetting(base_, "babbling.noise.schedule_full_until", 5000.0), ProjectError);
