@@ -284,7 +284,8 @@ const std::vector<Field<BabblingConfig>>& babblingFields() {
       flag("reach_from_rest", &B::reach_from_rest,
            "Reset the plant to rest before every sample (paper: always)."),
       field("retrain_every", &B::retrain_every, 1, 1000000, "",
-            "Retrain the forward model after every k-th sample (paper: 1)."),
+            "Retrain after every k-th sample only (and after the last). The paper: 1; k > 1 is a "
+            "speed option that changes the method (the policy babbles k samples on a stale model)."),
   };
   return table;
 }

@@ -314,7 +314,8 @@ const std::vector<Field<TrainConfig>>& trainFields() {
   using T = TrainConfig;
   static const std::vector<Field<T>> table{
       field("epochs", &T::epochs, 0, 100000, "",
-            "Training epochs after each new sample (warm start)."),
+            "Training epochs over the whole dataset at each retrain (warm start). The paper: 20; "
+            "fewer is faster but changes the method."),
       field("batch_size", &T::batch_size, 1, 1000000, "", "Minibatch size."),
       field("learning_rate", &T::learning_rate, 1e-9, 10.0, "",
             "Step size of the optimiser (up to the decay start)."),
