@@ -220,13 +220,19 @@ class TestSessionWorker : public QObject {
     QVERIFY(runAndWait(50));
     const Eigen::Vector2d target = opened_.x0_m + Eigen::Vector2d(0.03, 0.025);
     std::vector<ReachPhase> phases;
-    const ReachPhase last = reachAndWait(target, 5, &phases);
+    // eq. 8 contracts the error step by step (about 0.5 per step here, from tens of mm after 50
+    // samples of the fast arm): 8 steps bring it under a millimetre
+    const ReachPhase last = reachAndWait(target, 8, &phases);
     QVERIFY(!phases.empty());
     QVERIFY(phases.front().reachable);
     QVERIFY(phases.front().frames.size() > 10);  // the transient, for the animation
+    QStringList errors_mm;
+    for (const ReachPhase& p : phases) errors_mm << QString::number(1e3 * p.error_m, 'f', 3);
+    qInfo("hand error per phase (mm): %s", qPrintable(errors_mm.join(", ")));
     QVERIFY2(last.error_m < 1e-3, qPrintable(QString("%1 mm").arg(1e3 * last.error_m)));
     QVERIFY((last.frames.back().hand_m - target).norm() < 1e-3);
     QVERIFY(last.error_m <= phases.front().error_m);
+    for (size_t k = 1; k < phases.size(); ++k) QVERIFY(phases[k].error_m < phases[k - 1].error_m);
   }
 
   void unreachableTargetIsReportedAsSuch() {

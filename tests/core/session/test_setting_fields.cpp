@@ -14,7 +14,7 @@ class TestSettingFields : public QObject {
 
   void everyFieldHasAValueInTheBundledProject() {
     // every panel entry found its row in the settings tables (none was dropped)
-    QCOMPARE(editableSettings().size(), size_t(19));
+    QCOMPARE(editableSettings().size(), size_t(20));  // the entries of kPanel
     for (const SettingField& f : editableSettings()) {
       QVERIFY2(!settingValue(base_, f.key).isUndefined(), qPrintable(f.key));
       QVERIFY(f.tooltip().contains("Allowed"));
