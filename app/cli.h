@@ -42,21 +42,21 @@ struct UsageError : std::runtime_error {
 /// One option of a subcommand: `--name VALUE` (value != nullptr) or the flag `--name`.
 struct OptionSpec {
   static constexpr bool kRepeatable = true;
-  const char* name;         ///< "--samples"
-  const char* value;        ///< placeholder of its value in the usage ("N"); nullptr: a flag
-  const char* help;         ///< one line of the usage text
-  bool repeatable{false};   ///< may be given more than once (`--set`); otherwise twice is an error
+  const char* name;        ///< "--samples"
+  const char* value;       ///< placeholder of its value in the usage ("N"); nullptr: a flag
+  const char* help;        ///< one line of the usage text
+  bool repeatable{false};  ///< may be given more than once (`--set`); otherwise twice is an error
 };
 
 /// One subcommand: name, positional arguments, options, entry point.
 struct CommandSpec {
-  const char* name;                 ///< "run"
-  const char* positionals;          ///< usage of the positional arguments: "PROJECT", "INPUT..."
-  int min_positionals;              ///< fewer is exit 2
-  int max_positionals;              ///< more is exit 2; -1: any number
-  const char* summary;              ///< what the command does, one line
+  const char* name;         ///< "run"
+  const char* positionals;  ///< usage of the positional arguments: "PROJECT", "INPUT..."
+  int min_positionals;      ///< fewer is exit 2
+  int max_positionals;      ///< more is exit 2; -1: any number
+  const char* summary;      ///< what the command does, one line
   int (*run)(const std::vector<std::string>& args);
-  bool needs_gui_application;       ///< a QApplication (widgets, QCustomPlot), not QCoreApplication
+  bool needs_gui_application;  ///< a QApplication (widgets, QCustomPlot), not QCoreApplication
   std::vector<OptionSpec> options;
 };
 
@@ -71,10 +71,10 @@ std::vector<std::string> checkArgs(const CommandSpec& spec, const std::vector<st
 /// "equilibria run PROJECT [--out DIR] [--samples N] ...".
 std::string synopsis(const CommandSpec& spec);
 
-extern const CommandSpec kSettleCommand, kRunCommand, kReachCommand, kStiffenCommand,
-    kTrackCommand, kBenchCommand, kCompareCommand, kSweepCommand, kSweepTaskCommand,
-    kSweepStatusCommand, kCollectCommand, kFiguresCommand, kRobotServerCommand, kEstopCommand,
-    kGuiCommand, kVerifyCommand;
+extern const CommandSpec kSettleCommand, kRunCommand, kReachCommand, kStiffenCommand, kTrackCommand,
+    kBenchCommand, kCompareCommand, kSweepCommand, kSweepTaskCommand, kSweepStatusCommand,
+    kCollectCommand, kFiguresCommand, kRobotServerCommand, kEstopCommand, kGuiCommand,
+    kVerifyCommand;
 
 int settleCommand(const std::vector<std::string>& args);
 int runCommand(const std::vector<std::string>& args);
@@ -136,11 +136,12 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
 long long integerOption(const std::vector<std::string>& args, const std::string& name,
                         long long fallback, long long min, long long max);
 /// The same for one real number in [min, max].
-double numberOption(const std::vector<std::string>& args, const std::string& name,
-                    double fallback, double min, double max);
+double numberOption(const std::vector<std::string>& args, const std::string& name, double fallback,
+                    double min, double max);
 /// Value after `--name` (or empty if absent); throws UsageError if the value is missing.
 std::string optionValue(const std::vector<std::string>& args, const std::string& name);
-std::vector<std::string> optionValues(const std::vector<std::string>& args, const std::string& name);
+std::vector<std::string> optionValues(const std::vector<std::string>& args,
+                                      const std::string& name);
 bool hasFlag(const std::vector<std::string>& args, const std::string& name);
 /// The project file with --samples, --seed and --set applied (throws ProjectError).
 eq::Project loadWithOverrides(const std::vector<std::string>& args, const std::string& file);

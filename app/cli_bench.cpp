@@ -73,9 +73,9 @@ QJsonObject runPeer(int targets, int repeats, int fit_epochs, std::uint64_t seed
   const bool have_openblas = QFileInfo::exists(openblas);
   if (have_openblas) env.insert("LD_LIBRARY_PATH", openblas);
   p.setProcessEnvironment(env);
-  p.start(python, {script, "--targets", QString::number(targets), "--repeats",
-                   QString::number(repeats), "--fit-epochs", QString::number(fit_epochs),
-                   "--seed", QString::number(seed)});
+  p.start(python,
+          {script, "--targets", QString::number(targets), "--repeats", QString::number(repeats),
+           "--fit-epochs", QString::number(fit_epochs), "--seed", QString::number(seed)});
   if (!p.waitForFinished(900000)) {
     p.kill();
     p.waitForFinished();
@@ -112,10 +112,9 @@ QJsonObject runPaperRun(const std::string& project_file) {
   }
   QFile f(out.path() + "/report.json");
   if (p.exitCode() != 0 || !f.open(QIODevice::ReadOnly))
-    return {{"missing", "paper run failed: " + QString::fromUtf8(p.readAllStandardError()
-                                                                   .trimmed()
-                                                                   .split('\n')
-                                                                   .last())}};
+    return {
+        {"missing", "paper run failed: " +
+                        QString::fromUtf8(p.readAllStandardError().trimmed().split('\n').last())}};
   const QJsonObject rep = QJsonDocument::fromJson(f.readAll()).object();
   QJsonObject o = rep.value("timing").toObject();
   o.insert("samples", rep.value("summary").toObject().value("samples"));
@@ -131,9 +130,13 @@ struct Row {
 }  // namespace
 
 const CommandSpec kBenchCommand{
-    "bench", "PROJECT", 1, 1,
+    "bench",
+    "PROJECT",
+    1,
+    1,
     "issue 11's speed table: training, SQP, phi + Jacobian, settle, beside the peer's",
-    benchCommand, false,
+    benchCommand,
+    false,
     {{"--quick", nullptr, "fewer repeats and targets, no paper run (under 2 minutes)"},
      {"--settles", "N", "number of settles from rest, 1 or more (default 200, --quick 40)"},
      {"--json", "FILE", "where to write the table (default bench.json)"},
@@ -142,15 +145,17 @@ const CommandSpec kBenchCommand{
 int benchCommand(const std::vector<std::string>& args) {
   const std::string file = positional(args, {"--settles", "--json"});
   if (file.empty())
-    throw UsageError("usage: equilibria bench PROJECT [--quick] [--settles N] [--json FILE] "
-                     "[--no-peer]");
+    throw UsageError(
+        "usage: equilibria bench PROJECT [--quick] [--settles N] [--json FILE] "
+        "[--no-peer]");
   const bool quick = hasFlag(args, "--quick");
   const Project project = loadProject(file);
   const std::string n_text = optionValue(args, "--settles");
-  const int settles = n_text.empty() ? (quick ? 40 : 200)
-                                     : static_cast<int>(integerOption(args, "--settles", 200, 1, 10000000));
-  const std::string json = optionValue(args, "--json").empty() ? "bench.json"
-                                                                : optionValue(args, "--json");
+  const int settles = n_text.empty()
+                          ? (quick ? 40 : 200)
+                          : static_cast<int>(integerOption(args, "--settles", 200, 1, 10000000));
+  const std::string json =
+      optionValue(args, "--json").empty() ? "bench.json" : optionValue(args, "--json");
   const int repeats = quick ? 1 : 3, targets = quick ? 100 : 300, fit_epochs = quick ? 20 : 60;
   const std::uint64_t seed = 1;
   const std::string load_before = loadAverage();
@@ -203,7 +208,7 @@ int benchCommand(const std::vector<std::string>& args) {
 
   // the peer, in the same window
   const QJsonObject peer = hasFlag(args, "--no-peer") ? QJsonObject{{"missing", "--no-peer"}}
-                                                       : runPeer(targets, repeats, fit_epochs, seed);
+                                                      : runPeer(targets, repeats, fit_epochs, seed);
   auto peerValue = [&](const char* key) {
     return peer.contains(key) ? peer.value(key).toDouble() : NAN;
   };
@@ -244,7 +249,8 @@ int benchCommand(const std::vector<std::string>& args) {
       {"settle from rest, median (ms)", "ms", settle.value("median_wall_ms").toDouble(), NAN,
        "MuJoCo: not measured here (shared/peers/mujoco_arm_bench.c: 6.6-10 ms, rigid tendons)"},
   };
-  std::printf("\n| figure | Equilibria | peer | peer / Equilibria | peer is |\n|---|---|---|---|---|\n");
+  std::printf(
+      "\n| figure | Equilibria | peer | peer / Equilibria | peer is |\n|---|---|---|---|---|\n");
   QJsonArray rows_json;
   for (const Row& r : rows) {
     const double ratio = r.peer / r.ours;
@@ -264,10 +270,13 @@ int benchCommand(const std::vector<std::string>& args) {
   if (peer.contains("missing"))
     std::printf("peer not measured: %s\n", qPrintable(peer.value("missing").toString()));
   const double total_s = secondsSince(t_start);
-  std::printf("bench: %s, %.0f s, load average before %s, after %s\n",
-              quick ? "quick" : "full", total_s, load_before.c_str(), loadAverage().c_str());
-  const QJsonObject o{{"benchmark", "equilibria bench"}, {"quick", quick},
-                      {"rows", rows_json}, {"settle", settle}, {"peer", peer},
+  std::printf("bench: %s, %.0f s, load average before %s, after %s\n", quick ? "quick" : "full",
+              total_s, load_before.c_str(), loadAverage().c_str());
+  const QJsonObject o{{"benchmark", "equilibria bench"},
+                      {"quick", quick},
+                      {"rows", rows_json},
+                      {"settle", settle},
+                      {"peer", peer},
                       {"paper_run", run},
                       {"training_kernels", ForwardModel::trainingKernels()},
                       {"load_average_before", QString::fromStdString(load_before)},

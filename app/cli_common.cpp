@@ -11,11 +11,10 @@ namespace eq::cli {
 
 const std::vector<const CommandSpec*>& commands() {
   static const std::vector<const CommandSpec*> all{
-      &kSettleCommand,      &kRunCommand,        &kReachCommand,    &kStiffenCommand,
-      &kTrackCommand,       &kBenchCommand,      &kCompareCommand,  &kVerifyCommand,
-      &kSweepCommand,
-      &kSweepTaskCommand,   &kSweepStatusCommand, &kCollectCommand, &kFiguresCommand,
-      &kRobotServerCommand, &kEstopCommand,      &kGuiCommand};
+      &kSettleCommand,  &kRunCommand,         &kReachCommand,       &kStiffenCommand,
+      &kTrackCommand,   &kBenchCommand,       &kCompareCommand,     &kVerifyCommand,
+      &kSweepCommand,   &kSweepTaskCommand,   &kSweepStatusCommand, &kCollectCommand,
+      &kFiguresCommand, &kRobotServerCommand, &kEstopCommand,       &kGuiCommand};
   return all;
 }
 
@@ -38,14 +37,15 @@ namespace {
 // a value is quoted in messages, at most this long (a 10 MB argument is not echoed whole)
 std::string quote(const std::string& text) {
   constexpr size_t kMax = 60;
-  return "'" + (text.size() > kMax ? text.substr(0, kMax) + "...' (" +
-                                         std::to_string(text.size()) + " characters)"
-                                   : text + "'");
+  return "'" + (text.size() > kMax
+                    ? text.substr(0, kMax) + "...' (" + std::to_string(text.size()) + " characters)"
+                    : text + "'");
 }
 }  // namespace
 
 std::vector<std::string> checkArgs(const CommandSpec& spec, const std::vector<std::string>& args) {
-  const std::string usage = "; usage: " + synopsis(spec) + " (see 'equilibria help " + spec.name + "')";
+  const std::string usage =
+      "; usage: " + synopsis(spec) + " (see 'equilibria help " + spec.name + "')";
   std::vector<std::string> positionals;
   std::vector<std::string> seen;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -83,13 +83,15 @@ std::vector<std::string> checkArgs(const CommandSpec& spec, const std::vector<st
 }
 
 void printUsage() {
-  std::printf("Equilibria: learn static muscle-stimulation policies (Driess et al., ICRA 2018)\n\n"
-              "usage: equilibria <command> [options]\n\n");
+  std::printf(
+      "Equilibria: learn static muscle-stimulation policies (Driess et al., ICRA 2018)\n\n"
+      "usage: equilibria <command> [options]\n\n");
   for (const CommandSpec* c : commands())
     std::printf("  %s\n      %s\n", synopsis(*c).c_str(), c->summary);
-  std::printf("  equilibria help [COMMAND]\n      this text, or one command's options\n\n"
-              "With a display, 'equilibria' alone opens the workbench.\n"
-              "Exit codes: 0 ok, 1 run failed, 2 bad input.\n");
+  std::printf(
+      "  equilibria help [COMMAND]\n      this text, or one command's options\n\n"
+      "With a display, 'equilibria' alone opens the workbench.\n"
+      "Exit codes: 0 ok, 1 run failed, 2 bad input.\n");
 }
 
 int helpCommand(const std::vector<std::string>& args) {
@@ -103,7 +105,9 @@ int helpCommand(const std::vector<std::string>& args) {
                   c->max_positionals);
       for (const OptionSpec& o : c->options)
         std::printf("%s\t%s\t%s\n", c->name, o.name,
-                    !o.value ? "flag" : o.repeatable ? "repeatable" : "value");
+                    !o.value       ? "flag"
+                    : o.repeatable ? "repeatable"
+                                   : "value");
     }
     return 0;
   }
@@ -145,15 +149,16 @@ long long integerOption(const std::vector<std::string>& args, const std::string&
   return v;
 }
 
-double numberOption(const std::vector<std::string>& args, const std::string& name,
-                    double fallback, double min, double max) {
+double numberOption(const std::vector<std::string>& args, const std::string& name, double fallback,
+                    double min, double max) {
   const std::string text = optionValue(args, name);
   if (text.empty()) return fallback;
   bool ok = false;
   const double v = QString::fromStdString(text).trimmed().toDouble(&ok);
   if (!ok || !(v >= min && v <= max))
-    throw UsageError(name + ": " + quote(text) + " is not a number in [" + QString::number(min)
-                     .toStdString() + ", " + QString::number(max).toStdString() + "]");
+    throw UsageError(name + ": " + quote(text) + " is not a number in [" +
+                     QString::number(min).toStdString() + ", " +
+                     QString::number(max).toStdString() + "]");
   return v;
 }
 
@@ -166,7 +171,8 @@ std::string optionValue(const std::vector<std::string>& args, const std::string&
   return {};
 }
 
-std::vector<std::string> optionValues(const std::vector<std::string>& args, const std::string& name) {
+std::vector<std::string> optionValues(const std::vector<std::string>& args,
+                                      const std::string& name) {
   std::vector<std::string> out;
   for (size_t i = 0; i < args.size(); ++i)
     if (args[i] == name) {

@@ -34,10 +34,14 @@
 namespace eq::cli {
 
 const CommandSpec kCompareCommand{
-    "compare", "PROJECT", 0, 1,
+    "compare",
+    "PROJECT",
+    0,
+    1,
     "the paper's method comparison (Fig. 6), runs in parallel; --summarize DIR rewrites DIR's "
     "table and claims from its compare.json",
-    compareCommand, false,
+    compareCommand,
+    false,
     {{"--out", "DIR", "output directory"},
      {"--methods", "M1,M2,...", "of ours, distal, weighted, uniform, lambda0, nonoise"},
      {"--seeds", "S1,S2,...", "one run per method and seed (default: the project's seed)"},
@@ -59,14 +63,17 @@ double threadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-
 /// Relative cost of a method (longest first keeps both cores busy to the end).
 int costRank(Method m) {
   switch (m) {
-    case Method::DistalTeacher: return 0;
-    case Method::DistalReachedOnly: return 0;
-    case Method::WeightedInverse: return 2;
-    default: return 1;
+    case Method::DistalTeacher:
+      return 0;
+    case Method::DistalReachedOnly:
+      return 0;
+    case Method::WeightedInverse:
+      return 2;
+    default:
+      return 1;
   }
 }
 
@@ -75,7 +82,7 @@ int costRank(Method m) {
 /// A stop signal (cli_signals.h) ends the run after the sample in flight: `*interrupted` is
 /// set, the journal holds every sample so far, and no result file is written.
 CompareRun runOne(const Project& project, Method method, const QString& abs_dir, bool resume,
-                 const std::function<void(const std::string&)>& log, bool* interrupted) {
+                  const std::function<void(const std::string&)>& log, bool* interrupted) {
   CompareRun res;
   res.method = method;
   res.seed = project.seed;
@@ -109,9 +116,9 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
     log("[" + tag + "] resuming: " + std::to_string(recorded->samples.size()) +
         " samples in the journal");
   }
-  JournalWriter journal =
-      recorded ? JournalWriter(journal_path, recorded->valid_bytes)
-               : JournalWriter(journal_path, journalSettings(project), method_name);
+  JournalWriter journal = recorded
+                              ? JournalWriter(journal_path, recorded->valid_bytes)
+                              : JournalWriter(journal_path, journalSettings(project), method_name);
   const std::unique_ptr<Plant> plant = makePlant(project);
   ExperimentEngine engine(*plant, project, method);
   engine.attachJournal(&journal);
@@ -126,9 +133,10 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
     char line[256];
     std::snprintf(line, sizeof line,
                   "[%s] %5d/%d  grid error %6.2f +- %6.2f mm, mean u %.3f, %2d zero, "
-                  "%2d unsettled | %.0f s", tag.c_str(), step.report.n, project.babbling.samples,
-                  s.mean_error_mm, s.sd_error_mm, s.mean_stimulation, s.zero_component_count,
-                  s.failed, secondsSince(t0));
+                  "%2d unsettled | %.0f s",
+                  tag.c_str(), step.report.n, project.babbling.samples, s.mean_error_mm,
+                  s.sd_error_mm, s.mean_stimulation, s.zero_component_count, s.failed,
+                  secondsSince(t0));
     log(line);
     return !StopSignals::requested();
   });
@@ -155,10 +163,15 @@ CompareRun runOne(const Project& project, Method method, const QString& abs_dir,
   QDir().mkpath(abs_dir);
   writeTextFile(abs_dir + "/dataset.csv", datasetCsv(babbler.dataset(), m));
   writeTextFile(abs_dir + "/grid.csv", gridCsv(last.reaches, m));
-  QString curve = "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
+  QString curve =
+      "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,zero_component_solutions\n";
   for (const CurvePoint& c : res.curve)
-    curve += QString("%1,%2,%3,%4,%5,%6\n").arg(c.samples).arg(c.grid.mean_error_mm)
-                 .arg(c.grid.sd_error_mm).arg(c.grid.max_error_mm).arg(c.grid.mean_stimulation)
+    curve += QString("%1,%2,%3,%4,%5,%6\n")
+                 .arg(c.samples)
+                 .arg(c.grid.mean_error_mm)
+                 .arg(c.grid.sd_error_mm)
+                 .arg(c.grid.max_error_mm)
+                 .arg(c.grid.mean_stimulation)
                  .arg(c.grid.zero_component_count);
   writeTextFile(abs_dir + "/error_vs_samples.csv", curve);
   const BabblingTimings& tm = babbler.timings();
@@ -189,15 +202,24 @@ int summarizeCommand(const std::string& dir_text) {
   const std::string file = report.value("project_file").toString().toStdString();
   Project base = loadProject(file);
   std::vector<std::string> overrides;
-  for (const QJsonValue& o : report.value("overrides").toArray()) overrides.push_back(o.toString().toStdString());
-  if (overrides.empty()) overrides.push_back("babbling.samples=" + std::to_string(report.value("samples").toInt()));
+  for (const QJsonValue& o : report.value("overrides").toArray())
+    overrides.push_back(o.toString().toStdString());
+  if (overrides.empty())
+    overrides.push_back("babbling.samples=" + std::to_string(report.value("samples").toInt()));
   for (const std::string& o : overrides) base = applyOverride(base, o, file);
   std::vector<Method> methods;
-  for (const QJsonValue& m : report.value("methods").toArray()) methods.push_back(parseMethod(m.toString().toStdString()));
+  for (const QJsonValue& m : report.value("methods").toArray())
+    methods.push_back(parseMethod(m.toString().toStdString()));
   std::vector<std::uint64_t> seeds;
-  for (const QJsonValue& s : report.value("seeds").toArray()) seeds.push_back(static_cast<std::uint64_t>(s.toDouble()));
-  const CompareSetup setup{file, base, methods, seeds, report.value("jobs").toInt(1),
-                           report.value("wall_s").toDouble(), overrides};
+  for (const QJsonValue& s : report.value("seeds").toArray())
+    seeds.push_back(static_cast<std::uint64_t>(s.toDouble()));
+  const CompareSetup setup{file,
+                           base,
+                           methods,
+                           seeds,
+                           report.value("jobs").toInt(1),
+                           report.value("wall_s").toDouble(),
+                           overrides};
   const QString md = writeCompareReport(dir, setup, compareRunsFromJson(report));
   std::printf("%s", md.toStdString().c_str());
   return 0;
@@ -206,16 +228,18 @@ int summarizeCommand(const std::string& dir_text) {
 }  // namespace
 
 int compareCommand(const std::vector<std::string>& args) {
-  const std::vector<std::string> value_options{"--out", "--methods", "--seeds", "--samples",
-                                               "--jobs", "--set", "--summarize"};
+  const std::vector<std::string> value_options{"--out",  "--methods", "--seeds",    "--samples",
+                                               "--jobs", "--set",     "--summarize"};
   const bool resume = hasFlag(args, "--resume");
-  if (!optionValue(args, "--summarize").empty()) return summarizeCommand(optionValue(args, "--summarize"));
+  if (!optionValue(args, "--summarize").empty())
+    return summarizeCommand(optionValue(args, "--summarize"));
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
-    throw UsageError("usage: equilibria compare PROJECT --out DIR [--methods ours,distal,weighted,"
-                     "uniform,lambda0] [--seeds 1,2,3] [--samples N] [--jobs J] [--set key=value] "
-                     "[--resume]");
+    throw UsageError(
+        "usage: equilibria compare PROJECT --out DIR [--methods ours,distal,weighted,"
+        "uniform,lambda0] [--seeds 1,2,3] [--samples N] [--jobs J] [--set key=value] "
+        "[--resume]");
   // methods, seeds, overrides
   std::vector<Method> methods;
   std::string method_text = optionValue(args, "--methods");
@@ -230,21 +254,25 @@ int compareCommand(const std::vector<std::string>& args) {
   }
   Project base = loadProject(file);
   std::vector<std::string> overrides;
-  if (!optionValue(args, "--samples").empty()) overrides.push_back("babbling.samples=" + optionValue(args, "--samples"));
+  if (!optionValue(args, "--samples").empty())
+    overrides.push_back("babbling.samples=" + optionValue(args, "--samples"));
   for (const std::string& s : optionValues(args, "--set")) overrides.push_back(s);
   for (const std::string& o : overrides) base = applyOverride(base, o, file);
   std::vector<std::uint64_t> seeds;
   const std::string seed_text = optionValue(args, "--seeds");
   if (seed_text.empty()) seeds.push_back(base.seed);
-  for (double s : seed_text.empty() ? std::vector<double>{} : parseNumberList(seed_text, "--seeds")) {
-    if (s < 0 || s != std::floor(s)) throw UsageError("--seeds: '" + std::to_string(s) + "' is not a non-negative integer");
+  for (double s :
+       seed_text.empty() ? std::vector<double>{} : parseNumberList(seed_text, "--seeds")) {
+    if (s < 0 || s != std::floor(s))
+      throw UsageError("--seeds: '" + std::to_string(s) + "' is not a non-negative integer");
     seeds.push_back(static_cast<std::uint64_t>(s));
   }
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::string jobs_text = optionValue(args, "--jobs");
   if (!jobs_text.empty()) {
     const std::vector<double> j = parseNumberList(jobs_text, "--jobs");
-    if (j.size() != 1 || j[0] < 1 || j[0] != std::floor(j[0])) throw UsageError("--jobs: expected an integer >= 1");
+    if (j.size() != 1 || j[0] < 1 || j[0] != std::floor(j[0]))
+      throw UsageError("--jobs: expected an integer >= 1");
     jobs = static_cast<int>(j[0]);
   }
   const QString dir = QString::fromStdString(out);
@@ -260,16 +288,19 @@ int compareCommand(const std::vector<std::string>& args) {
   for (Method m : methods)
     for (std::uint64_t s : seeds) {
       Project p = applyOverride(base, "seed=" + std::to_string(s), file);
-      queue.push_back({m, std::move(p),
-                       QString("runs/%1-seed%2").arg(QString::fromStdString(describeMethod(m).name)).arg(s)});
+      queue.push_back(
+          {m, std::move(p),
+           QString("runs/%1-seed%2").arg(QString::fromStdString(describeMethod(m).name)).arg(s)});
     }
-  std::stable_sort(queue.begin(), queue.end(),
-                   [](const Job& a, const Job& b) { return costRank(a.method) < costRank(b.method); });
+  std::stable_sort(queue.begin(), queue.end(), [](const Job& a, const Job& b) {
+    return costRank(a.method) < costRank(b.method);
+  });
   jobs = std::min<int>(jobs, static_cast<int>(queue.size()));
   // parallel runs each train on one thread; a lone run may take a second core for training
   if (jobs > 1)
     for (Job& j : queue) j.project.babbling.model.training.threads = 1;
-  std::fprintf(stderr, "compare: %zu runs (%zu methods x %zu seeds), %d samples each, %d in parallel\n",
+  std::fprintf(stderr,
+               "compare: %zu runs (%zu methods x %zu seeds), %d samples each, %d in parallel\n",
                queue.size(), methods.size(), seeds.size(), base.babbling.samples, jobs);
 
   std::vector<CompareRun> results(queue.size());
@@ -291,8 +322,8 @@ int compareCommand(const std::vector<std::string>& args) {
       started[i] = 1;
       try {
         bool stopped = false;
-        results[i] = runOne(queue[i].project, queue[i].method, dir + "/" + queue[i].rel_dir,
-                            resume, log, &stopped);
+        results[i] = runOne(queue[i].project, queue[i].method, dir + "/" + queue[i].rel_dir, resume,
+                            log, &stopped);
         interrupted[i] = stopped ? 1 : 0;
         if (stopped) continue;
         results[i].dir = queue[i].rel_dir;
@@ -300,7 +331,8 @@ int compareCommand(const std::vector<std::string>& args) {
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }
-      if (!errors[i].empty()) log("[" + describeMethod(queue[i].method).name + "] failed: " + errors[i]);
+      if (!errors[i].empty())
+        log("[" + describeMethod(queue[i].method).name + "] failed: " + errors[i]);
     }
   };
   std::vector<std::thread> threads;
@@ -317,11 +349,12 @@ int compareCommand(const std::vector<std::string>& args) {
     for (size_t i = 0; i < queue.size(); ++i) {
       const bool done = started[i] && !interrupted[i] && errors[i].empty() && results[i].ok;
       finished += done ? 1 : 0;
-      runs_json.append(QJsonObject{
-          {"dir", queue[i].rel_dir},
-          {"status", !started[i] ? "not started" : interrupted[i] ? "interrupted"
-                     : done ? "finished" : "failed"},
-          {"samples", started[i] ? results[i].samples : 0}});
+      runs_json.append(QJsonObject{{"dir", queue[i].rel_dir},
+                                   {"status", !started[i]      ? "not started"
+                                              : interrupted[i] ? "interrupted"
+                                              : done           ? "finished"
+                                                               : "failed"},
+                                   {"samples", started[i] ? results[i].samples : 0}});
     }
     const std::string why = StopSignals::description();
     writeTextFile(report_path,
@@ -331,9 +364,10 @@ int compareCommand(const std::vector<std::string>& args) {
                                             {"resume", QString::fromStdString(resume_command)},
                                             {"runs", runs_json}})
                       .toJson());
-    std::fprintf(stderr, "compare: %s; %d of %zu runs finished, the others' journals hold their "
-                 "samples (%s/runs/*/journal.eqj)\n", why.c_str(), finished, queue.size(),
-                 out.c_str());
+    std::fprintf(stderr,
+                 "compare: %s; %d of %zu runs finished, the others' journals hold their "
+                 "samples (%s/runs/*/journal.eqj)\n",
+                 why.c_str(), finished, queue.size(), out.c_str());
     std::fprintf(stderr, "compare: to continue it: %s\n", resume_command.c_str());
     return StopSignals::exitCode();
   }
@@ -353,7 +387,8 @@ int compareCommand(const std::vector<std::string>& args) {
   const int train_threads = jobs > 1 ? 1 : base.babbling.model.training.threads;
   writeRunManifest(dir, {"compare", args, file, train_threads});
   std::printf("%s", md.toStdString().c_str());
-  std::printf("\nfiles: %s/{compare.json,summary.md,summary.csv,error_vs_samples.csv,runs/}\n", out.c_str());
+  std::printf("\nfiles: %s/{compare.json,summary.md,summary.csv,error_vs_samples.csv,runs/}\n",
+              out.c_str());
   bool all_ok = true;
   for (const std::string& e : errors) all_ok = all_ok && e.empty();
   return all_ok ? 0 : 1;

@@ -11,10 +11,14 @@
 namespace eq::cli {
 
 const CommandSpec kFiguresCommand{
-    "figures", "INPUT...", 1, -1,
+    "figures",
+    "INPUT...",
+    1,
+    -1,
     "the paper's figures (PNG + PDF) from run or compare directories, report.json, or a project "
     "(run first)",
-    figuresCommand, true,
+    figuresCommand,
+    true,
     {{"--out", "DIR", "output directory"},
      {"--panels", "auto|arm|robot", "which figure set (default auto)"},
      {"--samples", "N", "for a project input: the babbling budget of its run"},
@@ -36,13 +40,16 @@ Input classify(const std::string& arg) {
     const QDir d(info.absoluteFilePath());
     if (d.exists("compare.json")) return {InputKind::Compare, d.absolutePath()};
     if (d.exists("report.json")) return {InputKind::Run, d.absolutePath()};
-    throw UsageError(arg + ": neither a run directory (report.json) nor a compare directory (compare.json)");
+    throw UsageError(
+        arg + ": neither a run directory (report.json) nor a compare directory (compare.json)");
   }
   if (info.fileName() == "report.json") return {InputKind::Run, info.absolutePath()};
   if (info.fileName() == "compare.json") return {InputKind::Compare, info.absolutePath()};
   const QJsonObject o = figures::readJson(info.absoluteFilePath());
-  if (o.value("format").toString() == "equilibria-compare") return {InputKind::Compare, info.absolutePath()};
-  if (o.value("format").toString() == kProjectFormat) return {InputKind::Project, info.absoluteFilePath()};
+  if (o.value("format").toString() == "equilibria-compare")
+    return {InputKind::Compare, info.absolutePath()};
+  if (o.value("format").toString() == kProjectFormat)
+    return {InputKind::Project, info.absoluteFilePath()};
   throw UsageError(arg + ": not a run report, compare report or project file");
 }
 
@@ -60,9 +67,11 @@ int figuresCommand(const std::vector<std::string>& args) {
   }
   const std::string out = optionValue(args, "--out");
   if (inputs.empty() || out.empty())
-    throw UsageError("usage: equilibria figures RUN_DIR|report.json|COMPARE_DIR|PROJECT ... --out DIR "
-                     "[--panels auto|arm|robot] (a project is run first: [--samples N] [--seed S] [--set k=v])");
-  const std::string panels = optionValue(args, "--panels").empty() ? "auto" : optionValue(args, "--panels");
+    throw UsageError(
+        "usage: equilibria figures RUN_DIR|report.json|COMPARE_DIR|PROJECT ... --out DIR "
+        "[--panels auto|arm|robot] (a project is run first: [--samples N] [--seed S] [--set k=v])");
+  const std::string panels =
+      optionValue(args, "--panels").empty() ? "auto" : optionValue(args, "--panels");
   if (panels != "auto" && panels != "arm" && panels != "robot")
     throw UsageError("--panels: '" + panels + "' (allowed: auto, arm, robot)");
   std::vector<Input> classified;
@@ -79,13 +88,16 @@ int figuresCommand(const std::vector<std::string>& args) {
       run_dir = dir + "/run";
       std::vector<std::string> run_args{in.path.toStdString(), "--out", run_dir.toStdString()};
       for (const char* o : {"--samples", "--seed"})
-        if (!optionValue(args, o).empty()) run_args.insert(run_args.end(), {o, optionValue(args, o)});
-      for (const std::string& s : optionValues(args, "--set")) run_args.insert(run_args.end(), {"--set", s});
+        if (!optionValue(args, o).empty())
+          run_args.insert(run_args.end(), {o, optionValue(args, o)});
+      for (const std::string& s : optionValues(args, "--set"))
+        run_args.insert(run_args.end(), {"--set", s});
       std::fprintf(stderr, "figures: %s is a project; running it into %s first\n",
                    in.path.toStdString().c_str(), run_dir.toStdString().c_str());
       const int code = runCommand(run_args);
       if (code != 0) return code;
-      writer.note("The run was made by `equilibria figures` from " + in.path + " into " + run_dir + ".");
+      writer.note("The run was made by `equilibria figures` from " + in.path + " into " + run_dir +
+                  ".");
     }
     if (in.kind == InputKind::Compare) {
       figures::CompareData cmp{in.path, figures::readJson(in.path + "/compare.json")};
@@ -100,11 +112,13 @@ int figuresCommand(const std::vector<std::string>& args) {
     have_run = true;
   }
   if (!have_compare)
-    writer.note("Figs. 6a/6b (method comparison) need a compare directory: `equilibria compare PROJECT "
-                "--out CMP`, then `equilibria figures RUN CMP --out DIR`.");
+    writer.note(
+        "Figs. 6a/6b (method comparison) need a compare directory: `equilibria compare PROJECT "
+        "--out CMP`, then `equilibria figures RUN CMP --out DIR`.");
   if (!have_run)
-    writer.note("Figs. 4, 5 and 7 need a run directory: `equilibria run PROJECT --out RUN`, then "
-                "`equilibria figures RUN CMP --out DIR`.");
+    writer.note(
+        "Figs. 4, 5 and 7 need a run directory: `equilibria run PROJECT --out RUN`, then "
+        "`equilibria figures RUN CMP --out DIR`.");
   writer.writeIndex("Equilibria: the figures of Driess et al. 2018 from real runs");
   std::printf("%d figures (PNG + PDF) in %s; index: %s/index.html, %s/README.md\n", writer.count(),
               dir.toStdString().c_str(), dir.toStdString().c_str(), dir.toStdString().c_str());

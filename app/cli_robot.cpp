@@ -14,9 +14,13 @@
 namespace eq::cli {
 
 const CommandSpec kRobotServerCommand{
-    "robot-server", "PROJECT", 1, 1,
+    "robot-server",
+    "PROJECT",
+    1,
+    1,
     "serve the project's simulated plant over the robot protocol (docs/robot-protocol.md)",
-    robotServerCommand, false,
+    robotServerCommand,
+    false,
     {{"--port", "P", "TCP port (0: any free port)"},
      {"--host", "H", "address to listen on"},
      {"--once", nullptr, "serve one controlling client, then exit"},
@@ -25,9 +29,14 @@ const CommandSpec kRobotServerCommand{
      {"--seed", "S", "the project's seed"},
      {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable}}};
 
-const CommandSpec kEstopCommand{
-    "estop", "HOST:PORT", 1, 1, "emergency stop of a robot: zero stimulation, latched",
-    estopCommand, false, {{"--timeout", "S", "give up after S seconds"}}};
+const CommandSpec kEstopCommand{"estop",
+                                "HOST:PORT",
+                                1,
+                                1,
+                                "emergency stop of a robot: zero stimulation, latched",
+                                estopCommand,
+                                false,
+                                {{"--timeout", "S", "give up after S seconds"}}};
 namespace {
 
 std::atomic<bool> g_stop_serving{false};
@@ -57,8 +66,9 @@ int robotServerCommand(const std::vector<std::string>& args) {
   const std::string file =
       positional(args, {"--port", "--host", "--watchdog", "--inject-fault", "--set", "--seed"});
   if (file.empty())
-    throw UsageError("usage: equilibria robot-server PROJECT [--port P] [--host H] [--once] "
-                     "[--watchdog S] [--inject-fault KIND@N] [--set key=value]");
+    throw UsageError(
+        "usage: equilibria robot-server PROJECT [--port P] [--host H] [--once] "
+        "[--watchdog S] [--inject-fault KIND@N] [--set key=value]");
   const Project project = loadWithOverrides(args, file);
   if (project.plant_kind == "remote")
     throw UsageError(file + ": plant.kind is 'remote'; robot-server serves a simulated plant");

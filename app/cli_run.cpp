@@ -35,8 +35,13 @@
 namespace eq::cli {
 
 const CommandSpec kRunCommand{
-    "run", "PROJECT", 1, 1, "babble, evaluate (grid, circle, stiffness), write a report to DIR",
-    runCommand, false,
+    "run",
+    "PROJECT",
+    1,
+    1,
+    "babble, evaluate (grid, circle, stiffness), write a report to DIR",
+    runCommand,
+    false,
     {{"--out", "DIR", "output directory (created if missing)"},
      {"--samples", "N", "babbling budget (babbling.samples)"},
      {"--seed", "S", "the project's seed"},
@@ -50,8 +55,13 @@ const CommandSpec kRunCommand{
      {"--method", "M", "ours, distal, weighted, uniform, lambda0 or nonoise (default ours)"}}};
 
 const CommandSpec kReachCommand{
-    "reach", "TRAINED_PROJECT", 1, 1,
-    "solve the policy of a trained project for x_ref and reach it", reachCommand, false,
+    "reach",
+    "TRAINED_PROJECT",
+    1,
+    1,
+    "solve the policy of a trained project for x_ref and reach it",
+    reachCommand,
+    false,
     {{"--target", "X,Y", "the target hand position x_ref in metres"},
      {"--seed", "S", "the project's seed"},
      {"--set", "KEY=VALUE", "any dotted key of the project file", OptionSpec::kRepeatable},
@@ -70,14 +80,19 @@ Project loadWithOverrides(const std::vector<std::string>& args, const std::strin
 namespace {
 
 QJsonObject summaryJson(const ReachSummary& s) {
-  return {{"count", s.count}, {"failed", s.failed}, {"mean_error_mm", s.mean_error_mm},
-          {"sd_error_mm", s.sd_error_mm}, {"median_error_mm", s.median_error_mm},
-          {"max_error_mm", s.max_error_mm}, {"mean_stimulation", s.mean_stimulation},
+  return {{"count", s.count},
+          {"failed", s.failed},
+          {"mean_error_mm", s.mean_error_mm},
+          {"sd_error_mm", s.sd_error_mm},
+          {"median_error_mm", s.median_error_mm},
+          {"max_error_mm", s.max_error_mm},
+          {"mean_stimulation", s.mean_stimulation},
           {"solutions_with_zero_component", s.zero_component_count}};
 }
 
 QJsonObject ellipseJson(int k, const StiffnessResult& r) {
-  return {{"projections", k}, {"ok", r.ok},
+  return {{"projections", k},
+          {"ok", r.ok},
           {"K_N_per_m", QJsonArray{r.stiffness_N_per_m(0, 0), r.stiffness_N_per_m(0, 1),
                                    r.stiffness_N_per_m(1, 0), r.stiffness_N_per_m(1, 1)}},
           {"eigenvalues_N_per_m", QJsonArray{r.eigenvalues_N_per_m[0], r.eigenvalues_N_per_m[1]}},
@@ -107,14 +122,15 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int runCommand(const std::vector<std::string>& args) {
-  const std::vector<std::string> value_options{"--out", "--samples", "--seed", "--set", "--robot",
-                                               "--method", "--checkpoint-every"};
+  const std::vector<std::string> value_options{
+      "--out", "--samples", "--seed", "--set", "--robot", "--method", "--checkpoint-every"};
   const std::string file = positional(args, value_options);
   const std::string out = optionValue(args, "--out");
   if (file.empty() || out.empty())
-    throw UsageError("usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value] "
-                     "[--robot host:port] [--resume] "
-                     "[--method ours|distal|weighted|uniform|lambda0|nonoise]");
+    throw UsageError(
+        "usage: equilibria run PROJECT --out DIR [--samples N] [--seed S] [--set key=value] "
+        "[--robot host:port] [--resume] "
+        "[--method ours|distal|weighted|uniform|lambda0|nonoise]");
   Project project = loadWithOverrides(args, file);
   // 50: a checkpoint costs about a millisecond of the run's thread (the write runs beside the
   // training), and a resume replays at most 49 samples (README, "Journal and resume")
@@ -168,13 +184,16 @@ int runCommand(const std::vector<std::string>& args) {
         throw UsageError(why);
       }
       if (recorded->finished) {
-        std::fprintf(stderr, "equilibria run: the run in %s is finished (%zu samples); nothing to "
-                     "do\n", out.c_str(), recorded->samples.size());
+        std::fprintf(stderr,
+                     "equilibria run: the run in %s is finished (%zu samples); nothing to "
+                     "do\n",
+                     out.c_str(), recorded->samples.size());
         return 0;
       }
-      std::fprintf(stderr, "equilibria run: resuming %s: %zu samples and %zu grid evaluations in "
-                   "the journal%s\n", out.c_str(), recorded->samples.size(),
-                   recorded->curve.size(),
+      std::fprintf(stderr,
+                   "equilibria run: resuming %s: %zu samples and %zu grid evaluations in "
+                   "the journal%s\n",
+                   out.c_str(), recorded->samples.size(), recorded->curve.size(),
                    recorded->dropped_bytes > 0 ? " (a torn last record dropped)" : "");
     }
   }
@@ -215,7 +234,9 @@ int runCommand(const std::vector<std::string>& args) {
         std::make_unique<CheckpointWriter>(out, checkpoint ? checkpoint->sequence + 1 : 1);
   const StopSignals stop_signals;
   const auto t_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
 
   const std::unique_ptr<Plant> plant_ptr = makePlantFromArgs(project, args);
   Plant& plant = *plant_ptr;
@@ -233,8 +254,8 @@ int runCommand(const std::vector<std::string>& args) {
   // the error curve in the project's history (saved in trained-project.json)
   auto appendCurveToHistory = [&] {
     for (const CurvePoint& c : engine.curve())
-      project.history.push_back({c.samples, "evaluation", c.grid.mean_error_mm,
-                                 c.grid.sd_error_mm, c.grid.mean_stimulation, ""});
+      project.history.push_back({c.samples, "evaluation", c.grid.mean_error_mm, c.grid.sd_error_mm,
+                                 c.grid.mean_stimulation, ""});
   };
   // a lost robot or an emergency stop ends the run cleanly: the data so far is saved, exit 1;
   // a stop signal the same way, exit 130 (SIGINT) or 143 (SIGTERM)
@@ -251,18 +272,19 @@ int runCommand(const std::vector<std::string>& args) {
     files.saveProject("trained-project.json", project);
     const int n = static_cast<int>(babbler.dataset().samples.size());
     files.write("report.json",
-              QJsonDocument(QJsonObject{{"project", QString::fromStdString(project.name)},
-                                        {"status", status},
-                                        {"message", QString::fromStdString(why)},
-                                        {"samples", n},
-                                        {"resume", QString::fromStdString(resume_command)},
-                                        {"unwritten_files", files.failuresJson()}})
-                  .toJson());
+                QJsonDocument(QJsonObject{{"project", QString::fromStdString(project.name)},
+                                          {"status", status},
+                                          {"message", QString::fromStdString(why)},
+                                          {"samples", n},
+                                          {"resume", QString::fromStdString(resume_command)},
+                                          {"unwritten_files", files.failuresJson()}})
+                    .toJson());
     files.printFailures("run");
     std::fprintf(stderr, "equilibria run: %s\n", why.c_str());
-    std::fprintf(stderr, "equilibria run: the run ended early; the %d samples so far are saved in %s "
-                 "(dataset.csv, trained-project.json, %s)\n", n, dir.toStdString().c_str(),
-                 kJournalFileName);
+    std::fprintf(stderr,
+                 "equilibria run: the run ended early; the %d samples so far are saved in %s "
+                 "(dataset.csv, trained-project.json, %s)\n",
+                 n, dir.toStdString().c_str(), kJournalFileName);
     std::fprintf(stderr, "equilibria run: to continue it: %s\n", resume_command.c_str());
     return StopSignals::requested() ? StopSignals::exitCode() : 1;
   };
@@ -273,14 +295,18 @@ int runCommand(const std::vector<std::string>& args) {
     try {
       engine.resumeFromCheckpoint(*checkpoint);
     } catch (const std::exception& e) {  // a checkpoint that does not fit: replay everything
-      std::fprintf(stderr, "equilibria run: the checkpoint does not fit (%s); replaying the whole "
-                   "journal\n", e.what());
+      std::fprintf(stderr,
+                   "equilibria run: the checkpoint does not fit (%s); replaying the whole "
+                   "journal\n",
+                   e.what());
       checkpoint.reset();  // the engine is as it was (resumeFromCheckpoint is all or nothing)
     }
   }
   if (checkpoint) {
-    std::fprintf(stderr, "equilibria run: continuing from the checkpoint at sample %d; replaying "
-                 "the %d samples after it\n", checkpoint->samples, engine.pendingReplay());
+    std::fprintf(stderr,
+                 "equilibria run: continuing from the checkpoint at sample %d; replaying "
+                 "the %d samples after it\n",
+                 checkpoint->samples, engine.pendingReplay());
   } else if (!engine.initialise(&failure)) {
     if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
     throw std::runtime_error(failure);
@@ -290,7 +316,8 @@ int runCommand(const std::vector<std::string>& args) {
   const EvaluationConfig& ev = project.evaluation;
   const TargetList& grid = engine.grid();
   const double grid_clearance_mm = 1e3 * minDistanceToPath(grid, babbler.trainingTargets());
-  std::fprintf(stderr, "%s: x0 = (%.4f, %.4f) m, %d training targets per pass, %zu grid targets "
+  std::fprintf(stderr,
+               "%s: x0 = (%.4f, %.4f) m, %d training targets per pass, %zu grid targets "
                "(>= %.1f mm from any training target), budget %d samples\n",
                project.name.c_str(), babbler.x0()[0], babbler.x0()[1],
                static_cast<int>(babbler.trainingTargets().size()), grid.size(), grid_clearance_mm,
@@ -305,19 +332,24 @@ int runCommand(const std::vector<std::string>& args) {
       std::fprintf(stderr, "sample %d/%d: reach error %.1f mm%s%s\n", r.n, project.babbling.samples,
                    1e3 * r.reach_error_m, r.noise_scale > 0 ? " (noisy)" : "",
                    recorded && r.n <= static_cast<int>(recorded->samples.size())
-                       ? " (from the journal)" : "");
+                       ? " (from the journal)"
+                       : "");
     if (!r.usable) {
       std::fprintf(stderr, "sample %d excluded: %s\n", r.n, r.failure.c_str());
     }
     if (step.evaluated)
-      std::fprintf(stderr, "[%5d/%d] grid error %.2f +- %.2f mm, mean u %.3f | %.0f s elapsed, "
-                   "~%.0f s left\n", r.n, project.babbling.samples, step.summary.mean_error_mm,
+      std::fprintf(stderr,
+                   "[%5d/%d] grid error %.2f +- %.2f mm, mean u %.3f | %.0f s elapsed, "
+                   "~%.0f s left\n",
+                   r.n, project.babbling.samples, step.summary.mean_error_mm,
                    step.summary.sd_error_mm, step.summary.mean_stimulation, elapsed(),
                    step.progress.eta_s);
     if (checkpoints)
       if (const std::string w = checkpoints->takeWarning(); !w.empty())
-        std::fprintf(stderr, "equilibria run: warning: a checkpoint was not written (%s); the "
-                     "journal alone still resumes the run\n", w.c_str());
+        std::fprintf(stderr,
+                     "equilibria run: warning: a checkpoint was not written (%s); the "
+                     "journal alone still resumes the run\n",
+                     w.c_str());
     return !stopRequested();
   });
   if (engine.fatal() || !plant.fault().ok())
@@ -339,13 +371,18 @@ int runCommand(const std::vector<std::string>& args) {
   if (!plant.fault().ok()) return saveSoFar(plant.fault().message);
   if (stopRequested()) return saveSoFar(stoppedBy(), "interrupted");
   const double eval_s = engine.evaluation_s();
-  QString curve = "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,"
-                  "zero_component_solutions\n";
+  QString curve =
+      "samples,mean_error_mm,sd_error_mm,max_error_mm,mean_stimulation,"
+      "zero_component_solutions\n";
   QJsonArray curve_json;
   for (const CurvePoint& c : engine.curve()) {
     const ReachSummary& s = c.grid;
-    curve += QString("%1,%2,%3,%4,%5,%6\n").arg(c.samples).arg(s.mean_error_mm)
-                 .arg(s.sd_error_mm).arg(s.max_error_mm).arg(s.mean_stimulation)
+    curve += QString("%1,%2,%3,%4,%5,%6\n")
+                 .arg(c.samples)
+                 .arg(s.mean_error_mm)
+                 .arg(s.sd_error_mm)
+                 .arg(s.max_error_mm)
+                 .arg(s.mean_stimulation)
                  .arg(s.zero_component_count);
     QJsonObject o = summaryJson(s);
     o.insert("samples", c.samples);
@@ -368,10 +405,17 @@ int runCommand(const std::vector<std::string>& args) {
   QString pb = "first_sample,last_sample,count,mean_error_mm,sd_error_mm,median_error_mm\n";
   QJsonArray batches_json;
   for (const BatchPrecision& b : batches) {
-    pb += QString("%1,%2,%3,%4,%5,%6\n").arg(b.first).arg(b.last - 1).arg(b.count)
-              .arg(b.mean_error_mm).arg(b.sd_error_mm).arg(b.median_error_mm);
-    batches_json.append(QJsonObject{{"first_sample", b.first}, {"last_sample", b.last - 1},
-                                    {"count", b.count}, {"mean_error_mm", b.mean_error_mm},
+    pb += QString("%1,%2,%3,%4,%5,%6\n")
+              .arg(b.first)
+              .arg(b.last - 1)
+              .arg(b.count)
+              .arg(b.mean_error_mm)
+              .arg(b.sd_error_mm)
+              .arg(b.median_error_mm);
+    batches_json.append(QJsonObject{{"first_sample", b.first},
+                                    {"last_sample", b.last - 1},
+                                    {"count", b.count},
+                                    {"mean_error_mm", b.mean_error_mm},
                                     {"sd_error_mm", b.sd_error_mm},
                                     {"median_error_mm", b.median_error_mm}});
   }
@@ -379,7 +423,8 @@ int runCommand(const std::vector<std::string>& args) {
   QString st = "muscle,grid_mean_u,training_mean_u\n";
   QJsonArray names_json;
   for (int i = 0; i < m; ++i) {
-    st += QString("%1,%2,%3\n").arg(QString::fromStdString(info.control_names[i]))
+    st += QString("%1,%2,%3\n")
+              .arg(QString::fromStdString(info.control_names[i]))
               .arg(grid_stimulation.size() == m ? grid_stimulation[i] : 0.0)
               .arg(train_stimulation.size() == m ? train_stimulation[i] : 0.0);
     names_json.append(QString::fromStdString(info.control_names[i]));
@@ -387,25 +432,40 @@ int runCommand(const std::vector<std::string>& args) {
   files.write("stimulation_per_muscle.csv", st);
   QString tt = "index,x_ref_m,y_ref_m\n";
   for (size_t i = 0; i < babbler.trainingTargets().size(); ++i)
-    tt += QString("%1,%2,%3\n").arg(i).arg(babbler.trainingTargets()[i].x(), 0, 'g', 10)
+    tt += QString("%1,%2,%3\n")
+              .arg(i)
+              .arg(babbler.trainingTargets()[i].x(), 0, 'g', 10)
               .arg(babbler.trainingTargets()[i].y(), 0, 'g', 10);
   files.write("training_targets.csv", tt);
   QString cc = "t_s,x_m,y_m\n";
   for (size_t i = 0; i < circle.hand_m.size(); ++i)
-    cc += QString("%1,%2,%3\n").arg(circle.time_s[i]).arg(circle.hand_m[i].x(), 0, 'g', 10).arg(circle.hand_m[i].y(), 0, 'g', 10);
+    cc += QString("%1,%2,%3\n")
+              .arg(circle.time_s[i])
+              .arg(circle.hand_m[i].x(), 0, 'g', 10)
+              .arg(circle.hand_m[i].y(), 0, 'g', 10);
   files.write("circle.csv", cc);
   QString cs = "target,x_ref_m,y_ref_m,x_m,y_m\n";  // the same stimulations held to equilibrium
   for (size_t i = 0; i < circle.static_hand_m.size(); ++i)
-    cs += QString("%1,%2,%3,%4,%5\n").arg(i).arg(circle.targets[i].x(), 0, 'g', 10)
-              .arg(circle.targets[i].y(), 0, 'g', 10).arg(circle.static_hand_m[i].x(), 0, 'g', 10)
+    cs += QString("%1,%2,%3,%4,%5\n")
+              .arg(i)
+              .arg(circle.targets[i].x(), 0, 'g', 10)
+              .arg(circle.targets[i].y(), 0, 'g', 10)
+              .arg(circle.static_hand_m[i].x(), 0, 'g', 10)
               .arg(circle.static_hand_m[i].y(), 0, 'g', 10);
   files.write("circle_static.csv", cs);
-  QString sc = "feedback,projection," + csvHeader("u", m) + "," + csvHeader("force_N_", m) + ",x_m,y_m,drift_x_mm,drift_y_mm\n";
+  QString sc = "feedback,projection," + csvHeader("u", m) + "," + csvHeader("force_N_", m) +
+               ",x_m,y_m,drift_x_mm,drift_y_mm\n";
   for (const StiffnessRun* run : {&with_fb, &without_fb})
     for (const StiffnessIteration& it : run->iterations)
-      sc += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(run->with_feedback ? 1 : 0).arg(it.k).arg(vecCsv(it.u))
-                .arg(vecCsv(it.force_N)).arg(it.x_m.x(), 0, 'g', 10).arg(it.x_m.y(), 0, 'g', 10)
-                .arg(1e3 * it.drift_m.x()).arg(1e3 * it.drift_m.y());
+      sc += QString("%1,%2,%3,%4,%5,%6,%7,%8\n")
+                .arg(run->with_feedback ? 1 : 0)
+                .arg(it.k)
+                .arg(vecCsv(it.u))
+                .arg(vecCsv(it.force_N))
+                .arg(it.x_m.x(), 0, 'g', 10)
+                .arg(it.x_m.y(), 0, 'g', 10)
+                .arg(1e3 * it.drift_m.x())
+                .arg(1e3 * it.drift_m.y());
   files.write("stiffness.csv", sc);
   try {
     writeBeyondFiles(beyond, dir);
@@ -433,8 +493,10 @@ int runCommand(const std::vector<std::string>& args) {
   auto stiffnessJson = [&](const StiffnessRun& r) {
     QJsonArray ellipses;
     for (const auto& [k, e] : r.ellipses) ellipses.append(ellipseJson(k, e));
-    QJsonObject o{{"ok", r.ok}, {"message", QString::fromStdString(r.message)},
-                  {"with_feedback", r.with_feedback}, {"max_drift_mm", r.max_drift_mm},
+    QJsonObject o{{"ok", r.ok},
+                  {"message", QString::fromStdString(r.message)},
+                  {"with_feedback", r.with_feedback},
+                  {"max_drift_mm", r.max_drift_mm},
                   {"final_drift_mm", QJsonArray{r.final_drift_mm.x(), r.final_drift_mm.y()}},
                   {"ellipses", ellipses}};
     if (!r.iterations.empty()) {
@@ -464,7 +526,8 @@ int runCommand(const std::vector<std::string>& args) {
                    {"grid", toJsonArray(grid_stimulation)},
                    {"training_noise_free", toJsonArray(train_stimulation)}}},
       {"error_vs_samples", curve_json},
-      {"circle", QJsonObject{{"ok", circle.ok}, {"targets", ev.circle_targets},
+      {"circle", QJsonObject{{"ok", circle.ok},
+                             {"targets", ev.circle_targets},
                              {"duration_s", ev.circle_duration_s},
                              {"mean_path_error_mm", circle.mean_path_error_mm},
                              {"max_path_error_mm", circle.max_path_error_mm},
@@ -475,19 +538,23 @@ int runCommand(const std::vector<std::string>& args) {
       {"stiffness_without_feedback", stiffnessJson(without_fb)},
       {"stiffness_drift_free", stiffnessJson(beyond.drift_free)},
       {"tracking", beyondJson(beyond, project.evaluation)},
-      {"timing", QJsonObject{{"total_s", total_s}, {"babbling_s", babbling_s},
-                             {"simulation_s", tm.simulate_s}, {"training_s", tm.train_s},
-                             {"policy_s", tm.policy_s}, {"evaluation_s", eval_s},
-                             {"median_policy_solve_ms", 1e3 * median(tm.policy_solve_s)},
-                             {"sample_epochs", static_cast<double>(tm.sample_epochs)},
-                             {"minibatch_steps", static_cast<double>(tm.minibatch_steps)},
-                             {"training_sample_epochs_per_s", tm.sample_epochs / std::max(tm.train_s, 1e-9)},
-                             {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9},
-                             {"training_kernels", ForwardModel::trainingKernels()},
-                             {"training_threads", train_threads},
-                             // a wall-clock figure: with the timings, not in "journal"
-                             {"journal_write_s", journal ? journal->write_s() : 0.0},
-                             {"checkpoint_write_s", checkpoints ? checkpoints->write_s() : 0.0}}},
+      {"timing",
+       QJsonObject{{"total_s", total_s},
+                   {"babbling_s", babbling_s},
+                   {"simulation_s", tm.simulate_s},
+                   {"training_s", tm.train_s},
+                   {"policy_s", tm.policy_s},
+                   {"evaluation_s", eval_s},
+                   {"median_policy_solve_ms", 1e3 * median(tm.policy_solve_s)},
+                   {"sample_epochs", static_cast<double>(tm.sample_epochs)},
+                   {"minibatch_steps", static_cast<double>(tm.minibatch_steps)},
+                   {"training_sample_epochs_per_s", tm.sample_epochs / std::max(tm.train_s, 1e-9)},
+                   {"training_gflop_per_s", flop / std::max(tm.train_s, 1e-9) / 1e9},
+                   {"training_kernels", ForwardModel::trainingKernels()},
+                   {"training_threads", train_threads},
+                   // a wall-clock figure: with the timings, not in "journal"
+                   {"journal_write_s", journal ? journal->write_s() : 0.0},
+                   {"checkpoint_write_s", checkpoints ? checkpoints->write_s() : 0.0}}},
       {"journal", QJsonObject{{"file", journal ? kJournalFileName : ""},
                               {"bytes", journal ? static_cast<double>(journal->bytes()) : 0.0},
                               {"replayed_samples", replayed_samples},
@@ -497,14 +564,14 @@ int runCommand(const std::vector<std::string>& args) {
                               {"checkpoint_bytes",
                                checkpoints ? static_cast<double>(checkpoints->bytes()) : 0.0},
                               {"continued_project_dataset", continue_dataset}}},
-      {"paper", QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
-                            {"grid_sd_error_mm", paperGrid(project).sd_mm},
-                            {"circle_error_mm", paper::kCircleErrorMm},
-                            {"drift_with_feedback_mm", QJsonArray{paper::kDriftWithFeedbackMm[0],
-                                                                  paper::kDriftWithFeedbackMm[1]}},
-                            {"drift_without_feedback_mm",
-                             QJsonArray{paper::kDriftWithoutFeedbackMm[0],
-                                        paper::kDriftWithoutFeedbackMm[1]}}}}};
+      {"paper",
+       QJsonObject{{"grid_mean_error_mm", paperGrid(project).mean_mm},
+                   {"grid_sd_error_mm", paperGrid(project).sd_mm},
+                   {"circle_error_mm", paper::kCircleErrorMm},
+                   {"drift_with_feedback_mm",
+                    QJsonArray{paper::kDriftWithFeedbackMm[0], paper::kDriftWithFeedbackMm[1]}},
+                   {"drift_without_feedback_mm", QJsonArray{paper::kDriftWithoutFeedbackMm[0],
+                                                            paper::kDriftWithoutFeedbackMm[1]}}}}};
   if (!method_option.empty()) report.insert("method", QString::fromStdString(method_name));
   if (!files.failures().isEmpty()) {  // say in the report what is missing
     report.insert("status", "incomplete");
@@ -516,19 +583,19 @@ int runCommand(const std::vector<std::string>& args) {
   writeRunManifest(dir, {"run", args, file, train_threads});
 
   const ReachSummary& g = final_eval.grid_summary;
-  std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(), n_samples,
-              failed_samples, static_cast<unsigned long long>(project.seed));
+  std::printf("\nEquilibria run: %s, %d samples (%d excluded), seed %llu\n", project.name.c_str(),
+              n_samples, failed_samples, static_cast<unsigned long long>(project.seed));
   std::printf("%-44s %18s %18s\n", "measure", "ours", "paper");
   const PaperGrid paper_grid = paperGrid(project);
-  std::printf("%-44s %8.2f +- %-7.2f %8.1f +- %-7.1f\n", "grid reaching error (mm)", g.mean_error_mm,
-              g.sd_error_mm, paper_grid.mean_mm, paper_grid.sd_mm);
+  std::printf("%-44s %8.2f +- %-7.2f %8.1f +- %-7.1f\n", "grid reaching error (mm)",
+              g.mean_error_mm, g.sd_error_mm, paper_grid.mean_mm, paper_grid.sd_mm);
   std::printf("%-44s %18.2f %18s\n", "grid max error (mm)", g.max_error_mm, "-");
   std::printf("%-44s %18.3f %18s\n", "grid mean stimulation", g.mean_stimulation, "-");
   std::printf("%-44s %18d %18s\n", "grid solutions with a zero component", g.zero_component_count,
               paper_grid.zero_components);
   for (const BatchPrecision& b : batches)
-    std::printf("  training precision, samples %3d-%3d (%3d noise-free): %6.2f +- %-6.2f mm\n", b.first,
-                b.last - 1, b.count, b.mean_error_mm, b.sd_error_mm);
+    std::printf("  training precision, samples %3d-%3d (%3d noise-free): %6.2f +- %-6.2f mm\n",
+                b.first, b.last - 1, b.count, b.mean_error_mm, b.sd_error_mm);
   if (grid_stimulation.size() == m) {
     std::printf("  mean grid stimulation per muscle:");
     for (int i = 0; i < m; ++i)
@@ -536,30 +603,40 @@ int runCommand(const std::vector<std::string>& args) {
     std::printf("\n");
   }
   if (circle.ok) {
-    std::printf("%-44s %18.2f %18.1f\n", "circle: mean distance from the circle (mm)", circle.mean_path_error_mm,
-                paper::kCircleErrorMm);
-    std::printf("%-44s %18.2f %18s\n", "circle: mean distance to active target (mm)", circle.mean_target_error_mm, "-");
-    std::printf("%-44s %18.2f %18s\n", "circle: same targets held to equilibrium (mm)", circle.static_target_error_mm, "-");
+    std::printf("%-44s %18.2f %18.1f\n", "circle: mean distance from the circle (mm)",
+                circle.mean_path_error_mm, paper::kCircleErrorMm);
+    std::printf("%-44s %18.2f %18s\n", "circle: mean distance to active target (mm)",
+                circle.mean_target_error_mm, "-");
+    std::printf("%-44s %18.2f %18s\n", "circle: same targets held to equilibrium (mm)",
+                circle.static_target_error_mm, "-");
   }
   printBeyondThePaper(beyond, circle);
-  const std::string drift_fb = QString("%1, %2").arg(paper::kDriftWithFeedbackMm[0])
-                                   .arg(paper::kDriftWithFeedbackMm[1]).toStdString();
-  const std::string drift_no_fb = QString("%1, %2").arg(paper::kDriftWithoutFeedbackMm[0])
-                                      .arg(paper::kDriftWithoutFeedbackMm[1]).toStdString();
+  const std::string drift_fb = QString("%1, %2")
+                                   .arg(paper::kDriftWithFeedbackMm[0])
+                                   .arg(paper::kDriftWithFeedbackMm[1])
+                                   .toStdString();
+  const std::string drift_no_fb = QString("%1, %2")
+                                      .arg(paper::kDriftWithoutFeedbackMm[0])
+                                      .arg(paper::kDriftWithoutFeedbackMm[1])
+                                      .toStdString();
   for (const StiffnessRun* r : {&with_fb, &without_fb}) {
     if (!r->ok) continue;
     std::printf("%-44s %8.2f, %-8.2f %18s\n",
-                r->with_feedback ? "nullspace drift with feedback, x, y (mm)" : "nullspace drift without feedback (mm)",
-                r->final_drift_mm.x(), r->final_drift_mm.y(), (r->with_feedback ? drift_fb : drift_no_fb).c_str());
+                r->with_feedback ? "nullspace drift with feedback, x, y (mm)"
+                                 : "nullspace drift without feedback (mm)",
+                r->final_drift_mm.x(), r->final_drift_mm.y(),
+                (r->with_feedback ? drift_fb : drift_no_fb).c_str());
     for (const auto& [k, e] : r->ellipses)
-      std::printf("  stiffness eigenvalues after %3d projections: %7.1f %7.1f N/m (axis %.1f deg)\n", k,
-                  e.eigenvalues_N_per_m[1], e.eigenvalues_N_per_m[0], e.major_axis_angle_rad * 180 / M_PI);
+      std::printf(
+          "  stiffness eigenvalues after %3d projections: %7.1f %7.1f N/m (axis %.1f deg)\n", k,
+          e.eigenvalues_N_per_m[1], e.eigenvalues_N_per_m[0], e.major_axis_angle_rad * 180 / M_PI);
   }
   std::printf("%-44s %18.1f %18s\n", "wall time total (s)", total_s, "-");
-  std::printf("  simulation %.1f s, training %.1f s (%.1f GFLOP/s, %d thread%s), SQP %.1f s (median %.2f ms), evaluation %.1f s\n",
-              tm.simulate_s, tm.train_s, flop / std::max(tm.train_s, 1e-9) / 1e9, train_threads,
-              train_threads == 1 ? "" : "s", tm.policy_s,
-              1e3 * median(tm.policy_solve_s), eval_s);
+  std::printf(
+      "  simulation %.1f s, training %.1f s (%.1f GFLOP/s, %d thread%s), SQP %.1f s (median %.2f "
+      "ms), evaluation %.1f s\n",
+      tm.simulate_s, tm.train_s, flop / std::max(tm.train_s, 1e-9) / 1e9, train_threads,
+      train_threads == 1 ? "" : "s", tm.policy_s, 1e3 * median(tm.policy_solve_s), eval_s);
   std::printf("report: %sreport.json\n", dir.toStdString().c_str());
   if (!files.failures().isEmpty()) {
     files.printFailures("run");
@@ -579,10 +656,13 @@ int reachCommand(const std::vector<std::string>& args) {
   const std::vector<double> t = parseNumberList(target_text, "--target");
   if (t.size() != 2) throw UsageError("--target: expected x,y in metres");
   if (!project.network)
-    throw UsageError(file + ": has no trained network (state.network); run 'equilibria run' first and use its trained-project.json");
+    throw UsageError(file +
+                     ": has no trained network (state.network); run 'equilibria run' first and use "
+                     "its trained-project.json");
   const std::unique_ptr<Plant> plant_ptr = makePlantFromArgs(project, args);
   Plant& plant = *plant_ptr;
-  ForwardModel model = makeForwardModel(plant.info().controlCount(), project.x0_m, project.babbling.model, project.seed);
+  ForwardModel model = makeForwardModel(plant.info().controlCount(), project.x0_m,
+                                        project.babbling.model, project.seed);
   model.setWeights(*project.network);
   const Eigen::Vector2d x_ref(t[0], t[1]);
   const PolicyResult p = solvePolicy(model, x_ref, project.babbling.policy);
@@ -590,7 +670,8 @@ int reachCommand(const std::vector<std::string>& args) {
   const Equilibrium e = settle(plant, p.u, project.babbling.settle);
   std::printf("target:     (%.5f, %.5f) m\n", x_ref.x(), x_ref.y());
   std::printf("u*:         %s  (%s, constraint %s, %.2f ms)\n", vecCsv(p.u).toStdString().c_str(),
-              p.status.c_str(), p.constraint_met ? "met" : "NOT met (unreachable?)", 1e3 * p.solve_time_s);
+              p.status.c_str(), p.constraint_met ? "met" : "NOT met (unreachable?)",
+              1e3 * p.solve_time_s);
   std::printf("predicted:  (%.5f, %.5f) m\n", p.predicted_x[0], p.predicted_x[1]);
   std::printf("reached:    (%.5f, %.5f) m  (%s, error %.2f mm)\n", e.x[0], e.x[1],
               e.usable() ? "settled" : "did not settle", 1e3 * (e.x - x_ref).norm());

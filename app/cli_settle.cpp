@@ -20,14 +20,20 @@
 namespace eq::cli {
 
 const CommandSpec kSettleCommand{
-    "settle", "PROJECT", 1, 1, "settle the plant from rest at u; print the equilibrium",
-    settleCommand, false,
+    "settle",
+    "PROJECT",
+    1,
+    1,
+    "settle the plant from rest at u; print the equilibrium",
+    settleCommand,
+    false,
     {{"--u", "U1,...,UM", "stimulation per muscle in [0, 1] (default: the project's u0)"},
      {"--robot", "HOST:PORT", "use this robot in place of the project's plant"}}};
 
 int settleCommand(const std::vector<std::string>& args) {
   const std::string file = positional(args, {"--u", "--robot"});
-  if (file.empty()) throw UsageError("usage: equilibria settle PROJECT --u u1,...,um [--robot host:port]");
+  if (file.empty())
+    throw UsageError("usage: equilibria settle PROJECT --u u1,...,um [--robot host:port]");
   const Project project = loadProject(file);
   const std::unique_ptr<Plant> plant_ptr = makePlantFromArgs(project, args);
   Plant& plant = *plant_ptr;
@@ -37,19 +43,21 @@ int settleCommand(const std::vector<std::string>& args) {
   if (!u_text.empty()) {
     const std::vector<double> v = parseNumberList(u_text, "--u");
     if (static_cast<int>(v.size()) != m)
-      throw UsageError("--u: expected " + std::to_string(m) + " stimulations (one per muscle), got " +
-                       std::to_string(v.size()));
+      throw UsageError("--u: expected " + std::to_string(m) +
+                       " stimulations (one per muscle), got " + std::to_string(v.size()));
     for (int i = 0; i < m; ++i) {
       if (!(v[i] >= 0.0 && v[i] <= 1.0))
-        throw UsageError("--u: entry " + std::to_string(i + 1) + " (" + plant.info().control_names[i] +
-                         ") = " + std::to_string(v[i]) + " is out of range [0, 1]");
+        throw UsageError("--u: entry " + std::to_string(i + 1) + " (" +
+                         plant.info().control_names[i] + ") = " + std::to_string(v[i]) +
+                         " is out of range [0, 1]");
       u[i] = v[i];
     }
   }
   plant.reset(project.seed);
   const auto t0 = std::chrono::steady_clock::now();
   const Equilibrium e = settle(plant, u, project.babbling.settle);
-  const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const PlantSnapshot s = plant.snapshot();
   std::printf("%s: %s from rest in %.3f s simulated (%.2f ms wall)\n", project.name.c_str(),
               e.usable() ? "settled" : "did NOT settle", e.time_s, wall_ms);
@@ -80,7 +88,8 @@ QJsonObject settleBenchmark(const Project& project, int n) {
     const CvodeStats before = arm ? arm->integratorStats() : CvodeStats{};
     const auto t0 = std::chrono::steady_clock::now();
     const Equilibrium e = settle(plant, u, project.babbling.settle);
-    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    wall_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     const CvodeStats after = arm ? arm->integratorStats() : CvodeStats{};
     sim_s.push_back(e.time_s);
     rhs.push_back(double(after.rhs_evaluations - before.rhs_evaluations));
@@ -100,12 +109,18 @@ QJsonObject settleBenchmark(const Project& project, int n) {
   std::printf("  simulated time per settle: median %.3f s\n", median(sim_s));
   std::printf("  simulated s per wall s:    %.0f\n", total_sim / total_wall);
   if (dynamic_cast<const HumanArmPlant*>(&plant)) {  // CVODE counters exist for the human arm only
-    std::printf("  RHS evaluations / settle:  median %.0f (incl. finite-difference Jacobians)\n", median(rhs));
+    std::printf("  RHS evaluations / settle:  median %.0f (incl. finite-difference Jacobians)\n",
+                median(rhs));
     std::printf("  Jacobian evaluations:      median %.0f\n", median(jac));
   }
-  QJsonObject o{{"benchmark", "settle_from_rest"}, {"settles", n}, {"settled", settled},
-                {"median_wall_ms", med}, {"max_wall_ms", mx}, {"median_sim_s", median(sim_s)},
-                {"sim_s_per_wall_s", total_sim / total_wall}, {"median_rhs_evaluations", median(rhs)},
+  QJsonObject o{{"benchmark", "settle_from_rest"},
+                {"settles", n},
+                {"settled", settled},
+                {"median_wall_ms", med},
+                {"max_wall_ms", mx},
+                {"median_sim_s", median(sim_s)},
+                {"sim_s_per_wall_s", total_sim / total_wall},
+                {"median_rhs_evaluations", median(rhs)},
                 {"median_jacobian_evaluations", median(jac)}};
   return o;
 }

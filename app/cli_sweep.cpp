@@ -25,10 +25,14 @@
 namespace eq::cli {
 
 const CommandSpec kSweepCommand{
-    "sweep", "PROJECT|DIR", 1, 1,
+    "sweep",
+    "PROJECT|DIR",
+    1,
+    1,
     "many runs, one process each, here or on Slurm; DIR --resubmit-failed runs the failed and "
     "missing runs of a sweep again",
-    sweepCommand, false,
+    sweepCommand,
+    false,
     {{"--out", "DIR", "directory of the sweep"},
      {"--vary", "KEY=V1,V2|FROM:TO:STEP", "a setting to vary", OptionSpec::kRepeatable},
      {"--methods", "M1,M2,...", "babbling methods (see run --method)"},
@@ -46,9 +50,14 @@ const CommandSpec kSweepCommand{
      {"--dry-run", nullptr, "write the plan (and the sbatch script), run nothing"},
      {"--resubmit-failed", nullptr, "with DIR: run the failed and missing runs again"}}};
 
-const CommandSpec kSweepTaskCommand{
-    "sweep-task", "DIR", 1, 1, "run (or resume) run I of a sweep (a worker's job)",
-    sweepTaskCommand, false, {{"--index", "I", "the run's index in the sweep plan"}}};
+const CommandSpec kSweepTaskCommand{"sweep-task",
+                                    "DIR",
+                                    1,
+                                    1,
+                                    "run (or resume) run I of a sweep (a worker's job)",
+                                    sweepTaskCommand,
+                                    false,
+                                    {{"--index", "I", "the run's index in the sweep plan"}}};
 namespace {
 
 QString nowIso() { return QDateTime::currentDateTimeUtc().toString(Qt::ISODate); }

@@ -21,12 +21,18 @@
 namespace eq::cli {
 
 const CommandSpec kSweepStatusCommand{
-    "sweep-status", "DIR", 1, 1, "done / running / failed / not started per run of a sweep",
+    "sweep-status",     "DIR", 1, 1, "done / running / failed / not started per run of a sweep",
     sweepStatusCommand, false, {}};
 
 const CommandSpec kCollectCommand{
-    "collect", "DIR", 1, 1, "tables, figures and runs.csv of a (partial) sweep", collectCommand,
-    true, {{"--out", "SUMMARY_DIR", "where to write them (default DIR/collect)"}}};
+    "collect",
+    "DIR",
+    1,
+    1,
+    "tables, figures and runs.csv of a (partial) sweep",
+    collectCommand,
+    true,
+    {{"--out", "SUMMARY_DIR", "where to write them (default DIR/collect)"}}};
 namespace {
 
 std::string directoryArg(const std::vector<std::string>& args, const char* usage) {
@@ -229,8 +235,9 @@ int collectCommand(const std::vector<std::string>& args) {
   }
   // the runs' manifests, recorded in the sweep's own (DIR/manifest.json)
   const SweepManifestSummary manifests = writeSweepManifestOf(plan, dir, status);
-  md += QString("## Manifests\n\n%1 of %2 finished runs have a manifest.json (`equilibria verify "
-                "%3/runs/<id>` re-runs one); recorded with their hashes in %3/manifest.json.%4\n")
+  md += QString(
+            "## Manifests\n\n%1 of %2 finished runs have a manifest.json (`equilibria verify "
+            "%3/runs/<id>` re-runs one); recorded with their hashes in %3/manifest.json.%4\n")
             .arg(manifests.covered)
             .arg(done)
             .arg(dir)
@@ -238,25 +245,25 @@ int collectCommand(const std::vector<std::string>& args) {
                      ? QString()
                      : " Finished without a manifest: " + manifests.missing.join(", ") + ".");
   writeTextFile(out + "/summary.md", md);
-  writeTextFile(out + "/collect.json",
-                QJsonDocument(QJsonObject{{"format", "equilibria-sweep-collect"},
-                                          {"runs", static_cast<int>(plan.runs.size())},
-                                          {"finished", done},
-                                          {"failed", failed_json},
-                                          {"missing", static_cast<int>(missing.size())},
-                                          {"settings", settings_json},
-                                          {"manifests",
-                                           QJsonObject{{"file", dir + "/manifest.json"},
-                                                       {"covered", manifests.covered},
-                                                       {"finished_without",
-                                                        QJsonArray::fromStringList(
-                                                            manifests.missing)}}}})
-                    .toJson());
+  writeTextFile(
+      out + "/collect.json",
+      QJsonDocument(
+          QJsonObject{{"format", "equilibria-sweep-collect"},
+                      {"runs", static_cast<int>(plan.runs.size())},
+                      {"finished", done},
+                      {"failed", failed_json},
+                      {"missing", static_cast<int>(missing.size())},
+                      {"settings", settings_json},
+                      {"manifests", QJsonObject{{"file", dir + "/manifest.json"},
+                                                {"covered", manifests.covered},
+                                                {"finished_without",
+                                                 QJsonArray::fromStringList(manifests.missing)}}}})
+          .toJson());
   std::printf("%s", md.toStdString().c_str());
   std::printf("files: %s/{summary.md,runs.csv,collect.json,setting-*/}\n",
               out.toStdString().c_str());
-  std::printf("manifests: %d of %d finished runs covered, in %s/manifest.json\n",
-              manifests.covered, done, dir.toStdString().c_str());
+  std::printf("manifests: %d of %d finished runs covered, in %s/manifest.json\n", manifests.covered,
+              done, dir.toStdString().c_str());
   if (done < static_cast<int>(plan.runs.size()))
     std::fprintf(stderr,
                  "collect: %zu of %zu runs are missing or failed (listed above); the "

@@ -25,8 +25,10 @@ QJsonObject readManifest(const QString& dir) {
     throw UsageError((dir + "/manifest.json: cannot be read (not a run directory?)").toStdString());
   const QJsonObject m = QJsonDocument::fromJson(f.readAll()).object();
   if (m.value("format").toString() == kSweepManifestFormat)
-    throw UsageError((dir + "/manifest.json: a sweep's manifest; verify one of its runs: "
-                      "equilibria verify " + dir + "/runs/<id>")
+    throw UsageError((dir +
+                      "/manifest.json: a sweep's manifest; verify one of its runs: "
+                      "equilibria verify " +
+                      dir + "/runs/<id>")
                          .toStdString());
   if (m.value("format").toString() != kRunManifestFormat)
     throw UsageError((dir + "/manifest.json: format: not " + kRunManifestFormat).toStdString());
@@ -44,8 +46,9 @@ QString firstDifference(const QString& original, const QString& rerun, const QSt
                         const QString& recorded_sha) {
   if (!QFileInfo::exists(rerun)) return name + ": the re-run did not write it";
   if (manifestFileHash(original) != recorded_sha)
-    return name + ": differs; the original file is gone or was changed after the run, so no "
-                  "line can be named";
+    return name +
+           ": differs; the original file is gone or was changed after the run, so no "
+           "line can be named";
   const QStringList a = fileLines(original), b = fileLines(rerun);
   for (int i = 0; i < std::max(a.size(), b.size()); ++i) {
     const QString la = i < a.size() ? a[i] : "<end of file>";
@@ -69,9 +72,13 @@ std::vector<std::string> jsonStrings(const QJsonArray& a) {
 }  // namespace
 
 const CommandSpec kVerifyCommand{
-    "verify", "RUN_DIR", 1, 1,
+    "verify",
+    "RUN_DIR",
+    1,
+    1,
     "re-run a run or compare from its manifest.json: 'same bits' or the first difference",
-    verifyCommand, false,
+    verifyCommand,
+    false,
     {{"--keep", "DIR", "keep the re-run in DIR (default: a temporary directory)"}}};
 
 int verifyCommand(const std::vector<std::string>& args) {
@@ -99,7 +106,8 @@ int verifyCommand(const std::vector<std::string>& args) {
   if (program.value("git_commit") != self.value("git_commit") ||
       program.value("version") != self.value("version") ||
       program.value("flags") != self.value("flags"))
-    std::fprintf(stderr, "verify: note: recorded by equilibria %s (commit %s, flags %s); this is %s "
+    std::fprintf(stderr,
+                 "verify: note: recorded by equilibria %s (commit %s, flags %s); this is %s "
                  "(commit %s, flags %s): same bits are only promised for the same program\n",
                  qPrintable(program.value("version").toString()),
                  qPrintable(program.value("git_commit").toString()),
@@ -118,8 +126,10 @@ int verifyCommand(const std::vector<std::string>& args) {
   // command line's --samples, --seed and --set are already applied in them)
   QString project_file = project.value("file").toString();
   if (fileSha256(project_file) != project.value("file_sha256").toString()) {
-    std::fprintf(stderr, "verify: %s is gone or changed since the run; using the settings in "
-                 "manifest.json\n", qPrintable(project_file));
+    std::fprintf(stderr,
+                 "verify: %s is gone or changed since the run; using the settings in "
+                 "manifest.json\n",
+                 qPrintable(project_file));
     project_file = tmp.path() + "/project.json";
     writeTextFile(project_file,
                   QString::fromUtf8(QJsonDocument(project.value("effective").toObject()).toJson()));

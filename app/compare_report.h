@@ -23,7 +23,7 @@ struct CompareRun {
   std::uint64_t seed{1};
   QString dir;  // relative to the compare directory
   bool ok{false};
-  std::string failure;  // empty when ok
+  std::string failure;            // empty when ok
   std::vector<CurvePoint> curve;  ///< every evaluate_every samples and at the end
   ReachSummary final_grid;        ///< after the full budget
   int samples{0}, failed_samples{0}, usable_samples{0};
@@ -56,6 +56,5 @@ CompareRun compareRunFromJson(const QJsonObject& run);
 /// The summary's JSON fields (counts, errors in mm, stimulation, zero-component solutions).
 QJsonObject reachSummaryJson(const ReachSummary& s);
 /// Writes `text` to `path` (UTF-8); throws std::runtime_error if it cannot.
-
 
 }  // namespace eq::cli

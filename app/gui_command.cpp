@@ -22,15 +22,17 @@
 
 namespace eq::cli {
 
-bool displayAvailable() {
-  return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
-}
+bool displayAvailable() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY"); }
 
 const CommandSpec kGuiCommand{
-    "gui", "[PROJECT]", 0, 1,
+    "gui",
+    "[PROJECT]",
+    0,
+    1,
     "the desktop workbench (default: projects/human-arm.json); --screenshot runs a short tour "
     "and saves a PNG, no display needed",
-    guiCommand, true,
+    guiCommand,
+    true,
     {{"--screenshot", "FILE.png", "run a short scripted tour and save it"},
      {"--steps", "N", "steps of the tour"},
      {"--size", "WxH", "window size of the screenshot"},
@@ -48,15 +50,16 @@ int guiCommand(const std::vector<std::string>&) {
 bool guiAvailable() { return true; }
 
 int guiCommand(const std::vector<std::string>& args) {
-  const std::vector<std::string> value_options{"--screenshot", "--steps", "--size", "--hold",
-                                               "--panels", "--shots", "--shot-prefix"};
+  const std::vector<std::string> value_options{"--screenshot", "--steps", "--size",       "--hold",
+                                               "--panels",     "--shots", "--shot-prefix"};
   std::string file = positional(args, value_options);
   const std::string screenshot = optionValue(args, "--screenshot");
   const std::string steps_text = optionValue(args, "--steps");
   const std::string size_text = optionValue(args, "--size");
   if (screenshot.empty() && !displayAvailable() && QGuiApplication::platformName() == "offscreen")
-    throw UsageError("no display (DISPLAY / WAYLAND_DISPLAY unset): the workbench needs one; "
-                     "use --screenshot FILE to render it offscreen");
+    throw UsageError(
+        "no display (DISPLAY / WAYLAND_DISPLAY unset): the workbench needs one; "
+        "use --screenshot FILE to render it offscreen");
   QCoreApplication::setOrganizationName("Equilibria");
   QCoreApplication::setApplicationName("Equilibria");
   QCoreApplication::setApplicationVersion(EQ_VERSION);

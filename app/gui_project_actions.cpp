@@ -35,9 +35,9 @@ void MainWindow::openProject(const QString& path) {
 
 void MainWindow::newFromTemplate(const QString& template_path) {
   const bool asked = dirty_ && prompt_on_close_;
-  if (asked &&
-      QMessageBox::question(this, tr("Unsaved changes"),
-                            tr("Discard the unsaved changes of %1?").arg(project_name_)) != QMessageBox::Yes)
+  if (asked && QMessageBox::question(this, tr("Unsaved changes"),
+                                     tr("Discard the unsaved changes of %1?").arg(project_name_)) !=
+                   QMessageBox::Yes)
     return;
   host_->cancel();
   leaveSession(asked);
@@ -45,17 +45,18 @@ void MainWindow::newFromTemplate(const QString& template_path) {
   host_->openProject(template_path);
 }
 
-void MainWindow::saveProjectAs(const QString& path) { host_->saveProject(QFileInfo(path).absoluteFilePath()); }
+void MainWindow::saveProjectAs(const QString& path) {
+  host_->saveProject(QFileInfo(path).absoluteFilePath());
+}
 
 void MainWindow::openDialog() {
   const bool asked = dirty_ && prompt_on_close_;
-  if (asked &&
-      QMessageBox::question(this, tr("Unsaved changes"),
-                            tr("Discard the unsaved changes of %1?").arg(project_name_)) != QMessageBox::Yes)
+  if (asked && QMessageBox::question(this, tr("Unsaved changes"),
+                                     tr("Discard the unsaved changes of %1?").arg(project_name_)) !=
+                   QMessageBox::Yes)
     return;
   const QString dir = path_.isEmpty() ? projectsDir() : QFileInfo(path_).absolutePath();
-  const QString path =
-      QFileDialog::getOpenFileName(this, tr("Open project"), dir, tr(kOpenFilter));
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open project"), dir, tr(kOpenFilter));
   if (path.isEmpty()) return;
   leaveSession(asked);
   openProject(path);
@@ -68,10 +69,10 @@ void MainWindow::leaveSession(bool discarded) {
 
 void MainWindow::offerRecovery(const RecoveryOffer& offer) {
   const QString file = QFileInfo(offer.project_path).fileName();
-  auto* box = new QMessageBox(QMessageBox::Question, tr("Recover the interrupted session?"),
-                              tr("The last session of %1 was interrupted before it was saved.")
-                                  .arg(file),
-                              QMessageBox::NoButton, this);
+  auto* box =
+      new QMessageBox(QMessageBox::Question, tr("Recover the interrupted session?"),
+                      tr("The last session of %1 was interrupted before it was saved.").arg(file),
+                      QMessageBox::NoButton, this);
   box->setObjectName("recovery");
   const QString saved = offer.project_samples == 0
                             ? tr("the saved project has none")
@@ -81,7 +82,8 @@ void MainWindow::offerRecovery(const RecoveryOffer& offer) {
          "Recover replays the journal: the dataset, the network and the error curve as they were "
          "(this retrains on every sample, as the session did). Open the saved project keeps the "
          "journal aside as a .declined file.")
-          .arg(offer.journal_samples).arg(saved)
+          .arg(offer.journal_samples)
+          .arg(saved)
           .arg(QDateTime::fromString(offer.journal_time, Qt::ISODate)
                    .toString("yyyy-MM-dd HH:mm:ss")));
   box->setDetailedText(tr("Journal: %1").arg(offer.journal_path));
@@ -129,8 +131,9 @@ void MainWindow::updateRecentMenu() {
   const QStringList recent = QSettings().value("recentFiles").toStringList();
   for (int i = 0; i < recent.size(); ++i) {
     const QString path = recent[i];
-    QAction* a = recent_menu_->addAction(QString("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()), this,
-                                         [this, path] { openProject(path); });
+    QAction* a =
+        recent_menu_->addAction(QString("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()), this,
+                                [this, path] { openProject(path); });
     a->setToolTip(path);
     a->setStatusTip(path);
   }
@@ -197,7 +200,8 @@ void MainWindow::showManual() {
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (dirty_ && prompt_on_close_ && !close_after_save_) {
     const auto answer = QMessageBox::question(
-        this, tr("Unsaved changes"), tr("Save the changes to %1 before closing?").arg(project_name_),
+        this, tr("Unsaved changes"),
+        tr("Save the changes to %1 before closing?").arg(project_name_),
         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
     if (answer == QMessageBox::Cancel) return event->ignore();
     if (answer == QMessageBox::Save) {

@@ -99,8 +99,10 @@ ScreenshotTour::ScreenshotTour(MainWindow* window, QString png_path, int steps, 
   connect(w, &SessionWorker::failed, this, [this](const QString& message) {
     if (stage_ != Stage::Circle && stage_ != Stage::Stiffness) return;
     std::fprintf(stderr, "screenshot: %s\n", message.toLocal8Bit().constData());
-    if (stage_ == Stage::Circle) startStiffness();
-    else shoot();
+    if (stage_ == Stage::Circle)
+      startStiffness();
+    else
+      shoot();
   });
   if (auto* plot = window->findChild<StiffnessEllipsePlot*>())
     connect(plot, &StiffnessEllipsePlot::referencesPlayed, this, [this] {
@@ -164,7 +166,8 @@ void ScreenshotTour::shoot() {
   watchdog_.stop();
   const QPixmap shot = window_->grab();
   if (shot.save(path_)) {
-    std::printf("screenshot: %s (%dx%d)\n", path_.toLocal8Bit().constData(), shot.width(), shot.height());
+    std::printf("screenshot: %s (%dx%d)\n", path_.toLocal8Bit().constData(), shot.width(),
+                shot.height());
     result_ = complete ? 0 : 1;
   } else {
     std::fprintf(stderr, "screenshot: cannot write %s\n", path_.toLocal8Bit().constData());

@@ -54,7 +54,15 @@ class ScreenshotTour : public QObject {
   int steps_;
   double hold_s_;
   enum class Stage {
-    Loading, Babbling, Evaluating, Reaching, Cocontraction, Stiffen, Circle, Stiffness, Done
+    Loading,
+    Babbling,
+    Evaluating,
+    Reaching,
+    Cocontraction,
+    Stiffen,
+    Circle,
+    Stiffness,
+    Done
   };
   Stage stage_{Stage::Loading};
   bool saw_busy_{false};

@@ -87,9 +87,13 @@ void MainWindow::connectViews() {
   connect(player_, &ReachPlayer::frame, arm_, &ArmView::setSnapshot);
   connect(player_, &ReachPlayer::phaseShown, this, [this](const ReachPhase& p) {
     reach_->addPhase(p);
-    bars_->setStimulation({}, p.u, p.index == 0 ? tr("policy u") : tr("u after feedback %1").arg(p.index));
-    statusBar()->showMessage(tr("%1: hand error %2 mm").arg(p.index == 0 ? tr("policy") : tr("feedback step %1").arg(p.index))
-                                 .arg(1e3 * p.error_m, 0, 'f', 2), 5000);
+    bars_->setStimulation({}, p.u,
+                          p.index == 0 ? tr("policy u") : tr("u after feedback %1").arg(p.index));
+    statusBar()->showMessage(
+        tr("%1: hand error %2 mm")
+            .arg(p.index == 0 ? tr("policy") : tr("feedback step %1").arg(p.index))
+            .arg(1e3 * p.error_m, 0, 'f', 2),
+        5000);
     if (p.last) emit reachShown(p);
   });
   connect(reach_, &ReachPanel::playbackSpeedChanged, player_, &ReachPlayer::setSpeed);
@@ -100,8 +104,12 @@ void MainWindow::connectViews() {
               arm_->addStiffnessEllipse(ellipse_center_m_, k.stiffness_N_per_m, label,
                                         ellipse_m_per_N_per_m_);
           });
-  connect(arm_, &ArmView::targetClicked, this, [this](QPointF x) { reachTo({x.x(), x.y()}, true); });
-  connect(arm_, &ArmView::targetDragged, this, [this](QPointF x) { reachTo({x.x(), x.y()}, false); });
+  connect(arm_, &ArmView::targetClicked, this, [this](QPointF x) {
+    reachTo({x.x(), x.y()}, true);
+  });
+  connect(arm_, &ArmView::targetDragged, this, [this](QPointF x) {
+    reachTo({x.x(), x.y()}, false);
+  });
   connect(cocontraction_, &CocontractionPanel::nullspaceRequested, this,
           [this](const NullspaceRequest& r) { host_->nullspace(r); });
   // parameters: every accepted edit is an undoable command
@@ -109,8 +117,9 @@ void MainWindow::connectViews() {
           [this](const QString& key, const QJsonValue& old_value, const QJsonValue& new_value) {
             undo_->push(new SettingCommand(host_, key, old_value, new_value));
           });
-  connect(params_, &ParameterPanel::editRefused, this,
-          [this](const QString& message) { statusBar()->showMessage(tr("refused: %1").arg(message), 10000); });
+  connect(params_, &ParameterPanel::editRefused, this, [this](const QString& message) {
+    statusBar()->showMessage(tr("refused: %1").arg(message), 10000);
+  });
   // run controls
   connect(run_, &RunControls::stepRequested, this, [this] { host_->step(); });
   connect(run_, &RunControls::runRequested, this, [this](int n) { host_->runSteps(n); });
@@ -122,7 +131,8 @@ void MainWindow::connectViews() {
   // every plot exports from its context menu
   for (EqPlot* p : std::initializer_list<EqPlot*>{workspace_, error_, histogram_, bars_, scatter_,
                                                   stiffness_, comparison_})
-    connect(p, &EqPlot::exportRequested, this, [this, p](const QString& format) { exportPlot(p, format); });
+    connect(p, &EqPlot::exportRequested, this,
+            [this, p](const QString& format) { exportPlot(p, format); });
 }
 
 void MainWindow::reachTo(const Eigen::Vector2d& x, bool clear) {
@@ -185,7 +195,7 @@ void MainWindow::showSession(const SessionSnapshot& s) {
   run_->setSamples(samples_, budget_);
   reach_->setModelState(samples_, history_dependent_plant_);
   updateEvaluationActions(s.settings);
-  if (!s.after_reset) undo_->clear();  // a reset keeps the edits undoable
+  if (!s.after_reset) undo_->clear();     // a reset keeps the edits undoable
   dirty_ = s.after_reset || s.recovered;  // a recovered session is not saved yet
   updateTitle();  // the file's name, also when the modified flag did not change
   // a first-time user: what to do first
@@ -194,8 +204,12 @@ void MainWindow::showSession(const SessionSnapshot& s) {
                                 "reach. Help > Manual (F1).")
                            : tr("Click in the arm view to reach; drag for a sequence.");
   arm_->setHint(hint);
-  statusBar()->showMessage(tr("%1: %2 samples, x0 = (%3, %4) m").arg(project_name_).arg(samples_)
-                               .arg(s.x0_m.x(), 0, 'f', 3).arg(s.x0_m.y(), 0, 'f', 3), 8000);
+  statusBar()->showMessage(tr("%1: %2 samples, x0 = (%3, %4) m")
+                               .arg(project_name_)
+                               .arg(samples_)
+                               .arg(s.x0_m.x(), 0, 'f', 3)
+                               .arg(s.x0_m.y(), 0, 'f', 3),
+                           8000);
   emit sessionReady();
 }
 
@@ -254,8 +268,9 @@ void MainWindow::showNullspace(const NullspaceState& s) {
     bars_->setStimulation({}, s.u, tr("u after %1 projections").arg(s.projections));
   }
   if (s.hasStiffness() && caveat.isEmpty())
-    stiffness_->setCurrent(*s.stiffness, s.projections == 0 ? tr("at the reached posture")
-                                                           : tr("after %1 projections").arg(s.projections));
+    stiffness_->setCurrent(*s.stiffness, s.projections == 0
+                                             ? tr("at the reached posture")
+                                             : tr("after %1 projections").arg(s.projections));
 }
 
 QString MainWindow::stiffnessCaveat(const StiffnessResult& k) const {
@@ -264,13 +279,13 @@ QString MainWindow::stiffnessCaveat(const StiffnessResult& k) const {
   constexpr double kMaxEigenvalueRatio = 100.0;
   if (reach_->modelUntrained())
     return tr("No stiffness shown: the model is untrained (babble first).");
-  if (!last_reach_settled_)
-    return tr("No stiffness shown: the arm did not settle at this target.");
+  if (!last_reach_settled_) return tr("No stiffness shown: the arm did not settle at this target.");
   const double soft = k.eigenvalues_N_per_m[0], stiff = k.eigenvalues_N_per_m[1];
   if (soft <= 0) return tr("No stiffness shown: this posture is not a stable equilibrium.");
   if (stiff > kMaxEigenvalueRatio * soft)
     return tr("No stiffness shown: one direction is %1 times stiffer than the other; the arm is "
-              "probably held by a joint limit.").arg(stiff / soft, 0, 'f', 0);
+              "probably held by a joint limit.")
+        .arg(stiff / soft, 0, 'f', 0);
   return {};
 }
 
@@ -289,7 +304,9 @@ void MainWindow::confirmReset() {
     const auto answer = QMessageBox::question(
         this, tr("Reset the learner"),
         tr("Drop the dataset (%1 samples)%2 and the network, and start again from u0?\n\n"
-           "This cannot be undone; save first to keep them.").arg(samples_).arg(paused),
+           "This cannot be undone; save first to keep them.")
+            .arg(samples_)
+            .arg(paused),
         QMessageBox::Reset | QMessageBox::Cancel, QMessageBox::Cancel);
     if (answer != QMessageBox::Reset) return;
   }
@@ -301,11 +318,21 @@ void MainWindow::cancelWithMessage() {
   QString what;
   switch (status_.activity) {
     case RunStatus::Activity::Babbling:
-    case RunStatus::Activity::Paused: what = tr("babbling cancelled at %1 samples").arg(samples_); break;
-    case RunStatus::Activity::Evaluating: what = tr("evaluation cancelled"); break;
-    case RunStatus::Activity::Reaching: what = tr("reach cancelled"); break;
-    case RunStatus::Activity::Nullspace: what = tr("co-contraction cancelled"); break;
-    default: what = tr("cancelled"); break;
+    case RunStatus::Activity::Paused:
+      what = tr("babbling cancelled at %1 samples").arg(samples_);
+      break;
+    case RunStatus::Activity::Evaluating:
+      what = tr("evaluation cancelled");
+      break;
+    case RunStatus::Activity::Reaching:
+      what = tr("reach cancelled");
+      break;
+    case RunStatus::Activity::Nullspace:
+      what = tr("co-contraction cancelled");
+      break;
+    default:
+      what = tr("cancelled");
+      break;
   }
   host_->cancel();
   statusBar()->showMessage(what, 8000);
@@ -316,11 +343,12 @@ void MainWindow::updateEvaluationActions(const Project& settings) {
   const EvaluationConfig& e = settings.evaluation;
   circle_action_->setEnabled(e.circle_enabled);
   stiffness_action_->setEnabled(e.stiffness_enabled);
-  circle_action_->setStatusTip(e.circle_enabled ? tr("Follow a circle around x0 (paper Fig. 4b)")
-                                                : tr("Off in this project (evaluation.circle_enabled)"));
-  stiffness_action_->setStatusTip(e.stiffness_enabled
-                                      ? tr("Nullspace projections with and without feedback (Fig. 7)")
-                                      : tr("Off in this project (evaluation.stiffness_enabled)"));
+  circle_action_->setStatusTip(e.circle_enabled
+                                   ? tr("Follow a circle around x0 (paper Fig. 4b)")
+                                   : tr("Off in this project (evaluation.circle_enabled)"));
+  stiffness_action_->setStatusTip(
+      e.stiffness_enabled ? tr("Nullspace projections with and without feedback (Fig. 7)")
+                          : tr("Off in this project (evaluation.stiffness_enabled)"));
 }
 
 void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
@@ -332,8 +360,12 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       workspace_->setGridResult(e.grid);
       const ReachSummary& g = e.grid.summary;
       statusBar()->showMessage(tr("grid at %1 samples: %2 ± %3 mm (max %4 mm), mean u %5")
-                                   .arg(e.samples).arg(g.mean_error_mm, 0, 'f', 2).arg(g.sd_error_mm, 0, 'f', 2)
-                                   .arg(g.max_error_mm, 0, 'f', 2).arg(g.mean_stimulation, 0, 'f', 3), 10000);
+                                   .arg(e.samples)
+                                   .arg(g.mean_error_mm, 0, 'f', 2)
+                                   .arg(g.sd_error_mm, 0, 'f', 2)
+                                   .arg(g.max_error_mm, 0, 'f', 2)
+                                   .arg(g.mean_stimulation, 0, 'f', 3),
+                               10000);
       break;
     }
     case EvaluationSnapshot::Kind::Circle:
@@ -343,21 +375,25 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
                      e.circle_frame_times_s, e.circle_frames);
       statusBar()->showMessage(tr("circle: mean distance from the circle %1 mm (paper: %2 mm)")
                                    .arg(e.circle.mean_path_error_mm, 0, 'f', 2)
-                                   .arg(paper::kCircleErrorMm), 10000);
+                                   .arg(paper::kCircleErrorMm),
+                               10000);
       break;
     case EvaluationSnapshot::Kind::Compare: {
       comparison_->setResults(e.methods);
       comparison_dock_->raise();
       QStringList parts;
       for (const MethodResult& m : e.methods)
-        parts << QString("%1 %2 mm").arg(QString::fromStdString(m.name))
+        parts << QString("%1 %2 mm")
+                     .arg(QString::fromStdString(m.name))
                      .arg(m.ok ? QString::number(m.grid.mean_error_mm, 'f', 1) : tr("failed"));
-      statusBar()->showMessage(tr("comparison after %1 samples: %2").arg(e.samples).arg(parts.join(", ")), 20000);
+      statusBar()->showMessage(
+          tr("comparison after %1 samples: %2").arg(e.samples).arg(parts.join(", ")), 20000);
       break;
     }
     case EvaluationSnapshot::Kind::Stiffness: {
       std::vector<std::pair<QString, StiffnessResult>> refs;
-      for (const auto& [k, r] : e.with_feedback.ellipses) refs.emplace_back(tr("%1 projections").arg(k), r);
+      for (const auto& [k, r] : e.with_feedback.ellipses)
+        refs.emplace_back(tr("%1 projections").arg(k), r);
       stiffness_->setCurrent({}, tr("stiffness modulation with feedback (paper Fig. 7a)"));
       // the arm view draws the same ellipses at the target, the stiffest 8 cm across its major
       // half-axis: the arm is about 0.6 m long, a smaller one would hide under the hand
@@ -368,27 +404,34 @@ void MainWindow::showEvaluation(const EvaluationSnapshot& e) {
       // (no target crosshair: its "hand N mm away" would be the run without feedback's drift)
       ellipse_center_m_ = settings_.evaluation.stiffness.x_ref_m;
       stiffness_->playReferences(refs);  // one batch of projections after the other
-      statusBar()->showMessage(tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: %3-%4 vs %5-%6)")
-                                   .arg(e.with_feedback.max_drift_mm, 0, 'f', 2)
-                                   .arg(e.without_feedback.max_drift_mm, 0, 'f', 2)
-                                   .arg(paper::kDriftWithFeedbackMm[0])
-                                   .arg(paper::kDriftWithFeedbackMm[1])
-                                   .arg(paper::kDriftWithoutFeedbackMm[0])
-                                   .arg(paper::kDriftWithoutFeedbackMm[1]), 15000);
+      statusBar()->showMessage(
+          tr("stiffness: hand drift %1 mm with feedback, %2 mm without (paper: %3-%4 vs %5-%6)")
+              .arg(e.with_feedback.max_drift_mm, 0, 'f', 2)
+              .arg(e.without_feedback.max_drift_mm, 0, 'f', 2)
+              .arg(paper::kDriftWithFeedbackMm[0])
+              .arg(paper::kDriftWithFeedbackMm[1])
+              .arg(paper::kDriftWithoutFeedbackMm[0])
+              .arg(paper::kDriftWithoutFeedbackMm[1]),
+          15000);
       break;
     }
   }
 }
 
 void MainWindow::exportPlot(EqPlot* plot, const QString& format) {
-  const QString filter = format == "csv" ? tr("CSV (*.csv)") : format == "pdf" ? tr("PDF (*.pdf)") : tr("PNG (*.png)");
+  const QString filter = format == "csv"   ? tr("CSV (*.csv)")
+                         : format == "pdf" ? tr("PDF (*.pdf)")
+                                           : tr("PNG (*.png)");
   const QString name = plot->title().toLower().replace(' ', '-') + "." + format;
-  QString path = QFileDialog::getSaveFileName(this, tr("Export %1").arg(plot->title()), name, filter);
+  QString path =
+      QFileDialog::getSaveFileName(this, tr("Export %1").arg(plot->title()), name, filter);
   if (path.isEmpty()) return;
   if (!path.endsWith("." + format)) path += "." + format;
   QString error;
-  if (eq::exportPlot(*plot, path, &error)) statusBar()->showMessage(tr("exported %1").arg(path), 5000);
-  else showError(tr("Export failed"), error);
+  if (eq::exportPlot(*plot, path, &error))
+    statusBar()->showMessage(tr("exported %1").arg(path), 5000);
+  else
+    showError(tr("Export failed"), error);
 }
 
 }  // namespace eq

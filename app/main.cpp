@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   const eq::cli::CommandSpec* found = eq::cli::findCommand(command);
   const bool help = command == "help" || command == "--help" || command == "-h";
   if (!found && !help) {
-    std::fprintf(stderr, "equilibria: unknown command '%s' (try 'equilibria help')\n", command.c_str());
+    std::fprintf(stderr, "equilibria: unknown command '%s' (try 'equilibria help')\n",
+                 command.c_str());
     return 2;
   }
   std::unique_ptr<QCoreApplication> app =

@@ -73,9 +73,10 @@ MainWindow::~MainWindow() { host_->shutdown(); }
 QString MainWindow::projectsDir() {
   // next to the executable (build tree or installed), then the source tree
   const QString exe = QCoreApplication::applicationDirPath();
-  const QStringList candidates{qEnvironmentVariable("EQ_PROJECTS_DIR"), exe + "/../../projects",
-                               exe + "/../share/equilibria/projects", exe + "/../projects",
-                               QStringLiteral(EQ_SOURCE_PROJECTS_DIR), QDir::currentPath() + "/projects"};
+  const QStringList candidates{
+      qEnvironmentVariable("EQ_PROJECTS_DIR"), exe + "/../../projects",
+      exe + "/../share/equilibria/projects",   exe + "/../projects",
+      QStringLiteral(EQ_SOURCE_PROJECTS_DIR),  QDir::currentPath() + "/projects"};
   for (const QString& c : candidates)
     if (!c.isEmpty() && QFileInfo::exists(c + "/human-arm.json")) return QDir(c).canonicalPath();
   return QDir::currentPath() + "/projects";
@@ -124,7 +125,8 @@ void MainWindow::createDocks() {
   QDockWidget* reach = addDock(scrolled(reach_), tr("Reach"), "dock_reach", Qt::LeftDockWidgetArea);
   QDockWidget* cc = addDock(scrolled(cocontraction_), tr("Co-contraction"), "dock_cocontraction",
                             Qt::LeftDockWidgetArea);
-  QDockWidget* params = addDock(scrolled(params_), tr("Parameters"), "dock_parameters", Qt::LeftDockWidgetArea);
+  QDockWidget* params =
+      addDock(scrolled(params_), tr("Parameters"), "dock_parameters", Qt::LeftDockWidgetArea);
   QDockWidget* history = addDock(history_, tr("History"), "dock_history", Qt::LeftDockWidgetArea);
   setTabPosition(Qt::LeftDockWidgetArea, QTabWidget::North);
   tabifyDockWidget(run, params);
@@ -133,28 +135,36 @@ void MainWindow::createDocks() {
   run->raise();
   reach->raise();
   // Help > What's this: one or two sentences per panel (the manual has the rest)
-  arm_->setWhatsThis(tr("The arm at its current equilibrium, muscles coloured by activation. "
-                        "Click to reach a target; drag for a sequence."));
-  run_->setWhatsThis(tr("Goal-directed babbling: each sample reaches a training target with the "
-                        "policy plus exploration noise, stores (u, x) and retrains the model."));
-  reach_->setWhatsThis(tr("How a clicked target is reached: the policy (eq. 4), then feedback "
-                          "steps through the model's muscle Jacobian (eq. 8)."));
-  cocontraction_->setWhatsThis(tr("Stiffen the arm without moving the hand: steps in the "
-                                  "nullspace of the muscle Jacobian (eq. 14)."));
+  arm_->setWhatsThis(
+      tr("The arm at its current equilibrium, muscles coloured by activation. "
+         "Click to reach a target; drag for a sequence."));
+  run_->setWhatsThis(
+      tr("Goal-directed babbling: each sample reaches a training target with the "
+         "policy plus exploration noise, stores (u, x) and retrains the model."));
+  reach_->setWhatsThis(
+      tr("How a clicked target is reached: the policy (eq. 4), then feedback "
+         "steps through the model's muscle Jacobian (eq. 8)."));
+  cocontraction_->setWhatsThis(
+      tr("Stiffen the arm without moving the hand: steps in the "
+         "nullspace of the muscle Jacobian (eq. 14)."));
   params_->setWhatsThis(tr("The project's settings; each field's tooltip gives its range."));
   history_->setWhatsThis(tr("Evaluations, setting edits and resets, with the sample count."));
   QDockWidget* ws = addDock(workspace_, tr("Workspace"), "dock_workspace", Qt::RightDockWidgetArea);
   QDockWidget* err = addDock(error_, tr("Error curve"), "dock_error", Qt::RightDockWidgetArea);
-  QDockWidget* sc = addDock(scatter_, tr("Flexor vs extensor"), "dock_scatter", Qt::RightDockWidgetArea);
-  QDockWidget* hist = addDock(histogram_, tr("Stimulation histograms"), "dock_histogram", Qt::RightDockWidgetArea);
+  QDockWidget* sc =
+      addDock(scatter_, tr("Flexor vs extensor"), "dock_scatter", Qt::RightDockWidgetArea);
+  QDockWidget* hist =
+      addDock(histogram_, tr("Stimulation histograms"), "dock_histogram", Qt::RightDockWidgetArea);
   splitDockWidget(ws, err, Qt::Horizontal);
   splitDockWidget(ws, sc, Qt::Vertical);
   splitDockWidget(err, hist, Qt::Vertical);
-  comparison_dock_ = addDock(comparison_, tr("Comparison"), "dock_comparison", Qt::RightDockWidgetArea);
+  comparison_dock_ =
+      addDock(comparison_, tr("Comparison"), "dock_comparison", Qt::RightDockWidgetArea);
   tabifyDockWidget(err, comparison_dock_);
   err->raise();
   QDockWidget* bars = addDock(bars_, tr("Current u"), "dock_bars", Qt::BottomDockWidgetArea);
-  QDockWidget* st = addDock(stiffness_, tr("Stiffness"), "dock_stiffness", Qt::BottomDockWidgetArea);
+  QDockWidget* st =
+      addDock(stiffness_, tr("Stiffness"), "dock_stiffness", Qt::BottomDockWidgetArea);
   splitDockWidget(bars, st, Qt::Horizontal);
   resizeDocks({run, ws, err}, {390, 310, 310}, Qt::Horizontal);
   resizeDocks({run, reach}, {520, 420}, Qt::Vertical);
@@ -202,18 +212,21 @@ void MainWindow::createActions() {
   }
 
   QMenu* evaluate = menuBar()->addMenu(tr("E&valuate"));
-  evaluate->addAction(tr("&Grid reaching"), this, [this] { host_->evaluateGrid(); }, Qt::CTRL | Qt::Key_G);
-  circle_action_ = evaluate->addAction(tr("&Circle following"), this,
-                                       [this] { host_->evaluateCircle(); }, Qt::CTRL | Qt::Key_L);
-  stiffness_action_ = evaluate->addAction(tr("&Stiffness modulation"), this,
-                                          [this] { host_->evaluateStiffness(); },
-                                          Qt::CTRL | Qt::Key_K);
+  evaluate->addAction(
+      tr("&Grid reaching"), this, [this] { host_->evaluateGrid(); }, Qt::CTRL | Qt::Key_G);
+  circle_action_ = evaluate->addAction(
+      tr("&Circle following"), this, [this] { host_->evaluateCircle(); }, Qt::CTRL | Qt::Key_L);
+  stiffness_action_ = evaluate->addAction(
+      tr("&Stiffness modulation"), this, [this] { host_->evaluateStiffness(); },
+      Qt::CTRL | Qt::Key_K);
   evaluate->addSeparator();
-  QAction* compare = evaluate->addAction(tr("Compare &methods (Fig. 6)"), this,
-                                         [this] { host_->compareMethods(); }, Qt::CTRL | Qt::Key_M);
-  compare->setStatusTip(tr("Babble every method (ours, distal teacher, weighted inverse, uniform, "
-                           "lambda = 0, no noise) with this project's budget, then evaluate each on "
-                           "the grid; Esc cancels. 'equilibria compare' does it with several seeds."));
+  QAction* compare = evaluate->addAction(
+      tr("Compare &methods (Fig. 6)"), this, [this] { host_->compareMethods(); },
+      Qt::CTRL | Qt::Key_M);
+  compare->setStatusTip(
+      tr("Babble every method (ours, distal teacher, weighted inverse, uniform, "
+         "lambda = 0, no noise) with this project's budget, then evaluate each on "
+         "the grid; Esc cancels. 'equilibria compare' does it with several seeds."));
 
   view_menu_ = menuBar()->addMenu(tr("&View"));
   QAction* rest = view_menu_->addAction(tr("Show &rest posture"));

@@ -159,8 +159,8 @@ class MainWindow : public QMainWindow {
   QAction* stiffness_action_{nullptr};
   QByteArray default_layout_;
 
-  QString path_;               ///< file of the open project (empty: untitled)
-  QString sweep_dir_;          ///< the sweep shown in the comparison view (empty: none)
+  QString path_;       ///< file of the open project (empty: untitled)
+  QString sweep_dir_;  ///< the sweep shown in the comparison view (empty: none)
   QString project_name_;
   Project settings_;
   QString plant_kind_;
@@ -172,9 +172,9 @@ class MainWindow : public QMainWindow {
   QString last_error_;
   RunStatus status_;
   int samples_{0}, budget_{0};
-  bool last_reach_settled_{true};  ///< the last phase of the last reach settled
+  bool last_reach_settled_{true};        ///< the last phase of the last reach settled
   bool history_dependent_plant_{false};  ///< hysteresis or sensor noise (not the human arm)
-  double ellipse_m_per_N_per_m_{0.0};  ///< scale of the stiffness evaluation in the arm view
+  double ellipse_m_per_N_per_m_{0.0};    ///< scale of the stiffness evaluation in the arm view
   Eigen::Vector2d ellipse_center_m_{Eigen::Vector2d::Zero()};
   StepSnapshot pending_step_;
   bool has_pending_step_{false};

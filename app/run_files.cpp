@@ -56,8 +56,14 @@ QString datasetCsv(const Dataset& dataset, int m) {
                ",x_m,y_m,x_ref_m,y_ref_m,usable,noisy,settle_time_s\n";
   for (size_t i = 0; i < dataset.samples.size(); ++i) {
     const Sample& s = dataset.samples[i];
-    ds += QString("%1,%2,%3,%4,%5,%6,%7,%8\n").arg(i).arg(vecCsv(s.u)).arg(vecCsv(s.u_policy))
-              .arg(vecCsv(s.x)).arg(vecCsv(s.x_ref)).arg(s.usable ? 1 : 0).arg(s.noisy ? 1 : 0)
+    ds += QString("%1,%2,%3,%4,%5,%6,%7,%8\n")
+              .arg(i)
+              .arg(vecCsv(s.u))
+              .arg(vecCsv(s.u_policy))
+              .arg(vecCsv(s.x))
+              .arg(vecCsv(s.x_ref))
+              .arg(s.usable ? 1 : 0)
+              .arg(s.noisy ? 1 : 0)
               .arg(s.settle_time_s);
   }
   return ds;
@@ -67,8 +73,13 @@ QString gridCsv(const std::vector<ReachResult>& reaches, int m) {
   QString gc = "order,x_ref_m,y_ref_m,x_m,y_m,error_mm,settled," + csvHeader("u", m) + "\n";
   for (size_t i = 0; i < reaches.size(); ++i) {
     const ReachResult& r = reaches[i];
-    gc += QString("%1,%2,%3,%4,%5,%6\n").arg(i).arg(vecCsv(r.x_ref)).arg(vecCsv(r.x))
-              .arg(1e3 * r.error_m).arg(r.settled ? 1 : 0).arg(vecCsv(r.u));
+    gc += QString("%1,%2,%3,%4,%5,%6\n")
+              .arg(i)
+              .arg(vecCsv(r.x_ref))
+              .arg(vecCsv(r.x))
+              .arg(1e3 * r.error_m)
+              .arg(r.settled ? 1 : 0)
+              .arg(vecCsv(r.u));
   }
   return gc;
 }

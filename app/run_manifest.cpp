@@ -44,8 +44,8 @@ namespace {
 // the project was read from (verify may re-run from the manifest's copy) and the journal's
 // bookkeeping (its size and the samples a resumed run replayed: a run killed and resumed has
 // the same results as one never stopped)
-const QStringList kNotResults{"timing", "wall_s", "cpu_s", "sum_of_run_s", "jobs",
-                               "project_file", "write_s", "journal"};
+const QStringList kNotResults{"timing", "wall_s",       "cpu_s",   "sum_of_run_s",
+                              "jobs",   "project_file", "write_s", "journal"};
 
 QJsonValue withoutTimings(const QJsonValue& v) {
   if (v.isObject()) {
@@ -84,12 +84,14 @@ QJsonObject machineJson() {
       if (key == "flags" && flags.isEmpty()) flags = value.split(' ', Qt::SkipEmptyParts);
     }
   }
-  const QStringList relevant{"sse2", "sse4_2", "avx", "avx2", "fma", "f16c", "avx512f",
-                             "avx512dq", "avx512bw", "avx512vl", "avx512_vnni", "avx512_bf16"};
+  const QStringList relevant{"sse2",     "sse4_2",   "avx",         "avx2",
+                             "fma",      "f16c",     "avx512f",     "avx512dq",
+                             "avx512bw", "avx512vl", "avx512_vnni", "avx512_bf16"};
   QJsonArray isa;
   for (const QString& flag : relevant)
     if (flags.contains(flag)) isa.append(flag);
-  return {{"cpu_model", model}, {"isa_flags", isa},
+  return {{"cpu_model", model},
+          {"isa_flags", isa},
           {"architecture", QSysInfo::currentCpuArchitecture()},
           {"kernel", QSysInfo::kernelType() + " " + QSysInfo::kernelVersion()},
           {"training_kernels", ForwardModel::trainingKernels()}};
@@ -98,7 +100,7 @@ QJsonObject machineJson() {
 }  // namespace
 
 QJsonObject manifestProgramJson() {
-  return {{"name", "equilibria"}, {"version", EQ_VERSION}, {"git_commit", EQ_GIT_COMMIT},
+  return {{"name", "equilibria"},        {"version", EQ_VERSION},   {"git_commit", EQ_GIT_COMMIT},
           {"build_type", EQ_BUILD_TYPE}, {"compiler", EQ_COMPILER}, {"flags", EQ_BUILD_FLAGS}};
 }
 
@@ -114,10 +116,10 @@ QString manifestFileHash(const QString& path) {
   if (!path.endsWith(".json")) return sha256Hex(bytes);
   const QJsonDocument doc = QJsonDocument::fromJson(bytes);
   if (doc.isNull()) return sha256Hex(bytes);
-  const QJsonValue clean = withoutTimings(doc.isObject() ? QJsonValue(doc.object())
-                                                         : QJsonValue(doc.array()));
-  const QJsonDocument out = clean.isObject() ? QJsonDocument(clean.toObject())
-                                             : QJsonDocument(clean.toArray());
+  const QJsonValue clean =
+      withoutTimings(doc.isObject() ? QJsonValue(doc.object()) : QJsonValue(doc.array()));
+  const QJsonDocument out =
+      clean.isObject() ? QJsonDocument(clean.toObject()) : QJsonDocument(clean.toArray());
   return sha256Hex(out.toJson(QJsonDocument::Compact));
 }
 
@@ -199,16 +201,16 @@ SweepManifestSummary writeSweepManifest(const QString& sweep_dir, const QString&
     QJsonObject entry{{"id", r.id}, {"dir", r.dir}, {"state", r.state}};
     const QString path = dir + "/" + r.dir + "/manifest.json";
     QFile f(path);
-    const QJsonObject m = f.open(QIODevice::ReadOnly)
-                              ? QJsonDocument::fromJson(f.readAll()).object()
-                              : QJsonObject();
+    const QJsonObject m =
+        f.open(QIODevice::ReadOnly) ? QJsonDocument::fromJson(f.readAll()).object() : QJsonObject();
     if (m.value("format").toString() == kRunManifestFormat) {
       ++summary.covered;
       const QJsonObject machine = m.value("machine").toObject();
       entry.insert("manifest", r.dir + "/manifest.json");
       entry.insert("manifest_sha256", fileSha256(path));
-      entry.insert("results_sha256", sha256Hex(QJsonDocument(m.value("files").toArray())
-                                                   .toJson(QJsonDocument::Compact)));
+      entry.insert(
+          "results_sha256",
+          sha256Hex(QJsonDocument(m.value("files").toArray()).toJson(QJsonDocument::Compact)));
       entry.insert("git_commit", m.value("program").toObject().value("git_commit"));
       entry.insert("cpu_model", machine.value("cpu_model"));
       entry.insert("training_kernels", machine.value("training_kernels"));
@@ -223,8 +225,7 @@ SweepManifestSummary writeSweepManifest(const QString& sweep_dir, const QString&
       {"schema_version", 1},
       {"program", manifestProgramJson()},
       {"machine", machineJson()},
-      {"sweep", QJsonObject{{"file", "sweep.json"},
-                            {"sha256", fileSha256(dir + "/sweep.json")}}},
+      {"sweep", QJsonObject{{"file", "sweep.json"}, {"sha256", fileSha256(dir + "/sweep.json")}}},
       {"project", QJsonObject{{"file", project_path}, {"file_sha256", fileSha256(project_path)}}},
       {"runs_with_manifest", summary.covered},
       {"finished_runs_without_manifest", QJsonArray::fromStringList(summary.missing)},

@@ -33,3 +33,8 @@ if(EQ_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(fuzz)
+
+# every C++ file formatted as .clang-format says (scripts/check-format.sh --fix reformats);
+# skipped, with the reason, where clang-format is not installed
+add_test(NAME test_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(test_format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

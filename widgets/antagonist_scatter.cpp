@@ -2,13 +2,13 @@
 
 namespace eq {
 
-AntagonistScatter::AntagonistScatter(QWidget* parent)
-    : EqPlot(tr("Flexor vs extensor"), parent) {
+AntagonistScatter::AntagonistScatter(QWidget* parent) : EqPlot(tr("Flexor vs extensor"), parent) {
   noisy_ = addGraph();
   clean_ = addGraph();
   noisy_->setName(tr("with noise"));
   clean_->setName(tr("without noise"));
-  for (auto [g, c] : {std::pair{noisy_, QColor(240, 140, 40, 170)}, std::pair{clean_, QColor(40, 110, 200, 200)}}) {
+  for (auto [g, c] : {std::pair{noisy_, QColor(240, 140, 40, 170)},
+                      std::pair{clean_, QColor(40, 110, 200, 200)}}) {
     g->setLineStyle(QCPGraph::lsNone);
     g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, c, c, 4));
     g->setAdaptiveSampling(false);
@@ -55,7 +55,8 @@ void AntagonistScatter::autoRange() {
 
 QString AntagonistScatter::csv() const {
   QString out = QString("%1_u,%2_u\n").arg(first_name_, second_name_);
-  for (const auto& [a, b] : points_) out += QString("%1,%2\n").arg(a, 0, 'g', 10).arg(b, 0, 'g', 10);
+  for (const auto& [a, b] : points_)
+    out += QString("%1,%2\n").arg(a, 0, 'g', 10).arg(b, 0, 'g', 10);
   return out;
 }
 

@@ -29,7 +29,8 @@ ArmView::ArmView(QWidget* parent) : QWidget(parent) {
   connect(&path_timer_, &QTimer::timeout, this, &ArmView::advancePath);
 }
 
-void ArmView::playPath(const std::vector<double>& time_s, const std::vector<Eigen::Vector2d>& hand_m,
+void ArmView::playPath(const std::vector<double>& time_s,
+                       const std::vector<Eigen::Vector2d>& hand_m,
                        const std::vector<Eigen::Vector2d>& reference_m, double speed,
                        const std::vector<double>& frame_times_s,
                        const std::vector<PlantSnapshot>& frames) {
@@ -68,7 +69,8 @@ void ArmView::endFrames() {
 
 void ArmView::advancePath() {
   // every point whose time has come (the path's times start near 0)
-  const double t = path_speed_ * path_clock_.elapsed() / 1000.0 + (path_t_s_.empty() ? 0 : path_t_s_[0]);
+  const double t =
+      path_speed_ * path_clock_.elapsed() / 1000.0 + (path_t_s_.empty() ? 0 : path_t_s_[0]);
   while (path_shown_ < int(path_t_s_.size()) && path_t_s_[path_shown_] <= t) ++path_shown_;
   // the arm at the last frame whose time has come
   const auto next = std::upper_bound(frame_t_s_.begin(), frame_t_s_.end(), t);
@@ -226,9 +228,8 @@ std::vector<std::pair<QString, QRectF>> ArmView::muscleLabels(const QFontMetrics
     QRectF box(toScreen(mid) + QPointF(4, -4 - metrics.ascent()),
                QSizeF(metrics.horizontalAdvance(name), metrics.height()));
     for (int tries = 0; tries < 8; ++tries) {
-      const bool overlaps = std::any_of(placed.begin(), placed.end(), [&](const auto& r) {
-        return r.second.intersects(box);
-      });
+      const bool overlaps = std::any_of(placed.begin(), placed.end(),
+                                        [&](const auto& r) { return r.second.intersects(box); });
       if (!overlaps) break;
       box.translate(0, box.height());
     }
@@ -256,7 +257,8 @@ void ArmView::paintEvent(QPaintEvent*) {
   for (const Eigen::Vector2d& e : equilibria_) p.drawEllipse(toScreen(e), 2.2, 2.2);
   p.setBrush(Qt::NoBrush);
   p.setPen(QPen(QColor(130, 60, 170), 1.2));
-  for (const Eigen::Vector2d& g : grid_) p.drawRect(QRectF(toScreen(g) - QPointF(3, 3), QSizeF(6, 6)));
+  for (const Eigen::Vector2d& g : grid_)
+    p.drawRect(QRectF(toScreen(g) - QPointF(3, 3), QSizeF(6, 6)));
 
   // ghosts of the reference postures
   auto ghost = [&](const PlantSnapshot& g, const QColor& c) {
@@ -324,8 +326,10 @@ void ArmView::paintEvent(QPaintEvent*) {
       const double a = 2 * M_PI * j / 72;
       const Eigen::Vector2d f = e.K_N_per_m * Eigen::Vector2d(std::cos(a), std::sin(a));
       const QPointF q = toScreen(e.center_m + e.m_per_N_per_m * f);
-      if (j == 0) outline.moveTo(q);
-      else outline.lineTo(q);
+      if (j == 0)
+        outline.moveTo(q);
+      else
+        outline.lineTo(q);
     }
     const QColor c = blues[std::min<size_t>(i, 3)];
     p.setPen(QPen(c, 2.0));
@@ -335,8 +339,8 @@ void ArmView::paintEvent(QPaintEvent*) {
     // beside the ellipse, on the side with room
     const QRectF bounds = outline.boundingRect();
     const double text_px = p.fontMetrics().horizontalAdvance(e.label);
-    const double x = bounds.right() + 4 + text_px > width() ? bounds.left() - 4 - text_px
-                                                            : bounds.right() + 4;
+    const double x =
+        bounds.right() + 4 + text_px > width() ? bounds.left() - 4 - text_px : bounds.right() + 4;
     p.setPen(c.darker(130));
     p.drawText(QPointF(x, bounds.top() + 12 * (1 + i)), e.label);
   }
@@ -354,7 +358,8 @@ void ArmView::paintEvent(QPaintEvent*) {
     const double side = c.x() + 110 > width() ? -110 : 14;
     // on a light plate: the labels sit over the grid and the sample dots
     auto label = [&](const QPointF& at, const QString& text) {
-      const QRectF box = QRectF(p.fontMetrics().boundingRect(text)).translated(at).adjusted(-3, -1, 3, 1);
+      const QRectF box =
+          QRectF(p.fontMetrics().boundingRect(text)).translated(at).adjusted(-3, -1, 3, 1);
       p.fillRect(box, QColor(255, 255, 255, 210));
       p.drawText(at, text);
     };
@@ -385,7 +390,10 @@ void ArmView::paintEvent(QPaintEvent*) {
     p.setPen(QColor(90, 60, 10));
     p.drawText(area, Qt::TextWordWrap, hint_);
   }
-  const struct { QColor color; QString text; } legend[] = {
+  const struct {
+    QColor color;
+    QString text;
+  } legend[] = {
       {QColor(90, 150, 230), tr("training targets")},
       {QColor(240, 140, 40), tr("sampled equilibria")},
       {QColor(130, 60, 170), tr("evaluation grid")},

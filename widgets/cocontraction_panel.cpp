@@ -17,7 +17,8 @@ CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(6, 6, 6, 6);
   auto* intro = new QLabel(tr("Raise co-contraction at the current target without moving the hand "
-                              "(nullspace of the muscle Jacobian, eq. 14)."), this);
+                              "(nullspace of the muscle Jacobian, eq. 14)."),
+                           this);
   intro->setWordWrap(true);
   layout->addWidget(intro);
   grid_ = new QGridLayout;
@@ -26,7 +27,8 @@ CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
   level_ = new QSlider(Qt::Horizontal, this);
   level_->setRange(0, kMaxLevel);
   level_->setToolTip(tr("Global level: the number of nullspace projections of delta_a applied from "
-                        "the reached stimulation (0 .. %1)").arg(kMaxLevel));
+                        "the reached stimulation (0 .. %1)")
+                         .arg(kMaxLevel));
   level_label_ = new QLabel(this);
   level_row->addWidget(new QLabel(tr("level"), this), 0, 0);
   level_row->addWidget(level_, 0, 1);
@@ -34,17 +36,19 @@ CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
   layout->addLayout(level_row);
   feedback_ = new QCheckBox(tr("feedback term (holds the hand)"), this);
   feedback_->setChecked(true);
-  feedback_->setToolTip(tr("Eq. 14 with the pseudoinverse feedback term; off: nullspace steps only, "
-                           "the hand drifts"));
+  feedback_->setToolTip(
+      tr("Eq. 14 with the pseudoinverse feedback term; off: nullspace steps only, "
+         "the hand drifts"));
   layout->addWidget(feedback_);
   // stiffness on command: the drift-free walk until the measured stiffness meets the request
   auto* stiffen_row = new QGridLayout;
   stiffen_mode_ = new QComboBox(this);
   stiffen_mode_->addItem(tr("min stiffness"));
   stiffen_mode_->addItem(tr("scale stiffness"));
-  stiffen_mode_->setToolTip(tr("Ask for the smallest eigenvalue of the hand stiffness in N/m, or "
-                               "for a factor on the smallest eigenvalue measured at the target now "
-                               "(a scale of today's ellipse)"));
+  stiffen_mode_->setToolTip(
+      tr("Ask for the smallest eigenvalue of the hand stiffness in N/m, or "
+         "for a factor on the smallest eigenvalue measured at the target now "
+         "(a scale of today's ellipse)"));
   min_stiffness_ = new QDoubleSpinBox(this);
   stiffen_ = new QPushButton(tr("Stiffen"), this);
   stiffen_outcome_ = new QLabel(this);
@@ -65,8 +69,8 @@ CocontractionPanel::CocontractionPanel(QWidget* parent) : QWidget(parent) {
           tr("stiffening to %1 N/m …").arg(r.min_stiffness_N_per_m, 0, 'f', 0));
     } else {
       r.stiffen_scale = min_stiffness_->value();
-      stiffen_outcome_->setText(tr("stiffening to %1 times today's minor eigenvalue …")
-                                    .arg(r.stiffen_scale, 0, 'f', 2));
+      stiffen_outcome_->setText(
+          tr("stiffening to %1 times today's minor eigenvalue …").arg(r.stiffen_scale, 0, 'f', 2));
     }
     emit nullspaceRequested(r);
   });
@@ -187,19 +191,22 @@ void CocontractionPanel::setState(const NullspaceState& s) {
     updateLabels();
   }
   // a stiffen walk has no fixed count: its `requested` is only the limit
-  progress_->setText(stiffened ? tr("%1 projections (drift-free walk, at most %2)")
-                                     .arg(s.projections).arg(s.requested)
-                               : tr("%1 of %2 projections%3").arg(s.projections).arg(s.requested)
-                                     .arg(s.done ? QString() : tr(" …")));
+  progress_->setText(
+      stiffened
+          ? tr("%1 projections (drift-free walk, at most %2)").arg(s.projections).arg(s.requested)
+          : tr("%1 of %2 projections%3")
+                .arg(s.projections)
+                .arg(s.requested)
+                .arg(s.done ? QString() : tr(" …")));
   drift_->setText(tr("hand drift: %1 mm").arg(s.drift_mm, 0, 'f', 2));
   if (stiffened) {
-    const QString outcome = s.stiffen_outcome == "reached"
-                                ? tr("reached")
-                                : tr("not reached (%1)")
-                                      .arg(QString::fromStdString(s.stiffen_outcome));
+    const QString outcome =
+        s.stiffen_outcome == "reached"
+            ? tr("reached")
+            : tr("not reached (%1)").arg(QString::fromStdString(s.stiffen_outcome));
     if (s.stiffen_failed)
-      stiffen_outcome_->setText(tr("stiffness on command failed: %1")
-                                    .arg(QString::fromStdString(s.stiffen_outcome)));
+      stiffen_outcome_->setText(
+          tr("stiffness on command failed: %1").arg(QString::fromStdString(s.stiffen_outcome)));
     else if (s.hasStiffness())
       stiffen_outcome_->setText(tr("stiffness on command: %1 — minor eigenvalue %2 N/m, asked "
                                    "%3 N/m, after %4 projections")

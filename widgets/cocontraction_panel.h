@@ -26,7 +26,7 @@ class CocontractionPanel : public QWidget {
  public:
   /// delta_a per slider step and the level range.
   static constexpr double kDeltaStep = 0.01;
-  static constexpr int kDeltaSteps = 20;   // sliders span +-0.2
+  static constexpr int kDeltaSteps = 20;  // sliders span +-0.2
   static constexpr int kMaxLevel = 200;
 
   explicit CocontractionPanel(QWidget* parent = nullptr);

@@ -26,13 +26,15 @@ ComparisonPlot::ComparisonPlot(QWidget* parent) : EqPlot(tr("Method comparison")
   sd_->setDataPlottable(error_);
   sd_->removeFromLegend();
   legendBelow(2);
-  caption_ = new QCPTextElement(this, tr("Evaluate > Compare methods babbles every method with this "
-                                         "project's budget"),
+  caption_ = new QCPTextElement(this,
+                                tr("Evaluate > Compare methods babbles every method with this "
+                                   "project's budget"),
                                 QFont(font().family(), std::max(7, font().pointSize() - 2)));
   plotLayout()->insertRow(0);
   plotLayout()->addElement(0, 0, caption_);
-  setToolTip(tr("The paper's Fig. 6: every method babbles the same budget from u0 (same targets, "
-                "noise, network and training), then reaches the evaluation grid"));
+  setToolTip(
+      tr("The paper's Fig. 6: every method babbles the same budget from u0 (same targets, "
+         "noise, network and training), then reaches the evaluation grid"));
 }
 
 void ComparisonPlot::setResults(const std::vector<MethodResult>& results) {
@@ -68,14 +70,23 @@ void ComparisonPlot::autoRange() {
 }
 
 QString ComparisonPlot::csv() const {
-  QString out = "method,label,ok,samples,mean_error_mm,sd_error_mm,median_error_mm,max_error_mm,"
-                "mean_stimulation,zero_component_solutions,unsettled,wall_s,message\n";
+  QString out =
+      "method,label,ok,samples,mean_error_mm,sd_error_mm,median_error_mm,max_error_mm,"
+      "mean_stimulation,zero_component_solutions,unsettled,wall_s,message\n";
   for (const MethodResult& r : results_)
     out += QString("%1,\"%2\",%3,%4,%5,%6,%7,%8,%9,%10,%11,%12,\"%13\"\n")
-               .arg(QString::fromStdString(r.name), QString::fromStdString(r.label)).arg(r.ok ? 1 : 0)
-               .arg(r.samples).arg(r.grid.mean_error_mm).arg(r.grid.sd_error_mm).arg(r.grid.median_error_mm)
-               .arg(r.grid.max_error_mm).arg(r.grid.mean_stimulation).arg(r.grid.zero_component_count)
-               .arg(r.grid.failed).arg(r.wall_s, 0, 'f', 1).arg(QString::fromStdString(r.message));
+               .arg(QString::fromStdString(r.name), QString::fromStdString(r.label))
+               .arg(r.ok ? 1 : 0)
+               .arg(r.samples)
+               .arg(r.grid.mean_error_mm)
+               .arg(r.grid.sd_error_mm)
+               .arg(r.grid.median_error_mm)
+               .arg(r.grid.max_error_mm)
+               .arg(r.grid.mean_stimulation)
+               .arg(r.grid.zero_component_count)
+               .arg(r.grid.failed)
+               .arg(r.wall_s, 0, 'f', 1)
+               .arg(QString::fromStdString(r.message));
   return out;
 }
 

@@ -39,11 +39,13 @@ void ErrorCurvePlot::appendEntry(const HistoryEntry& entry) {
 
 void ErrorCurvePlot::rebuild() {
   std::vector<HistoryEntry> sorted = points_;
-  std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const HistoryEntry& a, const HistoryEntry& b) { return a.samples < b.samples; });
+  std::stable_sort(sorted.begin(), sorted.end(), [](const HistoryEntry& a, const HistoryEntry& b) {
+    return a.samples < b.samples;
+  });
   QVector<double> n, mean, sd, stim;
   for (const HistoryEntry& e : sorted)
-    n << e.samples, mean << e.grid_mean_error_mm, sd << e.grid_sd_error_mm, stim << e.grid_mean_stimulation;
+    n << e.samples, mean << e.grid_mean_error_mm, sd << e.grid_sd_error_mm,
+        stim << e.grid_mean_stimulation;
   mean_->setData(n, mean, true);
   sd_->setData(sd);
   stimulation_->setData(n, stim, true);
@@ -71,8 +73,12 @@ void ErrorCurvePlot::autoRange() {
 QString ErrorCurvePlot::csv() const {
   QString out = "samples,mean_error_mm,sd_error_mm,mean_stimulation,note\n";
   for (const HistoryEntry& e : points_)
-    out += QString("%1,%2,%3,%4,%5\n").arg(e.samples).arg(e.grid_mean_error_mm).arg(e.grid_sd_error_mm)
-               .arg(e.grid_mean_stimulation).arg(QString::fromStdString(e.note));
+    out += QString("%1,%2,%3,%4,%5\n")
+               .arg(e.samples)
+               .arg(e.grid_mean_error_mm)
+               .arg(e.grid_sd_error_mm)
+               .arg(e.grid_mean_stimulation)
+               .arg(QString::fromStdString(e.note));
   return out;
 }
 

@@ -43,8 +43,9 @@ HistoryView::HistoryView(QWidget* parent) : QTreeWidget(parent) {
   setItemDelegate(new WrappingDelegate(this));
   // a new width, new line breaks: the rows are laid out again
   connect(header(), &QHeaderView::sectionResized, this, [this] { scheduleDelayedItemsLayout(); });
-  setToolTip(tr("Grid evaluations, parameter edits (with the sample count at which they applied) "
-                "and resets"));
+  setToolTip(
+      tr("Grid evaluations, parameter edits (with the sample count at which they applied) "
+         "and resets"));
 }
 
 void HistoryView::setHistory(const std::vector<HistoryEntry>& history) {
@@ -55,10 +56,13 @@ void HistoryView::setHistory(const std::vector<HistoryEntry>& history) {
 void HistoryView::appendEntry(const HistoryEntry& e) {
   QString text = QString::fromStdString(e.note);
   if (e.event == "evaluation")
-    text = tr("grid %1 ± %2 mm, mean u %3").arg(e.grid_mean_error_mm, 0, 'f', 2)
-               .arg(e.grid_sd_error_mm, 0, 'f', 2).arg(e.grid_mean_stimulation, 0, 'f', 3) +
+    text = tr("grid %1 ± %2 mm, mean u %3")
+               .arg(e.grid_mean_error_mm, 0, 'f', 2)
+               .arg(e.grid_sd_error_mm, 0, 'f', 2)
+               .arg(e.grid_mean_stimulation, 0, 'f', 3) +
            (e.note.empty() ? QString() : "  (" + QString::fromStdString(e.note) + ")");
-  auto* item = new QTreeWidgetItem(this, {QString::number(e.samples), QString::fromStdString(e.event), text});
+  auto* item = new QTreeWidgetItem(
+      this, {QString::number(e.samples), QString::fromStdString(e.event), text});
   item->setToolTip(2, text);
   scrollToItem(item);
 }

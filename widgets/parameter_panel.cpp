@@ -77,7 +77,8 @@ void ParameterPanel::refuse(QLineEdit* edit, const QString& message) {
   edit->setText(settingText(settingValue(settings_, edit->objectName())));
   edit->setModified(false);
   edit->setStyleSheet("QLineEdit { border: 1px solid #b00020; }");
-  if (edit->isVisible()) QToolTip::showText(edit->mapToGlobal(QPoint(0, edit->height())), message, edit);
+  if (edit->isVisible())
+    QToolTip::showText(edit->mapToGlobal(QPoint(0, edit->height())), message, edit);
   emit editRefused(message);
 }
 

@@ -16,7 +16,8 @@ namespace eq {
 QString formatDuration(double s) {
   if (s < 0) return QObject::tr("unknown");
   const long t = std::lround(s);
-  if (t >= 3600) return QString("%1 h %2 min").arg(t / 3600).arg((t % 3600) / 60, 2, 10, QChar('0'));
+  if (t >= 3600)
+    return QString("%1 h %2 min").arg(t / 3600).arg((t % 3600) / 60, 2, 10, QChar('0'));
   if (t >= 60) return QString("%1 min %2 s").arg(t / 60).arg(t % 60, 2, 10, QChar('0'));
   return QString("%1 s").arg(t);
 }
@@ -83,8 +84,9 @@ RunControls::RunControls(QWidget* parent) : QWidget(parent) {
   table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   table_->setFixedHeight(3 * row + 2 * table_->frameWidth());
-  table_->setToolTip(tr("The policy's stimulation for the target and the one applied after the "
-                        "exploration noise (eq. 11), per muscle"));
+  table_->setToolTip(
+      tr("The policy's stimulation for the target and the one applied after the "
+         "exploration noise (eq. 11), per muscle"));
   for (QLabel* l : {samples_label_, eta_}) layout->addWidget(l);
   layout->addWidget(info_);
   layout->addWidget(table_);
@@ -101,8 +103,10 @@ RunControls::RunControls(QWidget* parent) : QWidget(parent) {
   connect(run_action_, &QAction::triggered, this, [this] { emit runRequested(steps_->value()); });
   connect(to_budget_action_, &QAction::triggered, this, &RunControls::runToBudgetRequested);
   connect(pause_action_, &QAction::triggered, this, [this] {
-    if (paused_) emit resumeRequested();
-    else emit pauseRequested();
+    if (paused_)
+      emit resumeRequested();
+    else
+      emit pauseRequested();
   });
   connect(cancel_action_, &QAction::triggered, this, &RunControls::cancelRequested);
   connect(reset_action_, &QAction::triggered, this, &RunControls::resetRequested);
@@ -117,15 +121,14 @@ QAction* RunControls::addCommand(QPushButton* button, const QString& menu_text,
   action->setShortcut(key);
   action->setStatusTip(button->toolTip());
   connect(button, &QPushButton::clicked, action, &QAction::trigger);
-  connect(action, &QAction::changed, button, [action, button] {
-    button->setEnabled(action->isEnabled());
-  });
+  connect(action, &QAction::changed, button,
+          [action, button] { button->setEnabled(action->isEnabled()); });
   return action;
 }
 
 QList<QAction*> RunControls::runActions() const {
-  return {step_action_, run_action_, to_budget_action_, pause_action_, cancel_action_,
-          reset_action_};
+  return {step_action_,  run_action_,    to_budget_action_,
+          pause_action_, cancel_action_, reset_action_};
 }
 
 int RunControls::runLength() const { return steps_->value(); }
@@ -200,14 +203,20 @@ void RunControls::setStep(const StepSnapshot& s) {
   setSamples(s.samples, s.budget);
   const StepReport& r = s.report;
   QStringList lines;
-  lines << tr("sample %1%2").arg(r.n).arg(r.usable ? QString() : tr("  (excluded: %1)").arg(QString::fromStdString(r.failure)));
-  lines << tr("target x_ref (%1, %2) m%3").arg(r.x_ref[0], 0, 'f', 4).arg(r.x_ref[1], 0, 'f', 4)
+  lines << tr("sample %1%2")
+               .arg(r.n)
+               .arg(r.usable ? QString()
+                             : tr("  (excluded: %1)").arg(QString::fromStdString(r.failure)));
+  lines << tr("target x_ref (%1, %2) m%3")
+               .arg(r.x_ref[0], 0, 'f', 4)
+               .arg(r.x_ref[1], 0, 'f', 4)
                .arg(r.policy_constraint_met ? QString() : tr("  (not met on the model)"));
   for (int c = 0; c < table_->columnCount(); ++c) {
     if (c < r.u_policy.size()) table_->item(0, c)->setText(QString::number(r.u_policy[c], 'f', 3));
     if (c < r.u.size()) table_->item(1, c)->setText(QString::number(r.u[c], 'f', 3));
   }
-  if (r.x.size() >= 2) lines << tr("reached x (%1, %2) m").arg(r.x[0], 0, 'f', 4).arg(r.x[1], 0, 'f', 4);
+  if (r.x.size() >= 2)
+    lines << tr("reached x (%1, %2) m").arg(r.x[0], 0, 'f', 4).arg(r.x[1], 0, 'f', 4);
   lines << tr("noise scale beta %1").arg(r.noise_scale, 0, 'f', 3);
   lines << tr("model error |phi(u) - x| %1 mm").arg(1e3 * r.model_error_m, 0, 'f', 2);
   lines << tr("reach error |x - x_ref| %1 mm").arg(1e3 * r.reach_error_m, 0, 'f', 2);

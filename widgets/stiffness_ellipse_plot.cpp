@@ -29,8 +29,9 @@ StiffnessEllipsePlot::StiffnessEllipsePlot(QWidget* parent)
     : EqPlot(tr("Stiffness ellipse"), parent) {
   xAxis->setLabel(tr("Fx (N/m)"));
   yAxis->setLabel(tr("Fy (N/m)"));
-  setToolTip(tr("<p>Hand stiffness ellipse: the force F = K d for unit hand displacements d, "
-                "measured by pushing the settled hand with small forces.</p>"));
+  setToolTip(
+      tr("<p>Hand stiffness ellipse: the force F = K d for unit hand displacements d, "
+         "measured by pushing the settled hand with small forces.</p>"));
   legendBelow(2);
   setEqualAspect(true);  // N/m on both axes: the ellipse's shape is the stiffness's
   // few ticks: five-digit labels side by side would run into each other
@@ -58,8 +59,8 @@ StiffnessEllipsePlot::StiffnessEllipsePlot(QWidget* parent)
   });
 }
 
-void StiffnessEllipsePlot::playReferences(
-    const std::vector<std::pair<QString, StiffnessResult>>& r, int interval_ms) {
+void StiffnessEllipsePlot::playReferences(const std::vector<std::pair<QString, StiffnessResult>>& r,
+                                          int interval_ms) {
   references_.clear();
   pending_ = r;
   rebuild();
@@ -72,7 +73,8 @@ void StiffnessEllipsePlot::setCurrent(const StiffnessResult& stiffness, const QS
   rebuild();
 }
 
-void StiffnessEllipsePlot::setReferences(const std::vector<std::pair<QString, StiffnessResult>>& r) {
+void StiffnessEllipsePlot::setReferences(
+    const std::vector<std::pair<QString, StiffnessResult>>& r) {
   play_timer_.stop();
   pending_.clear();
   references_ = r;
@@ -95,10 +97,12 @@ void StiffnessEllipsePlot::rebuild() {
     c->setName(name);
     curves_.push_back(c);
   };
-  const QColor blues[] = {QColor(150, 190, 240), QColor(70, 130, 210), QColor(20, 60, 150), QColor(10, 30, 90)};
+  const QColor blues[] = {QColor(150, 190, 240), QColor(70, 130, 210), QColor(20, 60, 150),
+                          QColor(10, 30, 90)};
   for (size_t i = 0; i < references_.size(); ++i)
     if (references_[i].second.ok)
-      ellipse(references_[i].second, references_[i].first, QPen(blues[std::min<size_t>(i, 3)], 1.8));
+      ellipse(references_[i].second, references_[i].first,
+              QPen(blues[std::min<size_t>(i, 3)], 1.8));
   if (current_.ok) {
     ellipse(current_, current_label_, QPen(QColor(210, 40, 30), 2.4));
     // whole degrees as an integer: no "-0"
@@ -124,20 +128,27 @@ void StiffnessEllipsePlot::autoRange() {
   // the largest ellipse whole; EqPlot widens one axis for the 1:1 aspect
   yAxis->setRange(-1.15 * r, 1.15 * r);
   xAxis->setRange(-1.15 * r, 1.15 * r);
-  caption_->setText(wrapToWidth(caption_->text().replace('\n', ' '),
-                                QFontMetrics(caption_->font()), std::max(80, width() - 16)));
+  caption_->setText(wrapToWidth(caption_->text().replace('\n', ' '), QFontMetrics(caption_->font()),
+                                std::max(80, width() - 16)));
   // about one label per 60 pixels: "-1000" labels side by side must not touch
   xAxis->ticker()->setTickCount(std::max(3, axisRect()->width() / 60));
   yAxis->ticker()->setTickCount(std::max(2, axisRect()->height() / 50));
 }
 
 QString StiffnessEllipsePlot::csv() const {
-  QString out = "label,K_xx_N_per_m,K_xy_N_per_m,K_yy_N_per_m,eig_min_N_per_m,eig_max_N_per_m,major_axis_deg\n";
+  QString out =
+      "label,K_xx_N_per_m,K_xy_N_per_m,K_yy_N_per_m,eig_min_N_per_m,eig_max_N_per_m,major_axis_"
+      "deg\n";
   auto row = [&](const QString& label, const StiffnessResult& s) {
     if (!s.ok) return;
     const Eigen::Matrix2d& K = s.stiffness_N_per_m;
-    out += QString("%1,%2,%3,%4,%5,%6,%7\n").arg(label).arg(K(0, 0)).arg(K(0, 1)).arg(K(1, 1))
-               .arg(s.eigenvalues_N_per_m[0]).arg(s.eigenvalues_N_per_m[1])
+    out += QString("%1,%2,%3,%4,%5,%6,%7\n")
+               .arg(label)
+               .arg(K(0, 0))
+               .arg(K(0, 1))
+               .arg(K(1, 1))
+               .arg(s.eigenvalues_N_per_m[0])
+               .arg(s.eigenvalues_N_per_m[1])
                .arg(s.major_axis_angle_rad * 180 / M_PI);
   };
   row(current_label_, current_);

@@ -24,7 +24,8 @@ StimulationBars::StimulationBars(QWidget* parent) : EqPlot(tr("Current stimulati
 void StimulationBars::setMuscleNames(const std::vector<std::string>& names) {
   names_ = names;
   QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
-  for (size_t i = 0; i < names.size(); ++i) ticker->addTick(double(i), QString::fromStdString(names[i]));
+  for (size_t i = 0; i < names.size(); ++i)
+    ticker->addTick(double(i), QString::fromStdString(names[i]));
   xAxis->setTicker(ticker);
   setStimulation({}, Eigen::VectorXd::Zero(static_cast<int>(names.size())));
 }
@@ -42,8 +43,10 @@ void StimulationBars::setStimulation(const Eigen::VectorXd& u_policy, const Eige
   }
   // the policy's u only where there is one (babbling steps), and only then in the legend
   policy_bars_->setVisible(u_policy.size() > 0);
-  if (u_policy.size() > 0) policy_bars_->addToLegend();
-  else policy_bars_->removeFromLegend();
+  if (u_policy.size() > 0)
+    policy_bars_->addToLegend();
+  else
+    policy_bars_->removeFromLegend();
   policy_bars_->setData(k, vp, true);
   applied_bars_->setData(k, va, true);
   scheduleReplot();
@@ -54,15 +57,16 @@ void StimulationBars::autoRange() {
   // muscle names upright when there is room for them, else turned (no "EEBiFBiE")
   const bool crowded = axisRect()->width() < 42 * std::max<int>(1, names_.size());
   xAxis->setTickLabelRotation(crowded ? 90 : 0);
-  const double top = std::max({0.3, u_.size() ? u_.maxCoeff() : 0.0,
-                               u_policy_.size() ? u_policy_.maxCoeff() : 0.0});
+  const double top = std::max(
+      {0.3, u_.size() ? u_.maxCoeff() : 0.0, u_policy_.size() ? u_policy_.maxCoeff() : 0.0});
   yAxis->setRange(0, std::min(1.05, top * 1.25));
 }
 
 QString StimulationBars::csv() const {
   QString out = "muscle,u_policy,u_applied\n";
   for (int i = 0; i < u_.size(); ++i)
-    out += QString("%1,%2,%3\n").arg(i < int(names_.size()) ? QString::fromStdString(names_[i]) : QString::number(i))
+    out += QString("%1,%2,%3\n")
+               .arg(i < int(names_.size()) ? QString::fromStdString(names_[i]) : QString::number(i))
                .arg(i < u_policy_.size() ? QString::number(u_policy_[i], 'g', 10) : QString())
                .arg(u_[i], 0, 'g', 10);
   return out;

@@ -76,7 +76,8 @@ void StimulationHistogram::push() {
 
 void StimulationHistogram::autoRange() {
   int top = 1;
-  for (const std::vector<int>& c : counts_) top = std::max(top, *std::max_element(c.begin(), c.end()));
+  for (const std::vector<int>& c : counts_)
+    top = std::max(top, *std::max_element(c.begin(), c.end()));
   for (QCPBars* b : bars_) {
     b->keyAxis()->setRange(0, 1);
     b->valueAxis()->setRange(0, top * 1.1);

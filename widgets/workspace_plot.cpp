@@ -15,9 +15,10 @@ WorkspacePlot::WorkspacePlot(QWidget* parent) : EqPlot(tr("Workspace samples"), 
   circle_curve_->setPen(QPen(QColor(20, 150, 60), 1.5));
   circle_curve_->setName(tr("circle"));
   // rich text: Qt wraps it instead of drawing one screen-wide line
-  setToolTip(tr("<p>Workspace (paper Fig. 5a): training targets, sampled equilibria, x0, the "
-                "grid and where its reaches ended, the circle's hand path. Right-click to "
-                "export.</p>"));
+  setToolTip(
+      tr("<p>Workspace (paper Fig. 5a): training targets, sampled equilibria, x0, the "
+         "grid and where its reaches ended, the circle's hand path. Right-click to "
+         "export.</p>"));
   legendBelow(3);
   setEqualAspect(true);  // metres on both axes
 }
@@ -65,7 +66,8 @@ void WorkspacePlot::rebuildSamples() {
 
 void WorkspacePlot::appendSample(const Sample& sample) {
   samples_.push_back(sample);
-  if (sample.x.size() >= 2) (sample.noisy ? noisy_graph_ : clean_graph_)->addData(sample.x[0], sample.x[1]);
+  if (sample.x.size() >= 2)
+    (sample.noisy ? noisy_graph_ : clean_graph_)->addData(sample.x[0], sample.x[1]);
   scheduleReplot();
 }
 
@@ -108,21 +110,37 @@ QString WorkspacePlot::csv() const {
   for (size_t i = 0; i < samples_.size(); ++i) {
     const Sample& s = samples_[i];
     if (s.x.size() < 2 || s.x_ref.size() < 2) continue;
-    out += QString("sample,%1,%2,%3,%4,%5,%6\n").arg(i).arg(s.x[0], 0, 'g', 10).arg(s.x[1], 0, 'g', 10)
-               .arg(s.x_ref[0], 0, 'g', 10).arg(s.x_ref[1], 0, 'g', 10).arg(s.noisy ? 1 : 0);
+    out += QString("sample,%1,%2,%3,%4,%5,%6\n")
+               .arg(i)
+               .arg(s.x[0], 0, 'g', 10)
+               .arg(s.x[1], 0, 'g', 10)
+               .arg(s.x_ref[0], 0, 'g', 10)
+               .arg(s.x_ref[1], 0, 'g', 10)
+               .arg(s.noisy ? 1 : 0);
   }
   for (size_t i = 0; i < training_.size(); ++i)
-    out += QString("training_target,%1,%2,%3,,,\n").arg(i).arg(training_[i].x(), 0, 'g', 10)
+    out += QString("training_target,%1,%2,%3,,,\n")
+               .arg(i)
+               .arg(training_[i].x(), 0, 'g', 10)
                .arg(training_[i].y(), 0, 'g', 10);
   for (size_t i = 0; i < grid_.size(); ++i)
-    out += QString("grid_target,%1,%2,%3,,,\n").arg(i).arg(grid_[i].x(), 0, 'g', 10).arg(grid_[i].y(), 0, 'g', 10);
+    out += QString("grid_target,%1,%2,%3,,,\n")
+               .arg(i)
+               .arg(grid_[i].x(), 0, 'g', 10)
+               .arg(grid_[i].y(), 0, 'g', 10);
   for (size_t i = 0; i < grid_result_.reaches.size(); ++i) {
     const ReachResult& r = grid_result_.reaches[i];
-    out += QString("grid_reached,%1,%2,%3,%4,%5,\n").arg(i).arg(r.x[0], 0, 'g', 10).arg(r.x[1], 0, 'g', 10)
-               .arg(r.x_ref[0], 0, 'g', 10).arg(r.x_ref[1], 0, 'g', 10);
+    out += QString("grid_reached,%1,%2,%3,%4,%5,\n")
+               .arg(i)
+               .arg(r.x[0], 0, 'g', 10)
+               .arg(r.x[1], 0, 'g', 10)
+               .arg(r.x_ref[0], 0, 'g', 10)
+               .arg(r.x_ref[1], 0, 'g', 10);
   }
   for (size_t i = 0; i < circle_.hand_m.size(); ++i)
-    out += QString("circle_hand,%1,%2,%3,,,\n").arg(i).arg(circle_.hand_m[i].x(), 0, 'g', 10)
+    out += QString("circle_hand,%1,%2,%3,,,\n")
+               .arg(i)
+               .arg(circle_.hand_m[i].x(), 0, 'g', 10)
                .arg(circle_.hand_m[i].y(), 0, 'g', 10);
   return out;
 }

@@ -51,7 +51,8 @@ std::vector<MethodCurve> curves(const QJsonObject& report) {
       const QJsonObject r = rv.toObject();
       if (r.value("method").toString() != c.name || !r.value("ok").toBool()) continue;
       for (const QJsonValue& pv : r.value("error_vs_samples").toArray())
-        at[pv.toObject().value("samples").toInt()].push_back(pv.toObject().value("mean_error_mm").toDouble());
+        at[pv.toObject().value("samples").toInt()].push_back(
+            pv.toObject().value("mean_error_mm").toDouble());
     }
     for (const auto& [n, v] : at) {
       QJsonArray a;
@@ -79,7 +80,8 @@ void errorCurvesFigure(const CompareData& cmp, FigureWriter& out) {
     if (seeds > 1) {  // a band of +- 1 sd over seeds
       std::vector<double> up, dn;
       for (size_t i = 0; i < c.mean.size(); ++i)
-        up.push_back(c.mean[i] + c.sd[i]), dn.push_back(std::max(c.mean[i] - c.sd[i], 0.3 * c.mean[i]));
+        up.push_back(c.mean[i] + c.sd[i]),
+            dn.push_back(std::max(c.mean[i] - c.sd[i], 0.3 * c.mean[i]));
       QCPGraph* gu = addScatter(r, c.samples, up, col, QCPScatterStyle::ssNone, 0, "", nullptr);
       QCPGraph* gd = addScatter(r, c.samples, dn, col, QCPScatterStyle::ssNone, 0, "", nullptr);
       for (QCPGraph* g : {gu, gd}) g->setLineStyle(QCPGraph::lsLine), g->setPen(Qt::NoPen);
@@ -88,7 +90,8 @@ void errorCurvesFigure(const CompareData& cmp, FigureWriter& out) {
       for (double v : dn) lo = std::min(lo, v);
       for (double v : up) hi = std::max(hi, v);
     }
-    QCPGraph* g = addScatter(r, c.samples, c.mean, col, QCPScatterStyle::ssDisc, 6, c.label, legend);
+    QCPGraph* g =
+        addScatter(r, c.samples, c.mean, col, QCPScatterStyle::ssDisc, 6, c.label, legend);
     g->setLineStyle(QCPGraph::lsLine);
     g->setPen(QPen(col, 2.2));
     for (double v : c.mean) lo = std::min(lo, v), hi = std::max(hi, v);
@@ -97,7 +100,8 @@ void errorCurvesFigure(const CompareData& cmp, FigureWriter& out) {
   // the paper's values after 1200 samples (Sec. V-A), as open squares
   if (n_max >= paper::kBudgetSamples) {
     const std::vector<std::pair<QString, double>> paper_values{
-        {"ours", paper::kGridMeanErrorMm}, {"uniform", paper::kUniformMeanErrorMm},
+        {"ours", paper::kGridMeanErrorMm},
+        {"uniform", paper::kUniformMeanErrorMm},
         {"lambda0", paper::kLambda0MeanErrorMm}};
     bool first = true;
     for (const auto& [name, v] : paper_values) {
@@ -106,7 +110,8 @@ void errorCurvesFigure(const CompareData& cmp, FigureWriter& out) {
       if (!present) continue;
       QCPGraph* g = addScatter(r, {1200.0}, {v}, methodColor(name), QCPScatterStyle::ssSquare, 11,
                                first ? "paper, after 1200 samples" : "", first ? legend : nullptr);
-      g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(methodColor(name), 2), Qt::NoBrush, 12));
+      g->setScatterStyle(
+          QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(methodColor(name), 2), Qt::NoBrush, 12));
       lo = std::min(lo, v), hi = std::max(hi, v);
       first = false;
     }
@@ -115,11 +120,15 @@ void errorCurvesFigure(const CompareData& cmp, FigureWriter& out) {
   setLogAxis(r->axis(QCPAxis::atLeft));
   r->axis(QCPAxis::atLeft)->setRange(lo / 1.6, hi * 1.6);
   r->axis(QCPAxis::atBottom)->setRange(0, n_max * 1.04);
-  addTitle(plot, QString("Fig. 6a evolution of the evaluation error (%1 seed%2%3)").arg(seeds)
-                     .arg(seeds > 1 ? "s" : "").arg(seeds > 1 ? ", mean +- sd" : ""));
+  addTitle(plot, QString("Fig. 6a evolution of the evaluation error (%1 seed%2%3)")
+                     .arg(seeds)
+                     .arg(seeds > 1 ? "s" : "")
+                     .arg(seeds > 1 ? ", mean +- sd" : ""));
   out.save(plot, "fig6a_error_vs_samples",
-           QString("Fig. 6a: grid error vs samples for every method (mean over %1 seed(s), band +- sd), with the "
-                   "paper's values after 1200 samples").arg(seeds),
+           QString("Fig. 6a: grid error vs samples for every method (mean over %1 seed(s), band +- "
+                   "sd), with the "
+                   "paper's values after 1200 samples")
+               .arg(seeds),
            960, 680);
 }
 
@@ -129,8 +138,9 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
   QCustomPlot plot;
   stylePlot(plot);
   const int budget = cmp.report.value("samples").toInt();
-  const std::vector<QCPAxisRect*> panels =
-      makePanels(plot, 1, 2, QString("Fig. 6b comparison after %1 samples (mean +- sd over seeds)").arg(budget));
+  const std::vector<QCPAxisRect*> panels = makePanels(
+      plot, 1, 2,
+      QString("Fig. 6b comparison after %1 samples (mean +- sd over seeds)").arg(budget));
   QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
   double e_hi = 0, s_hi = 0;
   int k = 0;
@@ -145,7 +155,8 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
     else
       tick.replace(tick.indexOf(' '), tick.contains(' ') ? 1 : 0, "\n");
     ticker->addTick(k, tick);
-    const QJsonArray err = s.value("error_mm").toArray(), stim = s.value("mean_stimulation").toArray();
+    const QJsonArray err = s.value("error_mm").toArray(),
+                     stim = s.value("mean_stimulation").toArray();
     const double values[2] = {meanOf(err), meanOf(stim)}, sds[2] = {sdOf(err), sdOf(stim)};
     for (int p = 0; p < 2; ++p) {
       QCPAxisRect* r = panels[p];
@@ -164,9 +175,11 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
       auto* label = new QCPItemText(&plot);
       label->setClipToAxisRect(false);
       label->position->setAxes(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
-      label->position->setCoords(k, p == 0 ? (values[p] + sds[p]) * 1.12 : values[p] + sds[p] + 0.01);
+      label->position->setCoords(k,
+                                 p == 0 ? (values[p] + sds[p]) * 1.12 : values[p] + sds[p] + 0.01);
       label->setPositionAlignment(Qt::AlignHCenter | Qt::AlignBottom);
-      label->setText(p == 0 ? QString::number(values[p], 'f', values[p] < 10 ? 2 : 1) : QString::number(values[p], 'f', 3));
+      label->setText(p == 0 ? QString::number(values[p], 'f', values[p] < 10 ? 2 : 1)
+                            : QString::number(values[p], 'f', 3));
       label->setFont(QFont("DejaVu Sans", 9));
     }
     e_hi = std::max(e_hi, values[0] + sds[0]);
@@ -183,10 +196,13 @@ void barsFigure(const CompareData& cmp, FigureWriter& out) {
   panels[1]->axis(QCPAxis::atLeft)->setRange(0, s_hi * 1.2);
   setLabels(panels[0], "", "grid error [mm] (log scale)");
   setLabels(panels[1], "", "mean stimulation u");
-  out.save(plot, "fig6b_accuracy_stimulation",
-           QString("Fig. 6b: grid error (left, log scale) and mean stimulation of the solutions (right) per "
-                   "method after %1 samples; bars +- sd over seeds").arg(budget),
-           1200, 640);
+  out.save(
+      plot, "fig6b_accuracy_stimulation",
+      QString(
+          "Fig. 6b: grid error (left, log scale) and mean stimulation of the solutions (right) per "
+          "method after %1 samples; bars +- sd over seeds")
+          .arg(budget),
+      1200, 640);
 }
 
 /// One panel per method from its first seed's files: grid reaching or elbow stimulation.
@@ -198,9 +214,11 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
     const QString name = sv.toObject().value("method").toString();
     for (const QJsonValue& rv : cmp.report.value("runs").toArray()) {
       const QJsonObject r = rv.toObject();
-      if (r.value("method").toString() != name || !r.value("ok").toBool() || seen.contains(name)) continue;
+      if (r.value("method").toString() != name || !r.value("ok").toBool() || seen.contains(name))
+        continue;
       seen << name;
-      runs.emplace_back(sv.toObject().value("label").toString(), cmp.dir + "/" + r.value("dir").toString());
+      runs.emplace_back(sv.toObject().value("label").toString(),
+                        cmp.dir + "/" + r.value("dir").toString());
       first_seed = r.value("seed").toInt();
     }
   }
@@ -211,8 +229,13 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
   stylePlot(plot);
   const std::vector<QCPAxisRect*> panels = makePanels(
       plot, rows, cols,
-      elbow ? QString("Elbow flexor (u1) vs extensor (u2) stimulation in each method's dataset (seed %1)").arg(first_seed)
-            : QString("Grid reaching after the full budget, reference (blue) vs reached (orange), seed %1").arg(first_seed));
+      elbow
+          ? QString(
+                "Elbow flexor (u1) vs extensor (u2) stimulation in each method's dataset (seed %1)")
+                .arg(first_seed)
+          : QString("Grid reaching after the full budget, reference (blue) vs reached (orange), "
+                    "seed %1")
+                .arg(first_seed));
   std::vector<QCPAxisRect*> equal;
   for (size_t i = 0; i < runs.size(); ++i) {
     QCPAxisRect* r = panels[i];
@@ -227,7 +250,8 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
       r->axis(QCPAxis::atLeft)->setRange(-0.02, 1.0);
       r->axis(QCPAxis::atTop)->setVisible(true);
       r->axis(QCPAxis::atTop)->setTicks(false);
-      r->axis(QCPAxis::atTop)->setLabel(runs[i].first + QString(": %1 with u1 or u2 = 0").arg(zero));
+      r->axis(QCPAxis::atTop)
+          ->setLabel(runs[i].first + QString(": %1 with u1 or u2 = 0").arg(zero));
       equal.push_back(r);
     } else {
       const CsvTable g = readCsv(runs[i].second + "/grid.csv");
@@ -245,13 +269,15 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
   }
   // a shared range on the grid panels, so that the methods compare at one scale
   if (!elbow) {
-    QCPRange xr = panels[0]->axis(QCPAxis::atBottom)->range(), yr = panels[0]->axis(QCPAxis::atLeft)->range();
+    QCPRange xr = panels[0]->axis(QCPAxis::atBottom)->range(),
+             yr = panels[0]->axis(QCPAxis::atLeft)->range();
     for (size_t i = 1; i < runs.size(); ++i) {
       xr.expand(panels[i]->axis(QCPAxis::atBottom)->range());
       yr.expand(panels[i]->axis(QCPAxis::atLeft)->range());
     }
     for (size_t i = 0; i < runs.size(); ++i)
-      panels[i]->axis(QCPAxis::atBottom)->setRange(xr), panels[i]->axis(QCPAxis::atLeft)->setRange(yr);
+      panels[i]->axis(QCPAxis::atBottom)->setRange(xr),
+          panels[i]->axis(QCPAxis::atLeft)->setRange(yr);
   }
   for (size_t i = runs.size(); i < panels.size(); ++i) panels[i]->setVisible(false);
   if (elbow)
@@ -259,12 +285,14 @@ void perMethodFigure(const CompareData& cmp, FigureWriter& out, bool elbow) {
              QString("Elbow flexor vs extensor stimulation in each method's dataset (first seed); "
                      "points on the axes are samples with a zero component (paper: %1 of %2 for "
                      "lambda = 0, %3 for lambda = 1)")
-                 .arg(paper::kLambda0DatasetZeroSamples).arg(paper::kBudgetSamples)
+                 .arg(paper::kLambda0DatasetZeroSamples)
+                 .arg(paper::kBudgetSamples)
                  .arg(paper::kOursDatasetZeroSamples),
              400 * cols, 370 * rows + 40, equal);
   else
     out.save(plot, "fig6c_grid_reaching_per_method",
-             "Grid reaching of every method after the full budget (first seed), one scale for all panels",
+             "Grid reaching of every method after the full budget (first seed), one scale for all "
+             "panels",
              400 * cols, 370 * rows + 40, equal);
 }
 

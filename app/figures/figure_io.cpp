@@ -50,10 +50,10 @@ QJsonObject readJson(const QString& path) {
 }
 
 QColor paletteColor(int i) {
-  static const QColor kTab10[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
-                                  QColor(214, 39, 40),  QColor(148, 103, 189), QColor(140, 86, 75),
-                                  QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
-                                  QColor(23, 190, 207)};
+  static const QColor kTab10[] = {
+      QColor(31, 119, 180),  QColor(255, 127, 14), QColor(44, 160, 44),   QColor(214, 39, 40),
+      QColor(148, 103, 189), QColor(140, 86, 75),  QColor(227, 119, 194), QColor(127, 127, 127),
+      QColor(188, 189, 34),  QColor(23, 190, 207)};
   return kTab10[((i % 10) + 10) % 10];
 }
 
@@ -85,7 +85,8 @@ void stylePlot(QCustomPlot& plot) {
 
 void addTitle(QCustomPlot& plot, const QString& text) {
   plot.plotLayout()->insertRow(0);
-  plot.plotLayout()->addElement(0, 0, new QCPTextElement(&plot, text, QFont("DejaVu Sans", 12, QFont::Bold)));
+  plot.plotLayout()->addElement(
+      0, 0, new QCPTextElement(&plot, text, QFont("DejaVu Sans", 12, QFont::Bold)));
 }
 
 std::vector<QCPAxisRect*> makePanels(QCustomPlot& plot, int rows, int cols, const QString& title) {
@@ -94,7 +95,8 @@ std::vector<QCPAxisRect*> makePanels(QCustomPlot& plot, int rows, int cols, cons
   plot.plotLayout()->take(main);
   plot.plotLayout()->simplify();
   auto* grid = new QCPLayoutGrid;
-  plot.plotLayout()->addElement(0, 0, new QCPTextElement(&plot, title, QFont("DejaVu Sans", 12, QFont::Bold)));
+  plot.plotLayout()->addElement(
+      0, 0, new QCPTextElement(&plot, title, QFont("DejaVu Sans", 12, QFont::Bold)));
   plot.plotLayout()->addElement(1, 0, grid);
   // panels of one column share left/right margins, of one row top/bottom, so that axes line up
   std::vector<QCPMarginGroup*> col_groups, row_groups;
@@ -134,20 +136,23 @@ QCPLegend* legendOf(QCustomPlot& plot, QCPAxisRect* rect, Qt::Alignment where) {
   }
   legend->setVisible(true);
   for (int i = 0; i < rect->insetLayout()->elementCount(); ++i)
-    if (rect->insetLayout()->elementAt(i) == legend) rect->insetLayout()->setInsetAlignment(i, where);
+    if (rect->insetLayout()->elementAt(i) == legend)
+      rect->insetLayout()->setInsetAlignment(i, where);
   return legend;
 }
 
 QCPGraph* addScatter(QCPAxisRect* rect, const std::vector<double>& x, const std::vector<double>& y,
                      const QColor& color, int shape, double size, const QString& name,
                      QCPLegend* legend) {
-  QCPGraph* g = rect->parentPlot()->addGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+  QCPGraph* g =
+      rect->parentPlot()->addGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
   g->setData(QVector<double>(x.begin(), x.end()), QVector<double>(y.begin(), y.end()), false);
   g->setLineStyle(QCPGraph::lsNone);
   const auto s = static_cast<QCPScatterStyle::ScatterShape>(shape);
   const bool filled = s == QCPScatterStyle::ssDisc || s == QCPScatterStyle::ssSquare ||
                       s == QCPScatterStyle::ssDiamond || s == QCPScatterStyle::ssTriangle;
-  g->setScatterStyle(QCPScatterStyle(s, QPen(color, 1.5), filled ? QBrush(color) : Qt::NoBrush, size));
+  g->setScatterStyle(
+      QCPScatterStyle(s, QPen(color, 1.5), filled ? QBrush(color) : Qt::NoBrush, size));
   g->setName(name);
   if (legend && !name.isEmpty()) legend->addItem(new QCPPlottableLegendItem(legend, g));
   return g;
@@ -222,10 +227,11 @@ void FigureWriter::save(QCustomPlot& plot, const QString& name, const QString& c
 
 void FigureWriter::writeIndex(const QString& title) const {
   QString md = "# " + title + "\n\n";
-  QString html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + title.toHtmlEscaped() +
-                 "</title><style>body{font-family:sans-serif;max-width:1000px;margin:auto}"
-                 "figure{margin:2em 0}img{max-width:100%;border:1px solid #ddd}</style></head><body>\n<h1>" +
-                 title.toHtmlEscaped() + "</h1>\n<ul>\n";
+  QString html =
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + title.toHtmlEscaped() +
+      "</title><style>body{font-family:sans-serif;max-width:1000px;margin:auto}"
+      "figure{margin:2em 0}img{max-width:100%;border:1px solid #ddd}</style></head><body>\n<h1>" +
+      title.toHtmlEscaped() + "</h1>\n<ul>\n";
   for (const auto& [name, caption] : files_) {
     md += QString("- [`%1.png`](%1.png) ([pdf](%1.pdf)): %2\n").arg(name, caption);
     html += QString("<li><a href=\"#%1\">%1</a>: %2</li>\n").arg(name, caption.toHtmlEscaped());
@@ -241,11 +247,13 @@ void FigureWriter::writeIndex(const QString& title) const {
     html += "</ul>\n";
   }
   for (const auto& [name, caption] : files_)
-    html += QString("<figure id=\"%1\"><img src=\"%1.png\" alt=\"%1\"><figcaption><b>%1</b>: %2 "
-                    "(<a href=\"%1.pdf\">pdf</a>)</figcaption></figure>\n")
+    html += QString(
+                "<figure id=\"%1\"><img src=\"%1.png\" alt=\"%1\"><figcaption><b>%1</b>: %2 "
+                "(<a href=\"%1.pdf\">pdf</a>)</figcaption></figure>\n")
                 .arg(name, caption.toHtmlEscaped());
   html += "</body></html>\n";
-  for (const auto& [file, text] : {std::pair<QString, QString>{"README.md", md}, {"index.html", html}}) {
+  for (const auto& [file, text] :
+       {std::pair<QString, QString>{"README.md", md}, {"index.html", html}}) {
     writeFileAtomically((dir_ + "/" + file).toStdString(), text.toUtf8());
   }
 }

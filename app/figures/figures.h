@@ -86,7 +86,7 @@ struct RunData {
   QJsonObject report;
   CsvTable dataset, grid, curve, circle, circle_static, stiffness;
   CsvTable tracking_circle, circle_durations;  ///< beyond the paper (tracking mode)
-  std::optional<Project> project;  ///< trained-project.json, if present and loadable
+  std::optional<Project> project;              ///< trained-project.json, if present and loadable
   QString project_error;
 };
 RunData loadRun(const QString& dir);

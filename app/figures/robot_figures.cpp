@@ -19,7 +19,8 @@ void computePrecision(const RunData& run, std::vector<double>* batch, std::vecto
   for (size_t b0 = 1; b0 < x.size(); b0 += 100) {
     std::vector<double> e;
     for (size_t i = b0; i < std::min(x.size(), b0 + 100); ++i)
-      if (noisy[i] == 0 && usable[i] != 0) e.push_back(1e3 * std::hypot(x[i] - xr[i], y[i] - yr[i]));
+      if (noisy[i] == 0 && usable[i] != 0)
+        e.push_back(1e3 * std::hypot(x[i] - xr[i], y[i] - yr[i]));
     if (e.empty()) continue;
     double mu = 0, s = 0;
     for (double v : e) mu += v / e.size();
@@ -56,10 +57,13 @@ void trainingPrecisionFigure(const RunData& run, FigureWriter& out) {
   setLabels(r, "samples", "reaching error of the training reaches [mm]");
   fitRanges(r, 0.08);
   r->axis(QCPAxis::atLeft)->setRangeLower(0.0);
-  addTitle(plot, "Fig. 8b mean reaching precision during training, per batch of 100 samples (no noise)");
+  addTitle(plot,
+           "Fig. 8b mean reaching precision during training, per batch of 100 samples (no noise)");
   out.save(plot, "fig8b_training_precision",
-           "Fig. 8b: mean +- sd distance of the reached equilibrium from its training target, per batch of "
-           "100 samples, samples with exploration noise excluded", 900, 620);
+           "Fig. 8b: mean +- sd distance of the reached equilibrium from its training target, per "
+           "batch of "
+           "100 samples, samples with exploration noise excluded",
+           900, 620);
 }
 
 /// Fig. 8c: mean stimulation per muscle on the evaluation grid (and over the noise-free training
@@ -93,8 +97,9 @@ void meanStimulationFigure(const RunData& run, FigureWriter& out) {
   auto* group = new QCPBarsGroup(&plot);
   double top = 0;
   int set = 0;
-  for (const auto& [values, label] : {std::pair<const std::vector<double>*, QString>{&grid_u, "evaluation grid"},
-                                      {&train_u, "training samples without noise"}}) {
+  for (const auto& [values, label] :
+       {std::pair<const std::vector<double>*, QString>{&grid_u, "evaluation grid"},
+        {&train_u, "training samples without noise"}}) {
     if (values->empty()) continue;
     auto* bars = new QCPBars(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
     bars->setData(keys, QVector<double>(values->begin(), values->end()));
@@ -113,8 +118,10 @@ void meanStimulationFigure(const RunData& run, FigureWriter& out) {
   setLabels(r, "muscle", "mean stimulation u");
   addTitle(plot, "Fig. 8c mean muscle stimulation of the learned policy");
   out.save(plot, "fig8c_mean_stimulation",
-           "Fig. 8c: mean stimulation of each muscle on the evaluation grid and over the noise-free training "
-           "samples", 860, 600);
+           "Fig. 8c: mean stimulation of each muscle on the evaluation grid and over the "
+           "noise-free training "
+           "samples",
+           860, 600);
 }
 
 }  // namespace eq::figures

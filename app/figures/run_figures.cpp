@@ -50,7 +50,8 @@ void drawArm(QCPAxisRect* r, const std::vector<Eigen::Vector2d>& pts, const QCol
 }
 
 QString errorText(const QJsonObject& grid) {
-  return QString("%1 +- %2 mm").arg(grid.value("mean_error_mm").toDouble(), 0, 'f', 1)
+  return QString("%1 +- %2 mm")
+      .arg(grid.value("mean_error_mm").toDouble(), 0, 'f', 1)
       .arg(grid.value("sd_error_mm").toDouble(), 0, 'f', 1);
 }
 
@@ -63,12 +64,19 @@ void gridFigure(const RunData& run, FigureWriter& out, const QString& name, cons
   setLabels(r, "hand x [m]", "hand y [m]");
   fitRanges(r, 0.12);
   const QJsonObject g = run.report.value("grid").toObject();
-  const QString how = from_rest ? "each reach from rest" : "random order, each from the previous equilibrium";
-  addTitle(plot, QString("%1 point reaching on %2 grid targets: error %3").arg(fig)
-                     .arg(g.value("count").toInt()).arg(errorText(g)));
-  out.save(plot, name, QString("%1: grid reaching after %2 samples, reference (blue) vs reached (orange), "
-                               "%3; error %4").arg(fig).arg(run.report.value("samples").toInt()).arg(how)
-                           .arg(errorText(g)),
+  const QString how =
+      from_rest ? "each reach from rest" : "random order, each from the previous equilibrium";
+  addTitle(plot, QString("%1 point reaching on %2 grid targets: error %3")
+                     .arg(fig)
+                     .arg(g.value("count").toInt())
+                     .arg(errorText(g)));
+  out.save(plot, name,
+           QString("%1: grid reaching after %2 samples, reference (blue) vs reached (orange), "
+                   "%3; error %4")
+               .arg(fig)
+               .arg(run.report.value("samples").toInt())
+               .arg(how)
+               .arg(errorText(g)),
            900, 760, {r});
 }
 
@@ -81,7 +89,8 @@ void circleFigure(const RunData& run, FigureWriter& out) {
   QCustomPlot plot;
   stylePlot(plot);
   QCPAxisRect* r = plot.axisRect();
-  QCPLegend* legend = legendOf(plot, r, Qt::AlignBottom | Qt::AlignLeft);  // a corner the circle leaves free
+  QCPLegend* legend =
+      legendOf(plot, r, Qt::AlignBottom | Qt::AlignLeft);  // a corner the circle leaves free
   const QJsonArray x0 = run.report.value("x0_m").toArray();
   const Eigen::Vector2d center(x0.at(0).toDouble(), x0.at(1).toDouble());
   const double radius = run.project ? run.project->evaluation.circle_radius_m : 0.05;
@@ -109,14 +118,22 @@ void circleFigure(const RunData& run, FigureWriter& out) {
   fitRanges(r, 0.4);
   const double err = c.value("mean_path_error_mm").toDouble();
   addTitle(plot, QString("Fig. 4b circle followed in %1 s: mean distance from the circle %2 mm")
-                     .arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1));
-  QString caption = QString("Fig. 4b: the static policy switched over %1 circle targets (blue) in %2 s; hand path "
-                            "(orange) %3 mm from the circle on average (paper: %4 mm)")
-                        .arg(count).arg(c.value("duration_s").toDouble()).arg(err, 0, 'f', 1)
-                        .arg(paper::kCircleErrorMm);
+                     .arg(c.value("duration_s").toDouble())
+                     .arg(err, 0, 'f', 1));
+  QString caption =
+      QString(
+          "Fig. 4b: the static policy switched over %1 circle targets (blue) in %2 s; hand path "
+          "(orange) %3 mm from the circle on average (paper: %4 mm)")
+          .arg(count)
+          .arg(c.value("duration_s").toDouble())
+          .arg(err, 0, 'f', 1)
+          .arg(paper::kCircleErrorMm);
   if (has_static)
-    caption += QString("; the same stimulations held to equilibrium (green) end %1 mm from their targets, "
-                       "so the rest is the arm's lag").arg(static_err, 0, 'f', 1);
+    caption +=
+        QString(
+            "; the same stimulations held to equilibrium (green) end %1 mm from their targets, "
+            "so the rest is the arm's lag")
+            .arg(static_err, 0, 'f', 1);
   out.save(plot, "fig4b_circle", caption, 900, 760, {r});
 }
 
@@ -146,8 +163,10 @@ void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, c
     else
       qx.push_back(x[i]), qy.push_back(y[i]);
   }
-  addScatter(r, nx, ny, paletteColor(1), kDisc, 3, QString("samples with noise (%1)").arg(n_noisy), legend);
-  addScatter(r, qx, qy, QColor(60, 60, 60), kDisc, 3, QString("samples without noise (%1)").arg(qx.size()), legend);
+  addScatter(r, nx, ny, paletteColor(1), kDisc, 3, QString("samples with noise (%1)").arg(n_noisy),
+             legend);
+  addScatter(r, qx, qy, QColor(60, 60, 60), kDisc, 3,
+             QString("samples without noise (%1)").arg(qx.size()), legend);
   if (run.project) {
     const QJsonArray x0 = run.report.value("x0_m").toArray();
     const Eigen::Vector2d c(x0.at(0).toDouble(), x0.at(1).toDouble());
@@ -155,16 +174,20 @@ void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, c
       std::vector<double> tx, ty;
       for (const Eigen::Vector2d& t : trainingPath(c, run.project->babbling.targets))
         tx.push_back(t.x()), ty.push_back(t.y());
-      addScatter(r, tx, ty, paletteColor(0), kPlus, 6, QString("training targets (%1)").arg(tx.size()), legend);
+      addScatter(r, tx, ty, paletteColor(0), kPlus, 6,
+                 QString("training targets (%1)").arg(tx.size()), legend);
     } catch (const std::exception&) {
     }
   }
   // evaluation range: the box around the grid targets
   const auto gx = run.grid.values("x_ref_m"), gy = run.grid.values("y_ref_m");
   if (!gx.empty()) {
-    const double x0 = *std::min_element(gx.begin(), gx.end()), x1 = *std::max_element(gx.begin(), gx.end());
-    const double y0 = *std::min_element(gy.begin(), gy.end()), y1 = *std::max_element(gy.begin(), gy.end());
-    addCurve(r, {x0, x1, x1, x0, x0}, {y0, y0, y1, y1, y0}, QPen(Qt::black, 2), "evaluation range", legend);
+    const double x0 = *std::min_element(gx.begin(), gx.end()),
+                 x1 = *std::max_element(gx.begin(), gx.end());
+    const double y0 = *std::min_element(gy.begin(), gy.end()),
+                 y1 = *std::max_element(gy.begin(), gy.end());
+    addCurve(r, {x0, x1, x1, x0, x0}, {y0, y0, y1, y1, y0}, QPen(Qt::black, 2), "evaluation range",
+             legend);
   }
   if (run.project && draw_arm) {
     const ArmPoses arm = armPoses(*run.project);
@@ -174,12 +197,17 @@ void samplesFigure(const RunData& run, FigureWriter& out, const QString& name, c
   }
   setLabels(r, "x [m]", "y [m]");
   fitRanges(r, 0.06);
-  addTitle(plot, QString("%1 sampled equilibria, training targets, evaluation range%2").arg(fig)
+  addTitle(plot, QString("%1 sampled equilibria, training targets, evaluation range%2")
+                     .arg(fig)
                      .arg(draw_arm ? ", arm at rest and at u0" : ""));
-  out.save(plot, name, QString("%1: the %2 sampled hand equilibria (orange: with exploration noise), the training "
-                               "targets, the evaluation range (black box)%3")
-                           .arg(fig).arg(x.size()).arg(draw_arm ? " and the arm at rest and at u0" : ""),
-           1150, 860, {r});
+  out.save(
+      plot, name,
+      QString("%1: the %2 sampled hand equilibria (orange: with exploration noise), the training "
+              "targets, the evaluation range (black box)%3")
+          .arg(fig)
+          .arg(x.size())
+          .arg(draw_arm ? " and the arm at rest and at u0" : ""),
+      1150, 860, {r});
 }
 
 void elbowFigure(const RunData& run, FigureWriter& out) {
@@ -192,7 +220,8 @@ void elbowFigure(const RunData& run, FigureWriter& out) {
   QCPAxisRect* r = plot.axisRect();
   QCPLegend* legend = legendOf(plot, r, Qt::AlignTop | Qt::AlignRight);
   std::vector<double> ax, ay, bx, by;
-  for (size_t i = 0; i < u1.size(); ++i) (noisy[i] != 0 ? ax : bx).push_back(u1[i]), (noisy[i] != 0 ? ay : by).push_back(u2[i]);
+  for (size_t i = 0; i < u1.size(); ++i)
+    (noisy[i] != 0 ? ax : bx).push_back(u1[i]), (noisy[i] != 0 ? ay : by).push_back(u2[i]);
   addScatter(r, bx, by, paletteColor(0), kDisc, 4, "samples without noise", legend);
   addScatter(r, ax, ay, paletteColor(1), kDisc, 4, "samples with noise", legend);
   // Pearson correlation of the two stimulations
@@ -200,13 +229,15 @@ void elbowFigure(const RunData& run, FigureWriter& out) {
   double m1 = 0, m2 = 0, s11 = 0, s22 = 0, s12 = 0;
   for (size_t i = 0; i < u1.size(); ++i) m1 += u1[i] / n, m2 += u2[i] / n;
   for (size_t i = 0; i < u1.size(); ++i)
-    s11 += (u1[i] - m1) * (u1[i] - m1), s22 += (u2[i] - m2) * (u2[i] - m2), s12 += (u1[i] - m1) * (u2[i] - m2);
+    s11 += (u1[i] - m1) * (u1[i] - m1), s22 += (u2[i] - m2) * (u2[i] - m2),
+        s12 += (u1[i] - m1) * (u2[i] - m2);
   const double corr = s12 / std::sqrt(std::max(s11 * s22, 1e-30));
   // the same for the noise-free samples alone (the policy's own choices)
   double q1 = 0, q2 = 0, t11 = 0, t22 = 0, t12 = 0;
   for (size_t i = 0; i < bx.size(); ++i) q1 += bx[i] / bx.size(), q2 += by[i] / bx.size();
   for (size_t i = 0; i < bx.size(); ++i)
-    t11 += (bx[i] - q1) * (bx[i] - q1), t22 += (by[i] - q2) * (by[i] - q2), t12 += (bx[i] - q1) * (by[i] - q2);
+    t11 += (bx[i] - q1) * (bx[i] - q1), t22 += (by[i] - q2) * (by[i] - q2),
+        t12 += (bx[i] - q1) * (by[i] - q2);
   const double corr_free = t12 / std::sqrt(std::max(t11 * t22, 1e-30));
   setLabels(r, QString("%1 (elbow flexor) stimulation u1").arg(QString::fromStdString(names[0])),
             QString("%1 (elbow extensor) stimulation u2").arg(QString::fromStdString(names[1])));
@@ -215,10 +246,14 @@ void elbowFigure(const RunData& run, FigureWriter& out) {
   r->axis(QCPAxis::atLeft)->setRangeLower(0.0);
   addTitle(plot, QString("Fig. 5b elbow flexor vs extensor stimulation in the dataset\n"
                          "correlation %1 (all samples), %2 (samples without noise)")
-                     .arg(corr, 0, 'f', 2).arg(corr_free, 0, 'f', 2));
+                     .arg(corr, 0, 'f', 2)
+                     .arg(corr_free, 0, 'f', 2));
   out.save(plot, "fig5b_elbow_stimulation",
-           QString("Fig. 5b: elbow flexor vs extensor stimulation of the %1 samples; correlation %2, %3 without "
-                   "the noisy samples (paper: anti-correlated)").arg(u1.size()).arg(corr, 0, 'f', 2)
+           QString("Fig. 5b: elbow flexor vs extensor stimulation of the %1 samples; correlation "
+                   "%2, %3 without "
+                   "the noisy samples (paper: anti-correlated)")
+               .arg(u1.size())
+               .arg(corr, 0, 'f', 2)
                .arg(corr_free, 0, 'f', 2),
            860, 760);
 }
@@ -229,8 +264,10 @@ void curveFigure(const RunData& run, FigureWriter& out, const QString& name, con
   stylePlot(plot);
   QCPAxisRect* r = plot.axisRect();
   QCPLegend* legend = legendOf(plot, r, Qt::AlignTop | Qt::AlignRight);
-  const auto n = run.curve.values("samples"), e = run.curve.values("mean_error_mm"), sd = run.curve.values("sd_error_mm");
-  QCPGraph* g = addScatter(r, n, e, paletteColor(0), kDisc, 7, "grid error (mean, bars: sd over targets)", legend);
+  const auto n = run.curve.values("samples"), e = run.curve.values("mean_error_mm"),
+             sd = run.curve.values("sd_error_mm");
+  QCPGraph* g = addScatter(r, n, e, paletteColor(0), kDisc, 7,
+                           "grid error (mean, bars: sd over targets)", legend);
   g->setLineStyle(QCPGraph::lsLine);
   g->setPen(QPen(paletteColor(0), 2));
   auto* bars = new QCPErrorBars(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
@@ -240,12 +277,14 @@ void curveFigure(const RunData& run, FigureWriter& out, const QString& name, con
   setLabels(r, "samples", "grid error [mm]");
   fitRanges(r, 0.08);
   r->axis(QCPAxis::atLeft)->setRangeLower(0.0);
-  addTitle(plot, QString("%1 grid error every %2 samples (this run)").arg(fig)
+  addTitle(plot, QString("%1 grid error every %2 samples (this run)")
+                     .arg(fig)
                      .arg(n.size() > 1 ? n[1] - n[0] : n.front()));
-  out.save(plot, name, QString("%1: grid error vs samples of this run (mean +- sd over the grid targets)").arg(fig),
-           900, 620);
+  out.save(
+      plot, name,
+      QString("%1: grid error vs samples of this run (mean +- sd over the grid targets)").arg(fig),
+      900, 620);
 }
-
 
 }  // namespace
 
@@ -313,7 +352,8 @@ RunData loadRun(const QString& dir) {
 
 void runFigures(const RunData& run, FigureWriter& out, bool robot_panels) {
   if (!run.project_error.isEmpty())
-    out.note("Run " + run.dir + ": " + run.project_error + " (training targets and the arm are not drawn).");
+    out.note("Run " + run.dir + ": " + run.project_error +
+             " (training targets and the arm are not drawn).");
   if (robot_panels) {
     if (!run.dataset.empty()) samplesFigure(run, out, "fig8a_samples", "Fig. 8a", false);
     if (!run.dataset.empty()) trainingPrecisionFigure(run, out);

@@ -12,8 +12,9 @@ namespace eq::figures {
 void trackingFigures(const RunData& run, FigureWriter& out) {
   const CsvTable& d = run.circle_durations;
   if (d.empty()) {
-    out.note("Circle error vs duration skipped: the run has no tracking evaluation "
-             "(evaluation.tracking.enabled).");
+    out.note(
+        "Circle error vs duration skipped: the run has no tracking evaluation "
+        "(evaluation.tracking.enabled).");
     return;
   }
   {
@@ -27,14 +28,15 @@ void trackingFigures(const RunData& run, FigureWriter& out) {
     for (const auto& [values, name, colour] :
          {std::tuple{s, QString("static policy (the paper's mode)"), 0},
           std::tuple{k, QString("tracking mode (lead, feedback)"), 1}}) {
-      QCPGraph* g = addScatter(r, t, values, paletteColor(colour), QCPScatterStyle::ssDisc, 8,
-                               name, legend);
+      QCPGraph* g =
+          addScatter(r, t, values, paletteColor(colour), QCPScatterStyle::ssDisc, 8, name, legend);
       g->setLineStyle(QCPGraph::lsLine);
       g->setPen(QPen(paletteColor(colour), 2));
     }
-    addScatter(r, {5.0}, {paper::kCircleErrorMm}, QColor(80, 80, 80), QCPScatterStyle::ssSquare,
-               10, "paper, static, 5 s", legend);
-    setLabels(r, "circle duration [s] (log scale)", "mean distance from the circle [mm] (log scale)");
+    addScatter(r, {5.0}, {paper::kCircleErrorMm}, QColor(80, 80, 80), QCPScatterStyle::ssSquare, 10,
+               "paper, static, 5 s", legend);
+    setLabels(r, "circle duration [s] (log scale)",
+              "mean distance from the circle [mm] (log scale)");
     setLogAxis(r->axis(QCPAxis::atBottom));
     setLogAxis(r->axis(QCPAxis::atLeft));
     double lo = paper::kCircleErrorMm, hi = paper::kCircleErrorMm;
@@ -43,10 +45,12 @@ void trackingFigures(const RunData& run, FigureWriter& out) {
     r->axis(QCPAxis::atLeft)->setRange(std::max(lo, 1e-3) / 1.5, hi * 1.5);
     r->axis(QCPAxis::atBottom)->setRange(t.front() / 1.3, t.back() * 1.3);
     addTitle(plot, "Circle error vs duration: static policy and tracking mode");
-    out.save(plot, "circle_error_vs_duration",
-             "Beyond the paper: mean distance of the hand from the circle for circles of 1 to 20 s, "
-             "the paper's static policy (blue) and the tracking mode (orange: phase lead from the "
-             "arm's step response and eq. 8 feedback at 50 Hz)", 900, 640);
+    out.save(
+        plot, "circle_error_vs_duration",
+        "Beyond the paper: mean distance of the hand from the circle for circles of 1 to 20 s, "
+        "the paper's static policy (blue) and the tracking mode (orange: phase lead from the "
+        "arm's step response and eq. 8 feedback at 50 Hz)",
+        900, 640);
   }
   if (run.tracking_circle.empty()) return;
   QCustomPlot plot;
@@ -63,14 +67,16 @@ void trackingFigures(const RunData& run, FigureWriter& out) {
   setLabels(r, "hand x [m]", "hand y [m]");
   fitRanges(r, 0.4);
   const QJsonObject tr = run.report.value("tracking").toObject();
-  addTitle(plot, QString("Circle in %1 s: static %2 mm, tracking %3 mm from the circle")
-                     .arg(tr.value("duration_s").toDouble())
-                     .arg(run.report.value("circle").toObject().value("mean_path_error_mm")
-                              .toDouble(), 0, 'f', 1)
-                     .arg(tr.value("mean_path_error_mm").toDouble(), 0, 'f', 1));
+  addTitle(plot,
+           QString("Circle in %1 s: static %2 mm, tracking %3 mm from the circle")
+               .arg(tr.value("duration_s").toDouble())
+               .arg(run.report.value("circle").toObject().value("mean_path_error_mm").toDouble(), 0,
+                    'f', 1)
+               .arg(tr.value("mean_path_error_mm").toDouble(), 0, 'f', 1));
   out.save(plot, "tracking_circle",
            "Beyond the paper: the hand on the circle with the static policy (blue, the paper's "
-           "Fig. 4b) and with the tracking mode (orange)", 900, 760, {r});
+           "Fig. 4b) and with the tracking mode (orange)",
+           900, 760, {r});
 }
 
 }  // namespace eq::figures

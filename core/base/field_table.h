@@ -52,10 +52,22 @@ struct Field : FieldInfo {
   std::vector<double> S::*numbers{nullptr};
   std::array<double, 4> S::*array4{nullptr};
 
-  Field sized(int n) const { Field f = *this; f.size = n; return f; }
+  Field sized(int n) const {
+    Field f = *this;
+    f.size = n;
+    return f;
+  }
   Field perControl() const { return sized(kPerControl); }
-  Field inDegrees() const { Field f = *this; f.degrees = true; return f; }
-  Field omitEmpty() const { Field f = *this; f.omit_empty = true; return f; }
+  Field inDegrees() const {
+    Field f = *this;
+    f.degrees = true;
+    return f;
+  }
+  Field omitEmpty() const {
+    Field f = *this;
+    f.omit_empty = true;
+    return f;
+  }
 
   /// The value in file units (degrees where `degrees`), one entry for a scalar.
   std::vector<double> values(const S& s) const;
@@ -111,8 +123,8 @@ Field<S> flag(const char* key, bool S::*m, const char* help) {
 template <class S>
 Field<S> field(const char* key, Eigen::VectorXd S::*m, double min, double max, const char* unit,
                const char* help) {
-  Field<S> f = field_detail::make<S>(key, FieldKind::NumberList, min, max, unit, help,
-                                     FieldInfo::kAnySize);
+  Field<S> f =
+      field_detail::make<S>(key, FieldKind::NumberList, min, max, unit, help, FieldInfo::kAnySize);
   f.vector = m;
   return f;
 }
@@ -124,18 +136,18 @@ Field<S> field(const char* key, Eigen::Vector2d S::*m, double min, double max, c
   return f;
 }
 template <class S>
-Field<S> field(const char* key, std::vector<int> S::*m, double min, double max,
-               const char* unit, const char* help) {
-  Field<S> f = field_detail::make<S>(key, FieldKind::IntegerList, min, max, unit, help,
-                                     FieldInfo::kAnySize);
+Field<S> field(const char* key, std::vector<int> S::*m, double min, double max, const char* unit,
+               const char* help) {
+  Field<S> f =
+      field_detail::make<S>(key, FieldKind::IntegerList, min, max, unit, help, FieldInfo::kAnySize);
   f.integers = m;
   return f;
 }
 template <class S>
-Field<S> field(const char* key, std::vector<double> S::*m, double min, double max,
-               const char* unit, const char* help) {
-  Field<S> f = field_detail::make<S>(key, FieldKind::NumberList, min, max, unit, help,
-                                     FieldInfo::kAnySize);
+Field<S> field(const char* key, std::vector<double> S::*m, double min, double max, const char* unit,
+               const char* help) {
+  Field<S> f =
+      field_detail::make<S>(key, FieldKind::NumberList, min, max, unit, help, FieldInfo::kAnySize);
   f.numbers = m;
   return f;
 }

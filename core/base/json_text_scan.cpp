@@ -22,8 +22,7 @@ std::string printableText(const std::string& text, size_t max_chars) {
       out += text[i];
     }
   }
-  if (shown < text.size())
-    out += "... (" + std::to_string(text.size()) + " characters)";
+  if (shown < text.size()) out += "... (" + std::to_string(text.size()) + " characters)";
   return out;
 }
 
@@ -31,10 +30,13 @@ std::string printableText(const std::string& text, size_t max_chars) {
 // with spaces, dots or control characters; at most 80 characters of it)
 std::string jsonKeySegment(const std::string& key) {
   size_t i = 0;
-  const auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto letter = [](char c) {
+    return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
+  };
   const auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
   bool plain = !key.empty() && letter(key[0]);
-  for (i = 1; plain && i < key.size() && key[i] != '['; ++i) plain = letter(key[i]) || digit(key[i]);
+  for (i = 1; plain && i < key.size() && key[i] != '['; ++i)
+    plain = letter(key[i]) || digit(key[i]);
   while (plain && i < key.size()) {  // "[digits]" suffixes
     if (key[i] != '[') plain = false;
     size_t j = i + 1;

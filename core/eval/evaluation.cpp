@@ -73,7 +73,9 @@ ReachSummary summariseAllReaches(const GridEvaluation& g) {
 GridEvaluation evaluateGrid(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
                             const TargetList& targets, const SettleOptions& settle, bool from_rest,
                             std::uint64_t seed) {
-  const PolicyFn eq4 = [&](const Eigen::Vector2d& x_ref) { return solvePolicy(model, x_ref, policy); };
+  const PolicyFn eq4 = [&](const Eigen::Vector2d& x_ref) {
+    return solvePolicy(model, x_ref, policy);
+  };
   return evaluateGrid(plant, eq4, targets, settle, from_rest, seed);
 }
 
@@ -87,18 +89,19 @@ GridEvaluation evaluateGrid(Plant& plant, const PolicyFn& policy, const TargetLi
   // the first reach starts from rest; later ones from the previous equilibrium unless from_rest
   plant.reset(seed);
   for (size_t k = 0; k < order.size(); ++k)
-    g.reaches.push_back(reach(plant, policy, targets[order[k]], settle, from_rest && k > 0,
-                              seed + k));
+    g.reaches.push_back(
+        reach(plant, policy, targets[order[k]], settle, from_rest && k > 0, seed + k));
   g.summary = summariseAllReaches(g);  // the one summary rule (evaluation.h)
   return g;
 }
 
-CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
-                                const PolicyConfig& policy, const Eigen::Vector2d& center,
-                                double radius, int count, double duration_s,
-                                const SettleOptions& settle_options, double dt,
+CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
+                                const Eigen::Vector2d& center, double radius, int count,
+                                double duration_s, const SettleOptions& settle_options, double dt,
                                 const CircleSampleFn& on_sample) {
-  const PolicyFn eq4 = [&](const Eigen::Vector2d& x_ref) { return solvePolicy(model, x_ref, policy); };
+  const PolicyFn eq4 = [&](const Eigen::Vector2d& x_ref) {
+    return solvePolicy(model, x_ref, policy);
+  };
   return evaluateCircle(plant, eq4, center, radius, count, duration_s, settle_options, dt,
                         on_sample);
 }
@@ -147,7 +150,8 @@ CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eige
   for (int k = 0; k < count; ++k) {
     const Equilibrium e = settle(plant, c.stimulations[k], settle_options);
     if (!e.step.ok()) {
-      c.message = "circle: static target " + std::to_string(k) + " did not settle: " + e.step.message;
+      c.message =
+          "circle: static target " + std::to_string(k) + " did not settle: " + e.step.message;
       return c;
     }
     const Eigen::Vector2d hand = e.x.head<2>();
@@ -164,11 +168,14 @@ CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eige
 NullspaceWalk::NullspaceWalk(Plant& plant, const DifferentiableMap& model,
                              const PolicyConfig& policy, const StiffnessModulationConfig& cfg,
                              const SettleOptions& settle, bool with_feedback)
-    : plant_(plant), model_(model), policy_(policy), cfg_(cfg), settle_(settle),
+    : plant_(plant),
+      model_(model),
+      policy_(policy),
+      cfg_(cfg),
+      settle_(settle),
       with_feedback_(with_feedback),
-      step_(cfg.drift_control.enabled
-                ? cfg.drift_control.initial_step_fraction * cfg.nullspace_step
-                : cfg.nullspace_step) {}
+      step_(cfg.drift_control.enabled ? cfg.drift_control.initial_step_fraction * cfg.nullspace_step
+                                      : cfg.nullspace_step) {}
 
 bool NullspaceWalk::settleAt(const Eigen::VectorXd& u, int k) {
   SettleOptions options = settle_;
@@ -176,14 +183,14 @@ bool NullspaceWalk::settleAt(const Eigen::VectorXd& u, int k) {
     // a hold that starts outside the guard (the hand stopped there while moving) trips only
     // when it moves further away; else each correction would stop at once and pile up
     const double start_m = (x_m_ - cfg_.x_ref_m).norm();
-    options.guard_radius_m = std::max(cfg_.drift_control.guardRadius_m(),
-                                      start_m + cfg_.drift_control.max_move_m);
+    options.guard_radius_m =
+        std::max(cfg_.drift_control.guardRadius_m(), start_m + cfg_.drift_control.max_move_m);
     options.guard_center_m = cfg_.x_ref_m;
   }
   const Equilibrium e = settle(plant_, u, options);
   if (!e.step.ok()) {
-    message_ = "stiffness: simulation failed at projection " + std::to_string(k) + ": " +
-               e.step.message;
+    message_ =
+        "stiffness: simulation failed at projection " + std::to_string(k) + ": " + e.step.message;
     return false;
   }
   u_ = u;
@@ -211,8 +218,8 @@ bool NullspaceWalk::correct(int k) {
     // state (unguarded, so it may drift; counted in max drift)
     const Equilibrium e = settle(plant_, u_, settle_);
     if (!e.step.ok()) {
-      message_ = "stiffness: simulation failed at projection " + std::to_string(k) + ": " +
-                 e.step.message;
+      message_ =
+          "stiffness: simulation failed at projection " + std::to_string(k) + ": " + e.step.message;
       return false;
     }
     x_m_ = e.x.head<2>();
@@ -256,8 +263,8 @@ bool NullspaceWalk::project(int k) {
     for (Eigen::Index i = 0; i < u_.size(); ++i)
       if (u_[i] >= bounds_.u_max[i] - 1e-9) J.col(i).setZero(), delta_a[i] = 0.0;
   }
-  const Eigen::VectorXd u_next = combinedNullspaceUpdate(J, u_, cfg_.x_ref_m, x_before, gain,
-                                                         step_, delta_a, &bounds_);
+  const Eigen::VectorXd u_next =
+      combinedNullspaceUpdate(J, u_, cfg_.x_ref_m, x_before, gain, step_, delta_a, &bounds_);
   last_change_ = (u_next - u_before).norm();
   if (!settleAt(u_next, k)) return false;
   if (dc.enabled) {

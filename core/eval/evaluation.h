@@ -29,7 +29,7 @@ struct ReachResult {
 /// Summary of a set of reaches (errors in mm as the paper reports them).
 struct ReachSummary {
   int count{0};
-  int failed{0};                 ///< reaches that did not settle within the timeout
+  int failed{0};  ///< reaches that did not settle within the timeout
   double mean_error_mm{0.0}, sd_error_mm{0.0}, max_error_mm{0.0}, median_error_mm{0.0};
   double mean_stimulation{0.0};  ///< mean over reaches and muscles of u
   int zero_component_count{0};   ///< solutions with at least one u_i < zero_threshold
@@ -75,24 +75,25 @@ struct CircleEvaluation {
   std::vector<Eigen::Vector2d> hand_m;  ///< sampled path
   double mean_path_error_mm{0.0};       ///< mean distance of the hand path from the circle
   double max_path_error_mm{0.0};
-  double mean_target_error_mm{0.0};     ///< mean distance to the target active at that time
+  double mean_target_error_mm{0.0};  ///< mean distance to the target active at that time
   /// The same stimulations held until each settles (from the previous equilibrium): what is
   /// left of the path error without the arm's dynamics, i.e. the policy's static accuracy.
   std::vector<Eigen::Vector2d> static_hand_m;
-  double static_path_error_mm{0.0};     ///< mean distance of those equilibria from the circle
-  double static_target_error_mm{0.0};   ///< mean distance of those equilibria from their targets
+  double static_path_error_mm{0.0};    ///< mean distance of those equilibria from the circle
+  double static_target_error_mm{0.0};  ///< mean distance of those equilibria from their targets
   bool ok{false};
   std::string message;
 };
-CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model,
-                                const PolicyConfig& policy, const Eigen::Vector2d& center_m,
-                                double radius_m, int count, double duration_s,
-                                const SettleOptions& settle, double sample_interval_s = 0.005,
+CircleEvaluation evaluateCircle(Plant& plant, const ForwardModel& model, const PolicyConfig& policy,
+                                const Eigen::Vector2d& center_m, double radius_m, int count,
+                                double duration_s, const SettleOptions& settle,
+                                double sample_interval_s = 0.005,
                                 const CircleSampleFn& on_sample = {});
 /// evaluateCircle with any policy; the overload above is this one with solvePolicy.
-CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eigen::Vector2d& center_m,
-                                double radius_m, int count, double duration_s,
-                                const SettleOptions& settle, double sample_interval_s = 0.005,
+CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy,
+                                const Eigen::Vector2d& center_m, double radius_m, int count,
+                                double duration_s, const SettleOptions& settle,
+                                double sample_interval_s = 0.005,
                                 const CircleSampleFn& on_sample = {});
 
 /// Drift control of the eq. 14 walk (beyond the paper; off in the paper's rows): after each
@@ -101,10 +102,10 @@ CircleEvaluation evaluateCircle(Plant& plant, const PolicyFn& policy, const Eige
 /// there) and grows back, up to the nominal step, where it did not.
 struct DriftControl {
   bool enabled{false};
-  double threshold_m{0.0005};      ///< inner feedback until |x - x_ref| is below this
-  int max_inner_steps{10};         ///< inner feedback steps per projection at most
-  double max_move_m{0.0005};       ///< wanted hand move of one projection (sets the step)
-  double min_step_fraction{0.02};  ///< the step never falls below this fraction of nominal
+  double threshold_m{0.0005};          ///< inner feedback until |x - x_ref| is below this
+  int max_inner_steps{10};             ///< inner feedback steps per projection at most
+  double max_move_m{0.0005};           ///< wanted hand move of one projection (sets the step)
+  double min_step_fraction{0.02};      ///< the step never falls below this fraction of nominal
   double initial_step_fraction{0.25};  ///< the walk starts careful and grows by 1.25 a step
   /// The hand is watched while each state settles: once it is further than threshold_m +
   /// max_move_m from x_ref (a steep spot of the equilibrium map, where one nominal projection
@@ -115,7 +116,7 @@ struct DriftControl {
 /// Stiffness modulation (eq. 14) at x_ref from u = pi(x_ref).
 struct StiffnessModulationConfig {
   Eigen::Vector2d x_ref_m{0.5, 0.0};
-  Eigen::VectorXd delta_a;               ///< paper: (0.1, 0, 0.1, 0, 0.1, 0)
+  Eigen::VectorXd delta_a;  ///< paper: (0.1, 0, 0.1, 0, 0.1, 0)
   double feedback_gain{0.5};
   double nullspace_step{0.01};
   int projections{200};
@@ -126,7 +127,7 @@ struct StiffnessModulationConfig {
 struct StiffnessIteration {
   int k{0};
   Eigen::VectorXd u;
-  Eigen::VectorXd force_N;   ///< muscle forces at the settled state
+  Eigen::VectorXd force_N;  ///< muscle forces at the settled state
   Eigen::Vector2d x_m{Eigen::Vector2d::Zero()};
   Eigen::Vector2d drift_m{Eigen::Vector2d::Zero()};  ///< x - x_ref
 };
@@ -134,7 +135,7 @@ struct StiffnessRun {
   bool with_feedback{true};
   std::vector<StiffnessIteration> iterations;
   std::vector<std::pair<int, StiffnessResult>> ellipses;
-  double max_drift_mm{0.0};      ///< max |x - x_ref| after the first iteration
+  double max_drift_mm{0.0};  ///< max |x - x_ref| after the first iteration
   Eigen::Vector2d final_drift_mm{Eigen::Vector2d::Zero()};
   /// Drift control only: inner feedback steps taken, and the max drift over every settled
   /// state (also before the inner steps corrected it), which max_drift_mm then equals.

@@ -101,8 +101,7 @@ const std::vector<Field<StiffenRequest>>& stiffenFields() {
             "> 0 (if min_stiffness_N_per_m is 0): times today's minor eigenvalue."),
       field("measure_every", &R::measure_every, 1, 100000, "",
             "Projections between stiffness measurements."),
-      field("max_projections", &R::max_projections, 0, 1000000, "",
-            "Projections at most."),
+      field("max_projections", &R::max_projections, 0, 1000000, "", "Projections at most."),
   };
   return table;
 }

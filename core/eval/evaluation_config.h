@@ -20,8 +20,8 @@ struct EvaluationConfig {
   double grid_half_width_y_m{0.1};
   int grid_nx{6};
   int grid_ny{6};
-  bool grid_from_rest{false};          ///< robot: every evaluation reach from rest
-  int evaluate_every{100};             ///< grid evaluation during babbling every k samples (0: off)
+  bool grid_from_rest{false};  ///< robot: every evaluation reach from rest
+  int evaluate_every{100};     ///< grid evaluation during babbling every k samples (0: off)
   double circle_radius_m{0.05};
   int circle_targets{50};
   double circle_duration_s{5.0};

@@ -11,7 +11,7 @@ namespace {
 // Safety limits of the tracking mode. The inverse of a lag asks for commands far outside the
 // path on fast paths (a 1 s circle: 4 radii ahead), which the arm cannot follow; and an
 // integral that keeps accumulating while the arm cannot follow winds up and throws it off.
-constexpr double kMaxLeadOffset_m = 0.05;      // |T x_ref'| at most
+constexpr double kMaxLeadOffset_m = 0.05;        // |T x_ref'| at most
 constexpr double kFeedbackFreezeError_m = 0.03;  // no integration while further off
 
 // segment index and fraction of the path at time t (constant speed along the polyline)
@@ -20,9 +20,7 @@ struct PathPoint {
   double fraction{0.0};
 };
 
-size_t segmentCount(const TimedPath& p) {
-  return p.closed ? p.points.size() : p.points.size() - 1;
-}
+size_t segmentCount(const TimedPath& p) { return p.closed ? p.points.size() : p.points.size() - 1; }
 
 const Eigen::Vector2d& vertex(const TimedPath& p, size_t i) {
   return p.points[i % p.points.size()];
@@ -115,7 +113,8 @@ StepResponse measureStepResponse(Plant& plant, const DifferentiableMap& model,
     // first time the hand is 1 - 1/e of its way along its own move
     double tau = e.time_s;
     for (size_t i = 0; i < e.trajectory_m.size(); ++i)
-      if ((e.trajectory_m[i] - x_start).dot(moved) >= (1.0 - std::exp(-1.0)) * moved.squaredNorm()) {
+      if ((e.trajectory_m[i] - x_start).dot(moved) >=
+          (1.0 - std::exp(-1.0)) * moved.squaredNorm()) {
         tau = e.trajectory_time_s[i] - t_start_s;
         break;
       }
@@ -150,8 +149,8 @@ TrackingResult evaluateTracking(Plant& plant, const DifferentiableMap& model,
     if (cfg.lead_s >= 0.0) {
       r.lead_s.setConstant(cfg.lead_s);
     } else {
-      const StepResponse step = measureStepResponse(plant, model, policy, path.at(0.0),
-                                                    settle_options);
+      const StepResponse step =
+          measureStepResponse(plant, model, policy, path.at(0.0), settle_options);
       if (!step.ok) {
         r.message = "tracking: " + step.message;
         return r;
@@ -161,8 +160,8 @@ TrackingResult evaluateTracking(Plant& plant, const DifferentiableMap& model,
   }
   // from rest on the equilibrium of the path's start, as the paper's circle
   plant.reset(0);
-  const Equilibrium start = settle(plant, solvePolicy(model, path.at(0.0), policy).u,
-                                   settle_options);
+  const Equilibrium start =
+      settle(plant, solvePolicy(model, path.at(0.0), policy).u, settle_options);
   if (!start.step.ok()) {
     r.message = "tracking: the start did not settle: " + start.step.message;
     return r;
@@ -236,9 +235,8 @@ TrackingResult evaluateTracking(Plant& plant, const DifferentiableMap& model,
 
 std::vector<DurationErrors> circleErrorVsDuration(Plant& plant, const ForwardModel& model,
                                                   const PolicyConfig& policy,
-                                                  const Eigen::Vector2d& center_m,
-                                                  double radius_m, int count,
-                                                  const TrackingConfig& cfg,
+                                                  const Eigen::Vector2d& center_m, double radius_m,
+                                                  int count, const TrackingConfig& cfg,
                                                   const Eigen::VectorXd& delta_a,
                                                   const SettleOptions& settle) {
   std::vector<DurationErrors> rows;
@@ -247,9 +245,8 @@ std::vector<DurationErrors> circleErrorVsDuration(Plant& plant, const ForwardMod
     row.duration_s = d;
     const CircleEvaluation c =
         evaluateCircle(plant, model, policy, center_m, radius_m, count, d, settle);
-    const TrackingResult t = evaluateTracking(plant, model, policy,
-                                              circlePath(center_m, radius_m, d), cfg, delta_a,
-                                              settle);
+    const TrackingResult t = evaluateTracking(
+        plant, model, policy, circlePath(center_m, radius_m, d), cfg, delta_a, settle);
     row.static_mm = c.mean_path_error_mm;
     row.tracking_mm = t.mean_path_error_mm;
     row.ok = c.ok && t.ok;
@@ -259,7 +256,8 @@ std::vector<DurationErrors> circleErrorVsDuration(Plant& plant, const ForwardMod
 }
 
 StiffenResult stiffenToRequest(Plant& plant, const DifferentiableMap& model,
-                               const PolicyConfig& policy, const StiffnessModulationConfig& walk_cfg,
+                               const PolicyConfig& policy,
+                               const StiffnessModulationConfig& walk_cfg,
                                const StiffenRequest& request, const SettleOptions& settle) {
   StiffenResult out;
   if (!plant.info().has_exact_state) {

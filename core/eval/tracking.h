@@ -20,8 +20,8 @@ namespace eq {
 
 /// Settings of the tracking mode; each part can be switched on and off on its own.
 struct TrackingConfig {
-  bool enabled{true};              ///< run the tracking circle beside the paper's static circle
-  double control_rate_hz{50.0};    ///< policy updates and hand measurements per second
+  bool enabled{true};            ///< run the tracking circle beside the paper's static circle
+  double control_rate_hz{50.0};  ///< policy updates and hand measurements per second
   /// Phase lead: command x_ref(t) + T x_ref'(t), the inverse of a first-order lag with time
   /// constants T (per axis x, y), so that the lagging arm lands on x_ref(t).
   bool phase_lead{true};
@@ -29,7 +29,7 @@ struct TrackingConfig {
   double lead_s{-1.0};
   /// Eq. 8 feedback on the measured hand, accumulated every control step (integral action).
   bool feedback{true};
-  double feedback_gain{0.05};      ///< alpha per control step, in (0, 1]; 0.3 oscillates
+  double feedback_gain{0.05};  ///< alpha per control step, in (0, 1]; 0.3 oscillates
   /// Extra co-contraction: u + level N(J) delta_a (eq. 10) on every command, which stiffens
   /// the arm without moving the hand (to first order); delta_a of the stiffness evaluation.
   bool cocontraction{false};
@@ -70,9 +70,9 @@ StepResponse measureStepResponse(Plant& plant, const DifferentiableMap& model,
 struct TrackingResult {
   std::vector<double> time_s;
   std::vector<Eigen::Vector2d> hand_m, reference_m;
-  std::vector<Eigen::VectorXd> stimulations;  ///< one per control step
+  std::vector<Eigen::VectorXd> stimulations;        ///< one per control step
   Eigen::Vector2d lead_s{Eigen::Vector2d::Zero()};  ///< used (measured or configured)
-  double mean_path_error_mm{0.0};    ///< mean distance of the hand from the path
+  double mean_path_error_mm{0.0};                   ///< mean distance of the hand from the path
   double max_path_error_mm{0.0};
   double mean_target_error_mm{0.0};  ///< mean distance from x_ref(t)
   double mean_stimulation{0.0};
@@ -96,9 +96,8 @@ struct DurationErrors {
 };
 std::vector<DurationErrors> circleErrorVsDuration(Plant& plant, const ForwardModel& model,
                                                   const PolicyConfig& policy,
-                                                  const Eigen::Vector2d& center_m,
-                                                  double radius_m, int count,
-                                                  const TrackingConfig& cfg,
+                                                  const Eigen::Vector2d& center_m, double radius_m,
+                                                  int count, const TrackingConfig& cfg,
                                                   const Eigen::VectorXd& delta_a,
                                                   const SettleOptions& settle);
 
@@ -117,7 +116,7 @@ struct StiffenStep {
   double drift_mm{0.0};
 };
 struct StiffenResult {
-  std::vector<StiffenStep> path;       ///< at 0 projections and every measure_every
+  std::vector<StiffenStep> path;  ///< at 0 projections and every measure_every
   double requested_N_per_m{0.0};
   bool reached{false};
   /// "reached", "stimulation bound" (no change possible inside the box), "max projections",

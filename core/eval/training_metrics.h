@@ -13,11 +13,11 @@ namespace eq {
 
 /// Reach precision |x - x_ref| of the training samples in one batch of sample indices.
 struct BatchPrecision {
-  int first{0};          ///< first sample index of the batch (inclusive)
-  int last{0};           ///< last sample index of the batch (exclusive)
-  int count{0};          ///< samples that entered: usable, without noise, not the u0 sample
+  int first{0};  ///< first sample index of the batch (inclusive)
+  int last{0};   ///< last sample index of the batch (exclusive)
+  int count{0};  ///< samples that entered: usable, without noise, not the u0 sample
   double mean_error_mm{0.0};
-  double sd_error_mm{0.0};      ///< sample standard deviation (0 for one sample)
+  double sd_error_mm{0.0};  ///< sample standard deviation (0 for one sample)
   double median_error_mm{0.0};
 };
 

@@ -11,7 +11,6 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-
 }  // namespace
 
 int Dataset::usableCount() const {
@@ -42,7 +41,8 @@ ForwardModel makeForwardModel(int controls, const Eigen::Vector2d& x0, const Mod
   norm.input_scale = Eigen::VectorXd::Constant(controls, 0.5);
   norm.output_offset = x0;
   norm.output_scale = Eigen::VectorXd::Constant(2, s.output_scale_m);
-  return ForwardModel(controls, 2, s.mlp, norm, Rng::deriveSeed(seed, RandomStream::kNetworkWeights));
+  return ForwardModel(controls, 2, s.mlp, norm,
+                      Rng::deriveSeed(seed, RandomStream::kNetworkWeights));
 }
 
 Babbler::Babbler(Plant& plant, BabblingConfig config)
@@ -64,10 +64,11 @@ void Babbler::setConfig(const BabblingConfig& c) {
     throw std::invalid_argument("plant: babbling needs a 2-D hand observation");
   noise_factor_ = covarianceFactor(noiseCovariance(m, info.antagonist_pairs, c.noise));
   // the path is centred on x0 and follows the config; rebuilt when either changes
-  const bool path_changed = initialised_ && (c.targets.shape != config_.targets.shape ||
-                                             c.targets.targets_per_pass != config_.targets.targets_per_pass ||
-                                             c.targets.step_m != config_.targets.step_m ||
-                                             c.targets.rays != config_.targets.rays);
+  const bool path_changed =
+      initialised_ &&
+      (c.targets.shape != config_.targets.shape ||
+       c.targets.targets_per_pass != config_.targets.targets_per_pass ||
+       c.targets.step_m != config_.targets.step_m || c.targets.rays != config_.targets.rays);
   config_ = c;
   if (path_changed) path_ = trainingPath(x0_, config_.targets);
 }
@@ -92,10 +93,11 @@ bool Babbler::initialise(std::string* failure) {
   timings_.simulate_s += secondsSince(t0);
   if (!e.usable()) {
     if (failure)
-      *failure = "u0 did not settle (" +
-                 (e.step.ok() ? std::string("timeout")
-                              : std::string(stepStatusName(e.step.status)) + ": " + e.step.message) +
-                 ")";
+      *failure =
+          "u0 did not settle (" +
+          (e.step.ok() ? std::string("timeout")
+                       : std::string(stepStatusName(e.step.status)) + ": " + e.step.message) +
+          ")";
     return false;
   }
   x0_ = e.x.head<2>();
@@ -235,8 +237,9 @@ StepReport Babbler::step() {
   if (replayed)
     s.failure = recorded.failure;
   else if (!s.usable)
-    s.failure = e.step.ok() ? "did not settle within " + std::to_string(config_.settle.timeout_s) + " s"
-                            : std::string(stepStatusName(e.step.status)) + ": " + e.step.message;
+    s.failure = e.step.ok()
+                    ? "did not settle within " + std::to_string(config_.settle.timeout_s) + " s"
+                    : std::string(stepStatusName(e.step.status)) + ": " + e.step.message;
   dataset_.samples.push_back(s);
   if (observer_) observer_(n, s);
   r.n = static_cast<int>(dataset_.samples.size());
@@ -249,7 +252,8 @@ StepReport Babbler::step() {
   if (s.usable && (r.n % config_.retrain_every == 0 || r.n >= config_.samples)) {
     t0 = std::chrono::steady_clock::now();
     const TrainStats stats = retrain();
-    r.train_loss = strategy_ && !strategy_->trainsForwardModel() ? strategy_loss_ : stats.final_loss;
+    r.train_loss =
+        strategy_ && !strategy_->trainsForwardModel() ? strategy_loss_ : stats.final_loss;
     r.train_s = secondsSince(t0);
   }
   return r;
@@ -283,9 +287,10 @@ const std::vector<Field<BabblingConfig>>& babblingFields() {
             "Total number of babbling samples (the u0 sample included)."),
       flag("reach_from_rest", &B::reach_from_rest,
            "Reset the plant to rest before every sample (paper: always)."),
-      field("retrain_every", &B::retrain_every, 1, 1000000, "",
-            "Retrain after every k-th sample only (and after the last). The paper: 1; k > 1 is a "
-            "speed option that changes the method (the policy babbles k samples on a stale model)."),
+      field(
+          "retrain_every", &B::retrain_every, 1, 1000000, "",
+          "Retrain after every k-th sample only (and after the last). The paper: 1; k > 1 is a "
+          "speed option that changes the method (the policy babbles k samples on a stale model)."),
   };
   return table;
 }

@@ -30,12 +30,12 @@ struct ModelSettings {
 
 /// Everything one babbling run needs (paper Sec. V defaults in projects/human-arm.json).
 struct BabblingConfig {
-  int samples{1200};             ///< total budget, the initial u0 sample included
-  bool reach_from_rest{true};    ///< reset the plant before every sample (paper: always)
-  int retrain_every{1};          ///< retrain after every k-th sample (paper: 1)
+  int samples{1200};           ///< total budget, the initial u0 sample included
+  bool reach_from_rest{true};  ///< reset the plant before every sample (paper: always)
+  int retrain_every{1};        ///< retrain after every k-th sample (paper: 1)
   NoiseConfig noise;
   TargetPathConfig targets;
-  PolicyConfig policy;           ///< u0, lambda, W, bounds
+  PolicyConfig policy;  ///< u0, lambda, W, bounds
   ModelSettings model;
   SettleOptions settle;
   std::uint64_t seed{1};
@@ -48,14 +48,14 @@ const std::vector<Field<BabblingConfig>>& babblingFields();
 
 /// One stored equilibrium sample.
 struct Sample {
-  Eigen::VectorXd u;          ///< applied stimulation (policy + noise, clamped)
-  Eigen::VectorXd u_policy;   ///< the policy's answer before noise
-  Eigen::VectorXd x;          ///< reached equilibrium hand position [m]
-  Eigen::VectorXd x_ref;      ///< the target it was meant for [m]
-  bool usable{true};          ///< settled without failure; false: excluded from training
-  bool noisy{false};          ///< exploration noise was added
+  Eigen::VectorXd u;         ///< applied stimulation (policy + noise, clamped)
+  Eigen::VectorXd u_policy;  ///< the policy's answer before noise
+  Eigen::VectorXd x;         ///< reached equilibrium hand position [m]
+  Eigen::VectorXd x_ref;     ///< the target it was meant for [m]
+  bool usable{true};         ///< settled without failure; false: excluded from training
+  bool noisy{false};         ///< exploration noise was added
   double settle_time_s{0.0};
-  std::string failure;        ///< why it is not usable
+  std::string failure;  ///< why it is not usable
 };
 
 /// The growing dataset D = {(u_i, x_i)}.
@@ -68,13 +68,13 @@ struct Dataset {
 
 /// What one babbling step did (views, CLI progress, project history).
 struct StepReport {
-  int n{0};                      ///< dataset size after the step
+  int n{0};  ///< dataset size after the step
   Eigen::VectorXd x_ref, u_policy, u, x, predicted_x;
   bool usable{true};
   bool policy_constraint_met{false};
-  double noise_scale{0.0};       ///< beta(n)
-  double reach_error_m{0.0};     ///< |x - x_ref|
-  double model_error_m{0.0};     ///< |phi(u) - x| before retraining (prediction error on new data)
+  double noise_scale{0.0};    ///< beta(n)
+  double reach_error_m{0.0};  ///< |x - x_ref|
+  double model_error_m{0.0};  ///< |phi(u) - x| before retraining (prediction error on new data)
   double train_loss{0.0};
   double policy_s{0.0}, simulate_s{0.0}, train_s{0.0};
   std::string failure;
@@ -106,7 +106,7 @@ using BabblingProgressFn = std::function<bool(const StepReport&)>;
 /// A measurement taken earlier (a run's journal) that a resumed run uses instead of settling
 /// the plant again: on a robot a sample costs seconds.
 struct RecordedMeasurement {
-  Eigen::VectorXd x;          ///< reached equilibrium hand position [m]
+  Eigen::VectorXd x;  ///< reached equilibrium hand position [m]
   double settle_time_s{0.0};
   bool usable{true};
   std::string failure;
@@ -122,9 +122,9 @@ class Babbler;
 
 /// What a strategy proposes for one babbling step (before exploration noise).
 struct StimulationProposal {
-  Eigen::VectorXd u;            ///< size m, inside the policy box
-  bool constraint_met{false};   ///< eq. 4b met on the model (policy-based strategies)
-  bool add_noise{true};         ///< false: apply u as proposed (uniform babbling)
+  Eigen::VectorXd u;           ///< size m, inside the policy box
+  bool constraint_met{false};  ///< eq. 4b met on the model (policy-based strategies)
+  bool add_noise{true};        ///< false: apply u as proposed (uniform babbling)
 };
 
 /// A hook that replaces the eq. 4 policy inside Babbler's loop, so that the baselines of the
@@ -180,7 +180,9 @@ class Babbler {
   const Eigen::Vector2d& x0() const { return x0_; }
   const TargetList& trainingTargets() const { return path_; }
   const BabblingTimings& timings() const { return timings_; }
-  bool budgetReached() const { return static_cast<int>(dataset_.samples.size()) >= config_.samples; }
+  bool budgetReached() const {
+    return static_cast<int>(dataset_.samples.size()) >= config_.samples;
+  }
   /// Retrains on the whole usable dataset now (epochs of the config); then lets the strategy
   /// (if any) learn. The stats are the forward model's (empty if the strategy trains none).
   TrainStats retrain();

@@ -19,7 +19,8 @@ const std::vector<MethodDescription>& allMethods() {
        "inverse network regressed on (x, u) weighted by exp(-|u|^2) (eq. 13)"},
       {Method::UniformBabbling, "uniform", "uniform babbling",
        "u uniform on [0, 1]^m, forward model + eq. 4 policy (Sec. V-A.1)"},
-      {Method::Lambda0, "lambda0", "ours, lambda = 0", "ours without the u0 regulariser (Sec. V-A.2)"},
+      {Method::Lambda0, "lambda0", "ours, lambda = 0",
+       "ours without the u0 regulariser (Sec. V-A.2)"},
       {Method::NoNoise, "nonoise", "ours, no noise", "ours without exploration noise (eq. 11 off)"},
   };
   return kMethods;
@@ -75,10 +76,13 @@ double DistalTeacherStrategy::learn(const Babbler& b) {
       if (s.usable && s.x_ref.size() == X.cols() && s.x_ref.allFinite()) goals.push_back(&s.x_ref);
     Eigen::MatrixXd both(X.rows() + static_cast<Eigen::Index>(goals.size()), X.cols());
     both.topRows(X.rows()) = X;
-    for (size_t i = 0; i < goals.size(); ++i) both.row(X.rows() + static_cast<Eigen::Index>(i)) = goals[i]->transpose();
+    for (size_t i = 0; i < goals.size(); ++i)
+      both.row(X.rows() + static_cast<Eigen::Index>(i)) = goals[i]->transpose();
     X.swap(both);
   }
-  return ensureInverse(b).trainDistal(b.model(), X, b.config().model.training, rng_.engine()).final_loss;
+  return ensureInverse(b)
+      .trainDistal(b.model(), X, b.config().model.training, rng_.engine())
+      .final_loss;
 }
 
 double WeightedInverseStrategy::learn(const Babbler& b) {
@@ -100,13 +104,12 @@ StimulationProposal UniformBabblingStrategy::propose(const Babbler& b, const Eig
 }
 
 MethodLearner::MethodLearner(Plant& plant, const BabblingConfig& base, Method method)
-    : method_(method),
-      babbler_(std::make_unique<Babbler>(plant, methodConfig(base, method))) {
+    : method_(method), babbler_(std::make_unique<Babbler>(plant, methodConfig(base, method))) {
   switch (method) {
     case Method::DistalTeacher:
     case Method::DistalReachedOnly:
-      inverse_strategy_ = std::make_shared<DistalTeacherStrategy>(
-          base.seed, method == Method::DistalReachedOnly);
+      inverse_strategy_ =
+          std::make_shared<DistalTeacherStrategy>(base.seed, method == Method::DistalReachedOnly);
       babbler_->setStrategy(inverse_strategy_);
       break;
     case Method::WeightedInverse:
@@ -137,9 +140,8 @@ PolicyResult MethodLearner::policy(const Eigen::VectorXd& x_ref) const {
   r.predicted_x = method_ == Method::DistalTeacher || method_ == Method::DistalReachedOnly
                       ? babbler_->model().evaluate(r.u)
                       : Eigen::VectorXd::Constant(x_ref.size(), std::nan(""));
-  r.constraint_violation_m = r.predicted_x.allFinite()
-                                 ? (r.predicted_x - x_ref).cwiseAbs().maxCoeff()
-                                 : std::nan("");
+  r.constraint_violation_m =
+      r.predicted_x.allFinite() ? (r.predicted_x - x_ref).cwiseAbs().maxCoeff() : std::nan("");
   r.cost = policyCost(babbler_->config().policy, r.u);
   r.status = "inverse_model";
   r.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -17,7 +17,15 @@
 
 namespace eq {
 
-enum class Method { Ours, DistalTeacher, DistalReachedOnly, WeightedInverse, UniformBabbling, Lambda0, NoNoise };
+enum class Method {
+  Ours,
+  DistalTeacher,
+  DistalReachedOnly,
+  WeightedInverse,
+  UniformBabbling,
+  Lambda0,
+  NoNoise
+};
 
 /// Name (command line), label (tables, legends) and what the method does.
 struct MethodDescription {

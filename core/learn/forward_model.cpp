@@ -35,8 +35,8 @@ void checkAffine(Eigen::VectorXd& offset, Eigen::VectorXd& scale, int n, const c
   if (scale.size() == 0) scale = Eigen::VectorXd::Ones(n);
   if (offset.size() != n || scale.size() != n)
     throw std::invalid_argument(std::string("ForwardModel: ") + what + " normalisation has size " +
-                                std::to_string(offset.size()) + "/" +
-                                std::to_string(scale.size()) + ", expected " + std::to_string(n));
+                                std::to_string(offset.size()) + "/" + std::to_string(scale.size()) +
+                                ", expected " + std::to_string(n));
   if (!offset.allFinite() || !scale.allFinite() || (scale.array() == 0.0).any())
     throw std::invalid_argument(std::string("ForwardModel: ") + what +
                                 " normalisation must be finite with non-zero scales");
@@ -204,12 +204,11 @@ void ForwardModel::setTrainingState(const TrainingState& t) {
       const bool shaped = m.W[l].rows() == sizes[l + 1] && m.W[l].cols() == sizes[l] &&
                           m.b[l].size() == sizes[l + 1];
       if (used ? !shaped : !empty)
-        throw std::invalid_argument(name + ": layer " + std::to_string(l + 1) + " is " +
-                                    std::to_string(m.W[l].rows()) + "x" +
-                                    std::to_string(m.W[l].cols()) + ", expected " +
-                                    (used ? std::to_string(sizes[l + 1]) + "x" +
-                                                std::to_string(sizes[l])
-                                          : std::string("empty")));
+        throw std::invalid_argument(
+            name + ": layer " + std::to_string(l + 1) + " is " + std::to_string(m.W[l].rows()) +
+            "x" + std::to_string(m.W[l].cols()) + ", expected " +
+            (used ? std::to_string(sizes[l + 1]) + "x" + std::to_string(sizes[l])
+                  : std::string("empty")));
     }
   };
   if (t.has_optimizer_state) {
@@ -275,13 +274,11 @@ Eigen::MatrixXd ForwardModel::predictBatch(const Eigen::MatrixXd& inputs) const 
   const Index chunk = 256;  // keeps the hidden activations in cache
   for (Index r0 = 0; r0 < inputs.rows(); r0 += chunk) {
     const Index n = std::min(chunk, inputs.rows() - r0);
-    const Eigen::MatrixXd z = ((inputs.middleRows(r0, n).rowwise() -
-                                s.norm.input_offset.transpose())
-                                   .array()
-                                   .rowwise() /
-                               s.norm.input_scale.transpose().array())
-                                  .matrix()
-                                  .transpose();
+    const Eigen::MatrixXd z =
+        ((inputs.middleRows(r0, n).rowwise() - s.norm.input_offset.transpose()).array().rowwise() /
+         s.norm.input_scale.transpose().array())
+            .matrix()
+            .transpose();
     const Eigen::MatrixXd y = s.forwardColumns(z);
     out.middleRows(r0, n) = ((y.array().colwise() * s.norm.output_scale.array()).colwise() +
                              s.norm.output_offset.array())
@@ -295,8 +292,7 @@ double ForwardModel::meanSquaredError(const Eigen::MatrixXd& inputs,
                                       const Eigen::MatrixXd& targets) const {
   if (targets.rows() != inputs.rows() || targets.cols() != outputDim())
     throw std::invalid_argument("ForwardModel::meanSquaredError: targets must be " +
-                                std::to_string(inputs.rows()) + "x" +
-                                std::to_string(outputDim()));
+                                std::to_string(inputs.rows()) + "x" + std::to_string(outputDim()));
   if (inputs.rows() == 0) return 0.0;
   return (predictBatch(inputs) - targets).squaredNorm() / static_cast<double>(inputs.rows());
 }

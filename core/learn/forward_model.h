@@ -29,7 +29,7 @@ struct TrainConfig {
   int batch_size{32};
   OptimizerKind optimizer{OptimizerKind::Sgd};
   double learning_rate{0.01};
-  double momentum{0.9};          ///< Momentum only
+  double momentum{0.9};  ///< Momentum only
   double adam_beta1{0.9};
   double adam_beta2{0.999};
   double adam_epsilon{1e-8};
@@ -37,7 +37,8 @@ struct TrainConfig {
   /// Learning-rate schedule over the dataset size n (the babbler's retraining): learning_rate up
   /// to n = decay_from_samples, then geometric to final_learning_rate at decay_until_samples and
   /// constant after. final_learning_rate <= 0 keeps learning_rate throughout. A larger step
-  /// learns the sparse early data faster; a smaller one lowers Adam's noise floor once data is dense.
+  /// learns the sparse early data faster; a smaller one lowers Adam's noise floor once data is
+  /// dense.
   double final_learning_rate{0.0};
   int decay_from_samples{0};
   int decay_until_samples{0};
@@ -84,12 +85,12 @@ struct MlpWeights {
 /// components in normalised output units, i.e. PyTorch's MSELoss; they are accumulated on the
 /// fly from each minibatch's forward pass, before that minibatch's update.
 struct TrainStats {
-  double final_loss{0.0};   ///< over the last epoch
-  double initial_loss{0.0}; ///< over the first epoch (first minibatch: exactly before training)
+  double final_loss{0.0};    ///< over the last epoch
+  double initial_loss{0.0};  ///< over the first epoch (first minibatch: exactly before training)
   long long sample_epochs{0};
   long long minibatch_steps{0};
   double wall_s{0.0};
-  int threads{1};           ///< threads that trained (TrainConfig::threads)
+  int threads{1};  ///< threads that trained (TrainConfig::threads)
 };
 
 /// Multilayer perceptron forward model. Training runs in float32 (the weights are float32);
@@ -103,7 +104,7 @@ class ForwardModel final : public DifferentiableMap {
   /// sampler. Throws std::invalid_argument on bad sizes or a bad normalisation.
   ForwardModel(int input_dim, int output_dim, MlpConfig config, Normalisation norm,
                std::uint64_t seed);
-  ForwardModel(const ForwardModel& other);             // deep copy (weights + optimiser state)
+  ForwardModel(const ForwardModel& other);  // deep copy (weights + optimiser state)
   ForwardModel& operator=(const ForwardModel& other);
   ForwardModel(ForwardModel&&) noexcept;
   ForwardModel& operator=(ForwardModel&&) noexcept;
@@ -165,7 +166,7 @@ class ForwardModel final : public DifferentiableMap {
     MlpWeights weights;
     bool has_optimizer_state{false};  ///< false: the next train() starts with zero moments
     OptimizerKind optimizer{OptimizerKind::Sgd};
-    long long adam_steps{0};          ///< t of Adam's bias corrections
+    long long adam_steps{0};   ///< t of Adam's bias corrections
     MlpWeights first_moment;   ///< momentum buffer or Adam m (W and b per layer; empty if unused)
     MlpWeights second_moment;  ///< Adam v (empty unless Adam)
   };

@@ -36,8 +36,8 @@ struct ForwardModel::Impl {
 
   MlpConfig config;
   Normalisation norm;
-  std::vector<int> sizes;  // m, hidden..., d
-  MlpWeights w;            // float32, as trained
+  std::vector<int> sizes;           // m, hidden..., d
+  MlpWeights w;                     // float32, as trained
   std::vector<Eigen::MatrixXd> Wd;  // float64 mirror of w for inference
   std::vector<Eigen::VectorXd> bd;
   MlpEvaluator evaluator;  // float64 in a fixed summation order: evaluate() (mlp_evaluation.h)
@@ -55,7 +55,7 @@ struct ForwardModel::Impl {
   std::vector<std::size_t> act_at, delta_at;  // act[0] = inputs, act[l] = output of layer l
   std::size_t target_at{0}, dt_at{0}, db_at{0}, grad_at{0};
   std::size_t partial_at[2][2]{};  // [layer parity][block]: partial products of dX
-  MatF data_u, data_x;  // normalised training set, one column per sample
+  MatF data_u, data_x;             // normalised training set, one column per sample
   VecF data_w;
   std::vector<int> perm;
 
@@ -69,7 +69,6 @@ struct ForwardModel::Impl {
   MapF view(std::size_t at, int rows, int cols) {
     return MapF(buf(at), rows, cols, Eigen::OuterStride<>(P));
   }
-
 
   void refreshMirror();
   void initialise(std::uint64_t seed);
@@ -97,8 +96,8 @@ struct ForwardModel::Impl {
   struct DistalScales {
     Eigen::ArrayXf z_scale, z_offset, q;
   };
-  double distalStep(Impl& phi, const int* idx, int B, const mlp::OptStep& o,
-                    const DistalScales& c, const mlp::Kernels& kernels, mlp::TeamShare share);
+  double distalStep(Impl& phi, const int* idx, int B, const mlp::OptStep& o, const DistalScales& c,
+                    const mlp::Kernels& kernels, mlp::TeamShare share);
 };
 
 }  // namespace eq

@@ -21,8 +21,8 @@ Eigen::MatrixXd gatherRows(const Eigen::MatrixXd& A, const int* idx, int count) 
 
 /// Batched phi and J^T diag(w) r through a ForwardModel's float32 weights (samples as columns).
 Eigen::MatrixXd forwardModelResidualGradients(const ForwardModel& phi, const Eigen::MatrixXd& U,
-                                              const Eigen::MatrixXd& X,
-                                              const Eigen::VectorXd& w, Eigen::MatrixXd* R_out) {
+                                              const Eigen::MatrixXd& X, const Eigen::VectorXd& w,
+                                              Eigen::MatrixXd* R_out) {
   const MlpWeights& net = phi.weights();
   const Normalisation& norm = phi.normalisation();
   const bool sigmoid = phi.config().output_activation == OutputActivation::Sigmoid;
@@ -43,11 +43,11 @@ Eigen::MatrixXd forwardModelResidualGradients(const ForwardModel& phi, const Eig
       a[l + 1] = (1.0f + (-a[l + 1].array()).exp()).inverse().matrix();
   }
   const Eigen::MatrixXd y = a[L].cast<double>();  // d x n, normalised
-  Eigen::MatrixXd R = ((y.array().colwise() * norm.output_scale.array()).colwise() +
-                       norm.output_offset.array())
-                          .matrix()
-                          .transpose() -
-                      X;
+  Eigen::MatrixXd R =
+      ((y.array().colwise() * norm.output_scale.array()).colwise() + norm.output_offset.array())
+          .matrix()
+          .transpose() -
+      X;
   // backward: delta at the output in network units, then through the layers to the input
   Eigen::MatrixXd dy = (R.array().rowwise() * w.transpose().array()).matrix().transpose();
   dy = (dy.array().colwise() * norm.output_scale.array()).matrix();
@@ -93,7 +93,8 @@ InverseModel::InverseModel(const Eigen::VectorXd& x_center, double input_scale_m
                            std::vector<int> hidden_sizes, std::uint64_t seed)
     : net_(1, 1, MlpConfig{}, Normalisation{}, seed) {
   if (x_center.size() < 1 || u_min.size() < 1 || u_min.size() != u_max.size())
-    throw std::invalid_argument("InverseModel: need a centre of size d >= 1 and u_min, u_max of one size m >= 1");
+    throw std::invalid_argument(
+        "InverseModel: need a centre of size d >= 1 and u_min, u_max of one size m >= 1");
   if (!((u_max - u_min).array() > 0.0).all())
     throw std::invalid_argument("InverseModel: every u_max must exceed its u_min");
   if (!(input_scale_m > 0.0))
@@ -127,8 +128,8 @@ TrainStats InverseModel::trainDistal(const DifferentiableMap& phi, const Eigen::
   const int d = inputDim(), m = outputDim();
   if (phi.inputDim() != m || phi.outputDim() != d || X.cols() != d)
     throw std::invalid_argument("InverseModel::trainDistal: phi must map R^" + std::to_string(m) +
-                                " to R^" + std::to_string(d) + " and X have " +
-                                std::to_string(d) + " columns");
+                                " to R^" + std::to_string(d) + " and X have " + std::to_string(d) +
+                                " columns");
   if (x_scale.size() == 0) {
     const auto* fm = dynamic_cast<const ForwardModel*>(&phi);
     x_scale = fm ? fm->normalisation().output_scale : Eigen::VectorXd::Ones(d);
@@ -149,7 +150,8 @@ TrainStats InverseModel::trainDistal(const DifferentiableMap& phi, const Eigen::
   // the distal loss (1 / (n d)) sum ((phi(pi(x)) - x) / s)^2 has the u-gradient (2 / (n d)) g
   // with g = J^T diag(s^-2) r; train's loss (1 / (n m)) sum ((pi - t) / s_u)^2 has (2 / (n m))
   // (pi - t) / s_u^2, so the target t = pi - (m / d) s_u^2 g matches it exactly
-  const Eigen::RowVectorXd step = (static_cast<double>(m) / d) * u_scale_.array().square().matrix().transpose();
+  const Eigen::RowVectorXd step =
+      (static_cast<double>(m) / d) * u_scale_.array().square().matrix().transpose();
   const int B = std::min(cfg.batch_size, n);
   TrainConfig one = cfg;
   one.epochs = 1;

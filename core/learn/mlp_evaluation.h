@@ -42,9 +42,9 @@ class MlpEvaluator {
   Eigen::MatrixXd jacobian(const MlpPass& pass) const;
 
  private:
-  std::vector<int> sizes_;         // in, hidden..., out
-  std::vector<int> padded_;        // sizes rounded up to a multiple of 8
-  std::vector<std::vector<float>> w_;  // layer l: column j at j * padded_[l + 1], widened at use
+  std::vector<int> sizes_;              // in, hidden..., out
+  std::vector<int> padded_;             // sizes rounded up to a multiple of 8
+  std::vector<std::vector<float>> w_;   // layer l: column j at j * padded_[l + 1], widened at use
   std::vector<std::vector<double>> b_;  // padded
   bool sigmoid_output_{false};
   Eigen::VectorXd in_offset_, in_scale_inv_, out_offset_, out_scale_;

@@ -94,8 +94,8 @@ struct Kernels {
                    const float* X, int P, const OptStep& o, int i_begin, int i_end);
   /// Narrow layers (M < 16): G(i, k) = sum_j D[i P + j] X[k P + j] for k in [k_begin, k_end)
   /// and db[i] = sum_j D[i P + j] (unless db is null), in 16 lanes + reduce16.
-  void (*narrowGradient)(const float* D, int M, const float* X, int P, int B, float* G,
-                         float* db, int k_begin, int k_end);
+  void (*narrowGradient)(const float* D, int M, const float* X, int P, int B, float* G, float* db,
+                         int k_begin, int k_end);
 };
 
 /// dX[k P + j] = X[k P + j] > 0 ? p0[k P + j] (+ p1[k P + j] if p1) : 0, k in [k_begin, k_end):
@@ -106,8 +106,7 @@ void combineDeltas(const float* p0, const float* p1, const float* X, float* dX, 
 
 /// dX[k P + j] = p0[k P + j] (+ p1[k P + j] if p1), k in [k_begin, k_end): combineDeltas without
 /// the mask, for the delta at a network's input (the distal teacher's path through phi to u).
-void sumPartials(const float* p0, const float* p1, float* dX, int P, int B, int k_begin,
-                 int k_end);
+void sumPartials(const float* p0, const float* p1, float* dX, int P, int B, int k_begin, int k_end);
 
 extern const Kernels kPortableKernels;
 /// The portable transpose (also the AVX2 set's: it is a copy and one sequential sum).

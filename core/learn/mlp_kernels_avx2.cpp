@@ -16,7 +16,8 @@ using std::size_t;
 
 /// Lanes l < remaining set (all for remaining >= 8).
 EQ_AVX2 inline __m256i laneMask8(int remaining) {
-  return _mm256_cmpgt_epi32(_mm256_set1_epi32(remaining), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  return _mm256_cmpgt_epi32(_mm256_set1_epi32(remaining),
+                            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
 }
 
 /// updateOne on 8 (masked) weights from their gradient g.
@@ -34,13 +35,13 @@ EQ_AVX2 inline void updateLanes8(float* w, float* m, float* v, __m256 g, __m256i
     const __m256 gi = _mm256_fmadd_ps(_mm256_set1_ps(o.wd), wv, g);
     const __m256 mv = _mm256_fmadd_ps(_mm256_set1_ps(o.b1), _mm256_maskload_ps(m, k),
                                       _mm256_mul_ps(_mm256_set1_ps(1.0f - o.b1), gi));
-    const __m256 vv = _mm256_fmadd_ps(_mm256_set1_ps(o.b2), _mm256_maskload_ps(v, k),
-                                      _mm256_mul_ps(_mm256_set1_ps(1.0f - o.b2),
-                                                    _mm256_mul_ps(gi, gi)));
+    const __m256 vv =
+        _mm256_fmadd_ps(_mm256_set1_ps(o.b2), _mm256_maskload_ps(v, k),
+                        _mm256_mul_ps(_mm256_set1_ps(1.0f - o.b2), _mm256_mul_ps(gi, gi)));
     _mm256_maskstore_ps(m, k, mv);
     _mm256_maskstore_ps(v, k, vv);
-    const __m256 den = _mm256_fmadd_ps(_mm256_sqrt_ps(vv), _mm256_set1_ps(o.inv_sqrt_bc2),
-                                       _mm256_set1_ps(o.eps));
+    const __m256 den =
+        _mm256_fmadd_ps(_mm256_sqrt_ps(vv), _mm256_set1_ps(o.inv_sqrt_bc2), _mm256_set1_ps(o.eps));
     wv = _mm256_fnmadd_ps(_mm256_set1_ps(o.step_size), _mm256_div_ps(mv, den), wv);
   }
   _mm256_maskstore_ps(w, k, wv);
@@ -77,8 +78,7 @@ struct PartialTile {  // out[k, 0:16] = sum_{i in [i0, i1)} W(i, k) D[i, 0:16], 
   EQ_AVX2 static inline void run(int k0, const float* W, int M, const float* D, int P, float* out,
                                  int i_begin, int i_end) {
     __m256 acc[C][2];
-    _Pragma("GCC unroll 6") for (int c = 0; c < C; ++c) acc[c][0] = acc[c][1] =
-        _mm256_setzero_ps();
+    _Pragma("GCC unroll 6") for (int c = 0; c < C; ++c) acc[c][0] = acc[c][1] = _mm256_setzero_ps();
     for (int i = i_begin; i < i_end; ++i) {
       const __m256 d0 = _mm256_loadu_ps(D + i * P), d1 = _mm256_loadu_ps(D + i * P + 8);
       const float* wi = W + static_cast<size_t>(k0) * M + i;
@@ -100,13 +100,11 @@ struct PartialTile {  // out[k, 0:16] = sum_{i in [i0, i1)} W(i, k) D[i, 0:16], 
 struct GradientTile {
   template <int C>
   EQ_AVX2 static inline void run(int k0, int i0, int i_end, float* W, float* m, float* v, int M,
-                                 const float* DT, int B, const float* X, int P,
-                                 const OptStep& o) {
+                                 const float* DT, int B, const float* X, int P, const OptStep& o) {
     const __m256i r0 = laneMask8(i_end - i0), r1 = laneMask8(i_end - i0 - 8);
     const bool second = i_end - i0 > 8;
     __m256 acc[C][2];
-    _Pragma("GCC unroll 6") for (int c = 0; c < C; ++c) acc[c][0] = acc[c][1] =
-        _mm256_setzero_ps();
+    _Pragma("GCC unroll 6") for (int c = 0; c < C; ++c) acc[c][0] = acc[c][1] = _mm256_setzero_ps();
     for (int j = 0; j < B; ++j) {
       const float* d = DT + static_cast<size_t>(j) * M + i0;
       const __m256 d0 = _mm256_maskload_ps(d, r0), d1 = _mm256_maskload_ps(d + 8, r1);
@@ -121,8 +119,8 @@ struct GradientTile {
       float* mc = m ? m + at : nullptr;
       float* vc = v ? v + at : nullptr;
       updateLanes8(W + at, mc, vc, acc[c][0], r0, o);
-      if (second) updateLanes8(W + at + 8, mc ? mc + 8 : nullptr, vc ? vc + 8 : nullptr,
-                               acc[c][1], r1, o);
+      if (second)
+        updateLanes8(W + at + 8, mc ? mc + 8 : nullptr, vc ? vc + 8 : nullptr, acc[c][1], r1, o);
     }
   }
 };
@@ -137,8 +135,8 @@ EQ_AVX2 inline void tiles(int begin, int end, A... a) {
   if (end - t >= 1) Tile::template run<1>(t, a...);
 }
 
-EQ_AVX2 void forwardAvx2(const float* W, const float* b, int M, int K, const float* X, int P,
-                         int B, float* Y, bool relu, int i_begin, int i_end) {
+EQ_AVX2 void forwardAvx2(const float* W, const float* b, int M, int K, const float* X, int P, int B,
+                         float* Y, bool relu, int i_begin, int i_end) {
   const int n = (B + kChunk - 1) / kChunk * kChunk;
   for (int c0 = 0; c0 < n; c0 += 16)
     tiles<ForwardTile>(i_begin, i_end, W, M, K, X + c0, P, b, Y + c0, relu);
@@ -175,8 +173,8 @@ EQ_AVX2 void narrowGradientAvx2(const float* D, int M, const float* X, int P, in
       __m256 lo = _mm256_setzero_ps(), hi = _mm256_setzero_ps();
       for (int j = 0; j < B; j += 16) {
         lo = _mm256_fmadd_ps(_mm256_loadu_ps(D + i * P + j), _mm256_loadu_ps(X + k * P + j), lo);
-        hi = _mm256_fmadd_ps(_mm256_loadu_ps(D + i * P + j + 8),
-                             _mm256_loadu_ps(X + k * P + j + 8), hi);
+        hi = _mm256_fmadd_ps(_mm256_loadu_ps(D + i * P + j + 8), _mm256_loadu_ps(X + k * P + j + 8),
+                             hi);
       }
       _mm256_store_ps(lanes, lo);
       _mm256_store_ps(lanes + 8, hi);
@@ -186,7 +184,7 @@ EQ_AVX2 void narrowGradientAvx2(const float* D, int M, const float* X, int P, in
 
 }  // namespace
 
-const Kernels kAvx2Kernels{"avx2", forwardAvx2, backwardPartialAvx2, transposePortable,
+const Kernels kAvx2Kernels{"avx2",       forwardAvx2,       backwardPartialAvx2, transposePortable,
                            gradientAvx2, narrowGradientAvx2};
 
 }  // namespace eq::mlp

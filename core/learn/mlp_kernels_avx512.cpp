@@ -49,13 +49,13 @@ EQ_AVX512 inline void updateLanes(float* w, float* m, float* v, __m512 g, __mmas
     const __m512 gi = _mm512_fmadd_ps(_mm512_set1_ps(o.wd), wv, g);
     const __m512 mv = _mm512_fmadd_ps(_mm512_set1_ps(o.b1), _mm512_maskz_loadu_ps(k, m),
                                       _mm512_mul_ps(_mm512_set1_ps(1.0f - o.b1), gi));
-    const __m512 vv = _mm512_fmadd_ps(_mm512_set1_ps(o.b2), _mm512_maskz_loadu_ps(k, v),
-                                      _mm512_mul_ps(_mm512_set1_ps(1.0f - o.b2),
-                                                    _mm512_mul_ps(gi, gi)));
+    const __m512 vv =
+        _mm512_fmadd_ps(_mm512_set1_ps(o.b2), _mm512_maskz_loadu_ps(k, v),
+                        _mm512_mul_ps(_mm512_set1_ps(1.0f - o.b2), _mm512_mul_ps(gi, gi)));
     _mm512_mask_storeu_ps(m, k, mv);
     _mm512_mask_storeu_ps(v, k, vv);
-    const __m512 den = _mm512_fmadd_ps(_mm512_sqrt_ps(vv), _mm512_set1_ps(o.inv_sqrt_bc2),
-                                       _mm512_set1_ps(o.eps));
+    const __m512 den =
+        _mm512_fmadd_ps(_mm512_sqrt_ps(vv), _mm512_set1_ps(o.inv_sqrt_bc2), _mm512_set1_ps(o.eps));
     wv = _mm512_fnmadd_ps(_mm512_set1_ps(o.step_size), _mm512_div_ps(mv, den), wv);
   }
   _mm512_mask_storeu_ps(w, k, wv);
@@ -90,8 +90,8 @@ struct ForwardTile {  // Y[i, 0:32] = act(b[i] + sum_k W(i, k) X[k, 0:32]), i = 
 
 struct PartialTile {  // out[k, 0:32] = sum_{i in [i0, i1)} W(i, k) D[i, 0:32], k = k0 .. k0 + C
   template <int C>
-  EQ_AVX512 static inline void run(int k0, const float* W, int M, const float* D, int P,
-                                   float* out, int i_begin, int i_end) {
+  EQ_AVX512 static inline void run(int k0, const float* W, int M, const float* D, int P, float* out,
+                                   int i_begin, int i_end) {
     __m512 acc[C][2];
     _Pragma("GCC unroll 12") for (int c = 0; c < C; ++c) acc[c][0] = acc[c][1] =
         _mm512_setzero_ps();
@@ -115,8 +115,8 @@ struct PartialTile {  // out[k, 0:32] = sum_{i in [i0, i1)} W(i, k) D[i, 0:32], 
 // g = sum_{j<B} DT[j, i0:i0+32] X[k, j] for rows below i_end, k = k0 .. k0 + C; update W
 struct GradientTile {
   template <int C>
-  EQ_AVX512 static inline void run(int k0, int i0, int i_end, float* W, float* m, float* v,
-                                   int M, const float* DT, int B, const float* X, int P,
+  EQ_AVX512 static inline void run(int k0, int i0, int i_end, float* W, float* m, float* v, int M,
+                                   const float* DT, int B, const float* X, int P,
                                    const OptStep& o) {
     const __mmask16 r0 = laneMask(i_end - i0), r1 = laneMask(i_end - i0 - 16);
     __m512 acc[C][2];
@@ -136,8 +136,8 @@ struct GradientTile {
       float* mc = m ? m + at : nullptr;
       float* vc = v ? v + at : nullptr;
       updateLanes(W + at, mc, vc, acc[c][0], r0, o);
-      if (r1) updateLanes(W + at + 16, mc ? mc + 16 : nullptr, vc ? vc + 16 : nullptr, acc[c][1],
-                          r1, o);
+      if (r1)
+        updateLanes(W + at + 16, mc ? mc + 16 : nullptr, vc ? vc + 16 : nullptr, acc[c][1], r1, o);
     }
   }
 };
@@ -196,8 +196,8 @@ EQ_AVX512 void transposeAvx512(const float* D, int M, int P, int B, float* DT, f
   }
 }
 
-EQ_AVX512 void narrowGradientAvx512(const float* D, int M, const float* X, int P, int B,
-                                    float* G, float* db, int k_begin, int k_end) {
+EQ_AVX512 void narrowGradientAvx512(const float* D, int M, const float* X, int P, int B, float* G,
+                                    float* db, int k_begin, int k_end) {
   alignas(64) float lanes[16];
   for (int i = 0; db && i < M; ++i) {
     __m512 s = _mm512_setzero_ps();
@@ -233,8 +233,8 @@ EQ_AVX512 void gradientAvx512(float* W, float* m, float* v, int M, int K, const 
 
 }  // namespace
 
-const Kernels kAvx512Kernels{"avx512", forwardAvx512, backwardPartialAvx512, transposeAvx512,
-                             gradientAvx512, narrowGradientAvx512};
+const Kernels kAvx512Kernels{"avx512",        forwardAvx512,  backwardPartialAvx512,
+                             transposeAvx512, gradientAvx512, narrowGradientAvx512};
 #endif  // EQ_MLP_X86
 
 }  // namespace eq::mlp

@@ -31,8 +31,8 @@ void forwardPortable(const float* W, const float* b, int M, int K, const float* 
   }
 }
 
-void backwardPartialPortable(const float* W, int M, int K, const float* D, int P, int B,
-                             float* out, int i_begin, int i_end) {
+void backwardPartialPortable(const float* W, int M, int K, const float* D, int P, int B, float* out,
+                             int i_begin, int i_end) {
   const int n = padded(B);
   for (int k = 0; k < K; ++k) {
     float* o = out + static_cast<size_t>(k) * P;
@@ -111,8 +111,8 @@ void transposePortable(const float* D, int M, int P, int B, float* DT, float* db
 }
 
 void applyUpdate(float* w, float* m, float* v, const float* g, Eigen::Index n, const OptStep& o) {
-  for (Eigen::Index i = 0; i < n; ++i) updateOne(w[i], m ? m + i : nullptr, v ? v + i : nullptr,
-                                                 g[i], o);
+  for (Eigen::Index i = 0; i < n; ++i)
+    updateOne(w[i], m ? m + i : nullptr, v ? v + i : nullptr, g[i], o);
 }
 
 void combineDeltas(const float* p0, const float* p1, const float* X, float* dX, int P, int B,
@@ -136,7 +136,7 @@ void sumPartials(const float* p0, const float* p1, float* dX, int P, int B, int 
   }
 }
 
-const Kernels kPortableKernels{"portable", forwardPortable, backwardPartialPortable,
+const Kernels kPortableKernels{"portable",        forwardPortable,  backwardPartialPortable,
                                transposePortable, gradientPortable, narrowGradientPortable};
 
 std::vector<std::string> availableKernels() {
@@ -155,7 +155,8 @@ const Kernels& selectedKernels() {
   if (wanted != "avx512" && wanted != "avx2" && wanted != "portable")
     throw std::invalid_argument("EQ_LEARN_KERNELS=" + wanted +
                                 ": unknown kernel set (allowed: avx512, avx2, portable; this "
-                                "CPU runs: " + runs + ")");
+                                "CPU runs: " +
+                                runs + ")");
   if (std::find(names.begin(), names.end(), wanted) == names.end())
     throw std::invalid_argument("EQ_LEARN_KERNELS=" + wanted + ": this CPU cannot run the " +
                                 wanted + " kernels (this CPU runs: " + runs + ")");

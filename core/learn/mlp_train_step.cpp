@@ -113,7 +113,11 @@ void ForwardModel::Impl::ensureCapacity(int batch) {
   if (p <= P) return;
   P = p;
   std::size_t at = 0, widest = 0, largest = 0;
-  auto take = [&](std::size_t n) { const std::size_t a = at; at += (n + 15) / 16 * 16; return a; };
+  auto take = [&](std::size_t n) {
+    const std::size_t a = at;
+    at += (n + 15) / 16 * 16;
+    return a;
+  };
   act_at.resize(sizes.size());
   delta_at.resize(sizes.size());
   for (std::size_t l = 0; l < sizes.size(); ++l) {
@@ -125,7 +129,7 @@ void ForwardModel::Impl::ensureCapacity(int batch) {
   target_at = take(static_cast<std::size_t>(outDim()) * P);
   dt_at = take(widest * P);
   db_at = take(widest);
-  grad_at = take(largest);  // gradient of a narrow layer
+  grad_at = take(largest);         // gradient of a narrow layer
   for (auto& parity : partial_at)  // dX partial products of two blocks, two layers in flight
     for (std::size_t& at : parity) at = take(widest * P);
   work.assign(at + 16, 0.0f);
@@ -148,7 +152,6 @@ void ForwardModel::Impl::ensureState(OptimizerKind kind) {
   state_kind = kind;
   has_state = true;
 }
-
 
 namespace {
 
@@ -269,8 +272,7 @@ void ForwardModel::Impl::backwardLayers(int B, const OptStep* o, const Kernels& 
       for (int blk = b0; blk < b1; ++blk) {
         const auto [i0, i1] = blockRows(M, blk);
         if (M >= 16) kern.transpose(D, M, P, B, buf(dt_at), db, i0, i1);
-        if (propagate)
-          kern.backwardPartial(w.W[l].data(), M, K, D, P, B, partial[blk], i0, i1);
+        if (propagate) kern.backwardPartial(w.W[l].data(), M, K, D, P, B, partial[blk], i0, i1);
       }
       for (int blk = b0; blk < b1; ++blk) {
         const auto [i0, i1] = blockRows(M, blk);
@@ -281,8 +283,8 @@ void ForwardModel::Impl::backwardLayers(int B, const OptStep* o, const Kernels& 
           kern.narrowGradient(D, M, X, P, B, g, db, 0, K);
           applyUpdate(w.W[l].data(), mw, vw, g, Index(M) * K, *o);
         }
-        applyUpdate(w.b[l].data() + i0, mbias ? mbias + i0 : nullptr,
-                    vbias ? vbias + i0 : nullptr, db + i0, i1 - i0, ob);
+        applyUpdate(w.b[l].data() + i0, mbias ? mbias + i0 : nullptr, vbias ? vbias + i0 : nullptr,
+                    db + i0, i1 - i0, ob);
       }
     } else if (propagate) {  // frozen: only dX
       for (int blk = b0; blk < b1; ++blk) {
@@ -320,15 +322,16 @@ int trainingThreads(const TrainConfig& c, const std::vector<int>& sizes) {
   }();
   const int wanted = c.threads != 0 ? c.threads : auto_threads;
   // a team needs a layer of two blocks (blockCut) to share
-  const bool shareable = std::any_of(sizes.begin() + 1, sizes.end(),
-                                     [](int M) { return blockCut(M) < M; });
+  const bool shareable =
+      std::any_of(sizes.begin() + 1, sizes.end(), [](int M) { return blockCut(M) < M; });
   return wanted == 2 && std::thread::hardware_concurrency() >= 2 && shareable ? 2 : 1;
 }
 
 double learningRateAt(const TrainConfig& c, int n) {
   if (c.final_learning_rate <= 0.0 || n <= c.decay_from_samples) return c.learning_rate;
   if (n >= c.decay_until_samples) return c.final_learning_rate;
-  const double s = double(n - c.decay_from_samples) / double(c.decay_until_samples - c.decay_from_samples);
+  const double s =
+      double(n - c.decay_from_samples) / double(c.decay_until_samples - c.decay_from_samples);
   return c.learning_rate * std::pow(c.final_learning_rate / c.learning_rate, s);
 }
 
@@ -343,7 +346,8 @@ void checkTrainConfig(const TrainConfig& cfg, const std::string& who) {
       !(cfg.adam_beta2 >= 0.0 && cfg.adam_beta2 < 1.0) || !(cfg.adam_epsilon > 0.0) ||
       cfg.threads < 0 || cfg.threads > 2)
     throw std::invalid_argument(
-        who + ": need epochs >= 0, batch_size >= 1, learning_rate > 0, "
+        who +
+        ": need epochs >= 0, batch_size >= 1, learning_rate > 0, "
         "weight_decay >= 0, momentum and Adam betas in [0, 1), adam_epsilon > 0, threads 0..2");
 }
 
@@ -360,8 +364,8 @@ Eigen::MatrixXf normalisedColumns(const Eigen::MatrixXd& A, const Eigen::VectorX
 
 template <class StepFn>
 void ForwardModel::Impl::runEpochs(Index n, const TrainConfig& cfg, std::mt19937_64& rng,
-                                   double loss_norm, bool shuffle_within_batches,
-                                   TrainStats& stats, StepFn stepFn) {
+                                   double loss_norm, bool shuffle_within_batches, TrainStats& stats,
+                                   StepFn stepFn) {
   const int B = static_cast<int>(std::min<Index>(cfg.batch_size, n));
   [[maybe_unused]] const FlushDenormals flush{};
   ensureCapacity(B);
@@ -451,7 +455,8 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   if (sample_weights) {
     if (sample_weights->size() != n || !sample_weights->allFinite() ||
         (sample_weights->array() < 0.0).any())
-      throw std::invalid_argument("ForwardModel::train: sample_weights must be n finite values >= 0");
+      throw std::invalid_argument(
+          "ForwardModel::train: sample_weights must be n finite values >= 0");
     weight_sum = sample_weights->sum();
     if (n > 0 && !(weight_sum > 0.0))
       throw std::invalid_argument("ForwardModel::train: sample_weights are all zero");
@@ -486,8 +491,7 @@ TrainStats ForwardModel::train(const Eigen::MatrixXd& inputs, const Eigen::Matri
 /// in this fixed order (-ffp-contract=off); the layers on the kernels, as step(). Returns the
 /// loss sum before the update.
 double ForwardModel::Impl::distalStep(Impl& phi, const int* idx, int B, const OptStep& o,
-                                      const DistalScales& c, const Kernels& kern,
-                                      TeamShare share) {
+                                      const DistalScales& c, const Kernels& kern, TeamShare share) {
   const int m = inDim(), u_dim = outDim(), d = phi.outDim();
   const int padded = (B + kChunk - 1) / kChunk * kChunk;
   const bool lead = share.part == 0;
@@ -542,7 +546,7 @@ double ForwardModel::Impl::distalStep(Impl& phi, const int* idx, int B, const Op
   float* dz = phi.buf(phi.delta_at[0]);
   phi.backwardLayers(B, nullptr, kern, share, dz);
   teamSync(share);  // every row of dz is summed
-  if (lead) {  // dz -> pi's output delta
+  if (lead) {       // dz -> pi's output delta
     float* dl = buf(delta_at[layers()]);
     for (int k = 0; k < u_dim; ++k)
       for (int j = 0; j < padded; ++j) {

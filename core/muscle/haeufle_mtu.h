@@ -12,37 +12,37 @@ namespace eq {
 /// `deriveMtuConstants` and must not be edited by hand.
 struct MtuParams {
   // contractile element
-  double max_isometric_force_N{1420.0};       ///< F_max
-  double optimal_fiber_length_m{0.092};       ///< l_CE,opt
-  double width_descending{0.45};              ///< Delta W_des [-]
-  double width_ascending{0.45};               ///< Delta W_asc [-]
-  double exponent_descending{1.5};            ///< nu_CE,des [-]
-  double exponent_ascending{3.0};             ///< nu_CE,asc [-]
-  double hill_a_rel0{0.2};                    ///< A_rel,0 [-]
-  double hill_b_rel0_per_s{2.0};              ///< B_rel,0 [1/s]
-  double eccentric_slope_factor{2.0};         ///< S_e [-]
-  double eccentric_force_factor{1.5};         ///< F_e [-]
+  double max_isometric_force_N{1420.0};  ///< F_max
+  double optimal_fiber_length_m{0.092};  ///< l_CE,opt
+  double width_descending{0.45};         ///< Delta W_des [-]
+  double width_ascending{0.45};          ///< Delta W_asc [-]
+  double exponent_descending{1.5};       ///< nu_CE,des [-]
+  double exponent_ascending{3.0};        ///< nu_CE,asc [-]
+  double hill_a_rel0{0.2};               ///< A_rel,0 [-]
+  double hill_b_rel0_per_s{2.0};         ///< B_rel,0 [1/s]
+  double eccentric_slope_factor{2.0};    ///< S_e [-]
+  double eccentric_force_factor{1.5};    ///< F_e [-]
   // parallel elastic element
-  double pee_rest_length_rel{0.95};           ///< L_PEE,0 = l_PEE,0 / l_CE,opt [-]
-  double pee_exponent{2.5};                   ///< nu_PEE [-]
-  double pee_force_rel{2.0};                  ///< F_PEE / F_max at l_CE = (1 + dW_des) l_opt [-]
+  double pee_rest_length_rel{0.95};  ///< L_PEE,0 = l_PEE,0 / l_CE,opt [-]
+  double pee_exponent{2.5};          ///< nu_PEE [-]
+  double pee_force_rel{2.0};         ///< F_PEE / F_max at l_CE = (1 + dW_des) l_opt [-]
   // serial damping element
-  double sde_damping_scale{0.3};              ///< D_SE [-]
-  double sde_min_damping_rel{0.01};           ///< R_SE [-]
+  double sde_damping_scale{0.3};     ///< D_SE [-]
+  double sde_min_damping_rel{0.01};  ///< R_SE [-]
   // serial elastic element
-  double tendon_slack_length_m{0.172};        ///< l_SEE,0
-  double see_nonlinear_strain{0.0425};        ///< Delta U_SEE,nll [-]
-  double see_linear_strain{0.017};            ///< Delta U_SEE,l [-]
-  double see_transition_force_N{568.0};       ///< Delta F_SEE,0
+  double tendon_slack_length_m{0.172};   ///< l_SEE,0
+  double see_nonlinear_strain{0.0425};   ///< Delta U_SEE,nll [-]
+  double see_linear_strain{0.017};       ///< Delta U_SEE,l [-]
+  double see_transition_force_N{568.0};  ///< Delta F_SEE,0
 
   // derived (deriveMtuConstants)
-  double pee_rest_length_m{0.0};              ///< l_PEE,0
-  double pee_stiffness{0.0};                  ///< K_PEE [N / m^nu_PEE]
-  double sde_max_damping_Ns_per_m{0.0};       ///< d_SE,max
-  double see_nonlinear_end_length_m{0.0};     ///< l_SEE,nll
-  double see_exponent{0.0};                   ///< nu_SEE = dU_nll / dU_l
-  double see_nonlinear_stiffness{0.0};        ///< K_SEE,nl [N / m^nu_SEE]
-  double see_linear_stiffness_N_per_m{0.0};   ///< K_SEE,l
+  double pee_rest_length_m{0.0};             ///< l_PEE,0
+  double pee_stiffness{0.0};                 ///< K_PEE [N / m^nu_PEE]
+  double sde_max_damping_Ns_per_m{0.0};      ///< d_SE,max
+  double see_nonlinear_end_length_m{0.0};    ///< l_SEE,nll
+  double see_exponent{0.0};                  ///< nu_SEE = dU_nll / dU_l
+  double see_nonlinear_stiffness{0.0};       ///< K_SEE,nl [N / m^nu_SEE]
+  double see_linear_stiffness_N_per_m{0.0};  ///< K_SEE,l
 };
 
 /// Fills the derived constants of `p` from its primary values (muscle-model.md §2, §6).
@@ -67,8 +67,8 @@ double serialElasticForce_N(const MtuParams& p, double tendon_length_m);
 /// (muscle-model.md §2.4), on the concentric (`eccentric_branch` false) or eccentric hyperbola.
 /// Both branches give F_max q F_isom at zero velocity; evaluateMtu picks the branch itself.
 /// `activity` is floored at 1e-6 as in evaluateMtu.
-double contractileForce_N(const MtuParams& p, double fiber_length_m,
-                          double fiber_velocity_m_per_s, double activity, bool eccentric_branch);
+double contractileForce_N(const MtuParams& p, double fiber_length_m, double fiber_velocity_m_per_s,
+                          double activity, bool eccentric_branch);
 
 /// Which force-velocity branch produced the CE velocity.
 enum class MtuBranch { Concentric, Eccentric, ConcentricNoRoot, EccentricNoRoot };
@@ -81,7 +81,7 @@ struct MtuResult {
   double pee_force_N{0.0};
   double ce_force_N{0.0};
   double sde_force_N{0.0};
-  double isometric_factor{0.0};        ///< F_isom
+  double isometric_factor{0.0};  ///< F_isom
   MtuBranch branch{MtuBranch::Concentric};
 };
 
@@ -100,7 +100,8 @@ MtuResult evaluateMtu(const MtuParams& p, double fiber_length_m, double mtu_leng
 /// `activity_of_length` gives q at a trial l_CE (e.g. Hatze steady state at gamma = u).
 /// Returns a negative value when l_MTU <= l_SEE,0 (no equilibrium with tension exists), or when
 /// l_MTU exceeds l_SEE,0 by so little that F_SEE(l_MTU) < F_max q F_isom(0) (~1e-7 N).
-double isometricFiberLength_m(const MtuParams& p, double mtu_length_m,
-                              const std::function<double(double fiber_length_m)>& activity_of_length);
+double isometricFiberLength_m(
+    const MtuParams& p, double mtu_length_m,
+    const std::function<double(double fiber_length_m)>& activity_of_length);
 
 }  // namespace eq

@@ -6,12 +6,12 @@ namespace eq {
 
 /// Hatze parameters (standard values of the authors' library).
 struct HatzeParams {
-  double rate_per_s{11.3};               ///< m: d(gamma)/dt = m (u - gamma)
-  double calcium_c_mol_per_l{1.37e-4};   ///< c
-  double eta_l_per_mol{5.27e4};          ///< eta
-  double length_pole_k{2.9};             ///< k (rho is singular at l_rel = k)
-  double activity_min{0.005};            ///< q0, activity at gamma = 0
-  double exponent_nu{3.0};               ///< nu
+  double rate_per_s{11.3};              ///< m: d(gamma)/dt = m (u - gamma)
+  double calcium_c_mol_per_l{1.37e-4};  ///< c
+  double eta_l_per_mol{5.27e4};         ///< eta
+  double length_pole_k{2.9};            ///< k (rho is singular at l_rel = k)
+  double activity_min{0.005};           ///< q0, activity at gamma = 0
+  double exponent_nu{3.0};              ///< nu
 };
 
 /// Throws std::invalid_argument naming the field if a value is out of range.

@@ -40,8 +40,7 @@ void validateArm2Params(const Arm2Params& p) {
   checkFields(arm2Fields(), p, "skeleton");
   for (int j = 0; j < 2; ++j)
     if (!(p.joint_min_rad[j] < p.joint_max_rad[j]))
-      throw std::invalid_argument("joint_limits[" + std::to_string(j) +
-                                  "]: min must be below max");
+      throw std::invalid_argument("joint_limits[" + std::to_string(j) + "]: min must be below max");
 }
 
 // arm-model.md §4
@@ -68,16 +67,19 @@ Eigen::Vector2d arm2GravityTorque_Nm(const Arm2Params& p, const Eigen::Vector2d&
   const double g = p.gravity_m_per_s2;
   const double s12 = std::sin(q[0] + q[1]);
   const double g2 = g * p.forearm_mass_kg * p.forearm_com_m * s12;
-  const double g1 = g * (p.upper_arm_mass_kg * p.upper_arm_com_m +
-                         p.forearm_mass_kg * p.upper_arm_length_m) * std::sin(q[0]) + g2;
+  const double g1 =
+      g * (p.upper_arm_mass_kg * p.upper_arm_com_m + p.forearm_mass_kg * p.upper_arm_length_m) *
+          std::sin(q[0]) +
+      g2;
   return {g1, g2};
 }
 
 Eigen::Matrix2d arm2GravityStiffness_Nm_per_rad(const Arm2Params& p, const Eigen::Vector2d& q) {
   const double g = p.gravity_m_per_s2;
   const double k12 = g * p.forearm_mass_kg * p.forearm_com_m * std::cos(q[0] + q[1]);
-  const double k1 = g * (p.upper_arm_mass_kg * p.upper_arm_com_m +
-                         p.forearm_mass_kg * p.upper_arm_length_m) * std::cos(q[0]);
+  const double k1 =
+      g * (p.upper_arm_mass_kg * p.upper_arm_com_m + p.forearm_mass_kg * p.upper_arm_length_m) *
+      std::cos(q[0]);
   Eigen::Matrix2d K;
   K << k1 + k12, k12, k12, k12;
   return K;
@@ -112,7 +114,7 @@ Eigen::Matrix2d arm2HandJacobian(const Arm2Params& p, const Eigen::Vector2d& q) 
   const double l1 = p.upper_arm_length_m, l2 = p.forearm_length_m, a = q[0] + q[1];
   Eigen::Matrix2d J;
   J << l1 * std::cos(q[0]) + l2 * std::cos(a), l2 * std::cos(a),
-       l1 * std::sin(q[0]) + l2 * std::sin(a), l2 * std::sin(a);
+      l1 * std::sin(q[0]) + l2 * std::sin(a), l2 * std::sin(a);
   return J;
 }
 
@@ -127,8 +129,7 @@ double arm2MechanicalEnergy_J(const Arm2Params& p, const Eigen::Vector2d& q,
   return kinetic + potential;
 }
 
-bool arm2InverseKinematics(const Arm2Params& p, const Eigen::Vector2d& hand,
-                           Eigen::Vector2d* q) {
+bool arm2InverseKinematics(const Arm2Params& p, const Eigen::Vector2d& hand, Eigen::Vector2d* q) {
   const double l1 = p.upper_arm_length_m, l2 = p.forearm_length_m;
   const double c2 = (hand.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
   if (c2 < -1.0 || c2 > 1.0) return false;
@@ -140,15 +141,13 @@ bool arm2InverseKinematics(const Arm2Params& p, const Eigen::Vector2d& hand,
 }
 
 Eigen::Vector2d arm2Acceleration_rad_per_s2(const Arm2Params& p, const Eigen::Vector2d& q,
-                                            const Eigen::Vector2d& qd,
-                                            const Eigen::Vector2d& tau) {
+                                            const Eigen::Vector2d& qd, const Eigen::Vector2d& tau) {
   const Eigen::Vector2d rhs = tau - arm2CoriolisTorque_Nm(p, q, qd) - arm2GravityTorque_Nm(p, q) -
                               p.joint_damping_Nms_per_rad * qd;
   // 2x2 solve in closed form: M is symmetric positive definite
   const Eigen::Matrix2d M = arm2MassMatrix(p, q[1]);
   const double det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
-  return {(M(1, 1) * rhs[0] - M(0, 1) * rhs[1]) / det,
-          (M(0, 0) * rhs[1] - M(1, 0) * rhs[0]) / det};
+  return {(M(1, 1) * rhs[0] - M(0, 1) * rhs[1]) / det, (M(0, 0) * rhs[1] - M(1, 0) * rhs[0]) / det};
 }
 
 }  // namespace eq

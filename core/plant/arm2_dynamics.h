@@ -11,16 +11,16 @@ namespace eq {
 
 /// Segment parameters; inertias are about each segment's centre of mass.
 struct Arm2Params {
-  double upper_arm_length_m{0.309};          ///< l1
-  double forearm_length_m{0.333};            ///< l2 (elbow to hand)
-  double upper_arm_mass_kg{1.82};            ///< m1
-  double forearm_mass_kg{1.43};              ///< m2
-  double upper_arm_com_m{0.135};             ///< r1, shoulder -> COM
-  double forearm_com_m{0.165};               ///< r2, elbow -> COM
-  double upper_arm_inertia_kg_m2{0.0178305}; ///< I1 about the COM (0.051 - m1 r1^2)
-  double forearm_inertia_kg_m2{0.0180683};   ///< I2 about the COM (0.057 - m2 r2^2)
+  double upper_arm_length_m{0.309};           ///< l1
+  double forearm_length_m{0.333};             ///< l2 (elbow to hand)
+  double upper_arm_mass_kg{1.82};             ///< m1
+  double forearm_mass_kg{1.43};               ///< m2
+  double upper_arm_com_m{0.135};              ///< r1, shoulder -> COM
+  double forearm_com_m{0.165};                ///< r2, elbow -> COM
+  double upper_arm_inertia_kg_m2{0.0178305};  ///< I1 about the COM (0.051 - m1 r1^2)
+  double forearm_inertia_kg_m2{0.0180683};    ///< I2 about the COM (0.057 - m2 r2^2)
   double gravity_m_per_s2{9.81};
-  Eigen::Vector2d joint_min_rad{-0.7853981633974483, 0.0};              ///< (-45 deg, 0 deg)
+  Eigen::Vector2d joint_min_rad{-0.7853981633974483, 0.0};               ///< (-45 deg, 0 deg)
   Eigen::Vector2d joint_max_rad{2.6179938779914944, 2.705260340591211};  ///< (150 deg, 155 deg)
   double limit_stiffness_Nm_per_rad{500.0};  ///< one-sided spring outside the range
   double limit_damping_Nms_per_rad{5.0};     ///< acts only outside the range

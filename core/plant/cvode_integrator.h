@@ -24,7 +24,7 @@ struct CvodeOptions {
 
 struct CvodeStats {
   long steps{0};
-  long rhs_evaluations{0};          ///< including those for finite-difference Jacobians
+  long rhs_evaluations{0};  ///< including those for finite-difference Jacobians
   long jacobian_evaluations{0};
   long error_test_failures{0};
   long nonlinear_convergence_failures{0};

@@ -144,9 +144,9 @@ void validateHumanArmParams(const HumanArmParams& p) {
   for (const auto& [a, b] : p.antagonist_pairs) {
     const int n = static_cast<int>(p.muscles.size());
     if (a < 0 || b < 0 || a >= n || b >= n || a == b)
-      throw std::invalid_argument("antagonist_pairs: (" + std::to_string(a) + ", " +
-                                  std::to_string(b) + ") must be two different muscle indices in [0, " +
-                                  std::to_string(n - 1) + "]");
+      throw std::invalid_argument(
+          "antagonist_pairs: (" + std::to_string(a) + ", " + std::to_string(b) +
+          ") must be two different muscle indices in [0, " + std::to_string(n - 1) + "]");
   }
   checkFields(humanArmFields(), p, "plant");
   checkFields(integratorFields(), p.integrator, "integrator");

@@ -16,10 +16,10 @@ namespace eq {
 /// Polynomial MTU path (Arm26, arm-model.md §6.1):
 /// l_MTU(q) = a0 + sum_j a1_j (q_j - ref_j) + a2_j (q_j - ref_j)^2; moment arm R_j = -dl/dq_j.
 struct MusclePath {
-  double offset_m{0.0};                                        ///< a0
-  Eigen::Vector2d linear_m_per_rad{Eigen::Vector2d::Zero()};   ///< a1 (shoulder, elbow)
+  double offset_m{0.0};                                           ///< a0
+  Eigen::Vector2d linear_m_per_rad{Eigen::Vector2d::Zero()};      ///< a1 (shoulder, elbow)
   Eigen::Vector2d quadratic_m_per_rad2{Eigen::Vector2d::Zero()};  ///< a2
-  Eigen::Vector2d reference_rad{1.5707963267948966, 0.0};      ///< theta_ref
+  Eigen::Vector2d reference_rad{1.5707963267948966, 0.0};         ///< theta_ref
 };
 
 /// One muscle of the arm: name, MTU parameters (derived constants filled), path.
@@ -53,7 +53,7 @@ const std::vector<Field<IntegratorParams>>& integratorFields();
 struct HumanArmParams {
   Arm2Params skeleton;
   HatzeParams activation;
-  std::vector<ArmMuscle> muscles;          ///< paper order: EF, EE, BiF, BiE, SF, SE
+  std::vector<ArmMuscle> muscles;  ///< paper order: EF, EE, BiF, BiE, SF, SE
   std::vector<std::pair<int, int>> antagonist_pairs{{0, 1}, {2, 3}, {4, 5}};
   /// CE length floor as a fraction of l_opt (arm-model.md §10, §15.2 f).
   double min_fiber_length_rel{0.05};

@@ -17,9 +17,10 @@ HumanArmPlant::HumanArmPlant(HumanArmParams params) : params_(std::move(params))
 
   // rest: hold u = 0 from the hanging posture (inside the joint range), then polish statically;
   // a simulation finds the stable equilibrium the static solve alone might miss (§15.2 e)
-  const Eigen::Vector2d hanging =
-      Eigen::Vector2d::Zero().cwiseMax(params_.skeleton.joint_min_rad)
-          .cwiseMin(params_.skeleton.joint_max_rad) + Eigen::Vector2d(0.0, 0.1);
+  const Eigen::Vector2d hanging = Eigen::Vector2d::Zero()
+                                      .cwiseMax(params_.skeleton.joint_min_rad)
+                                      .cwiseMin(params_.skeleton.joint_max_rad) +
+                                  Eigen::Vector2d(0.0, 0.1);
   state_ = consistentState(hanging, control_);
   needs_restart_ = true;
   time_s_ = 0.0;
@@ -171,9 +172,8 @@ void HumanArmPlant::rightHandSide(const Eigen::VectorXd& y, const Eigen::VectorX
   const Eigen::Vector2d q = y.head<2>(), qd = y.segment<2>(2);
   Eigen::Vector2d tau_muscle = Eigen::Vector2d::Zero();
   if (out) {
-    for (Eigen::VectorXd* v : {&out->mtu_length_m, &out->mtu_velocity_m_per_s,
-                               &out->fiber_length_m, &out->fiber_velocity_m_per_s, &out->activity,
-                               &out->force_N})
+    for (Eigen::VectorXd* v : {&out->mtu_length_m, &out->mtu_velocity_m_per_s, &out->fiber_length_m,
+                               &out->fiber_velocity_m_per_s, &out->activity, &out->force_N})
       v->resize(n);
   }
   for (int i = 0; i < n; ++i) {

@@ -65,9 +65,9 @@ class HumanArmPlant final : public Plant {
                      const Eigen::Vector2d& hand_force_N, double* ydot,
                      ArmMuscleState* muscles = nullptr) const;
   /// Newton solve of the static torque balance from `q_guess` (arm-model.md §11, §15.2 e).
-  ArmStaticEquilibrium staticEquilibrium(const Eigen::VectorXd& u, const Eigen::Vector2d& q_guess,
-                                         const Eigen::Vector2d& hand_force_N =
-                                             Eigen::Vector2d::Zero()) const;
+  ArmStaticEquilibrium staticEquilibrium(
+      const Eigen::VectorXd& u, const Eigen::Vector2d& q_guess,
+      const Eigen::Vector2d& hand_force_N = Eigen::Vector2d::Zero()) const;
   /// Static hand stiffness [N/m] by central differences of the static solve under small hand
   /// forces (gamma held at u, muscles re-equilibrating; arm-model.md §12.5, §15.2 c-d).
   Eigen::Matrix2d staticHandStiffness_N_per_m(const Eigen::VectorXd& u,

@@ -16,11 +16,10 @@ namespace {
 struct IsometricMuscle {
   double fiber_length_m, force_N, activity;
 };
-IsometricMuscle isometricMuscle(const ArmMuscle& m, const HatzeParams& h, double l_mtu,
-                                double u) {
+IsometricMuscle isometricMuscle(const ArmMuscle& m, const HatzeParams& h, double l_mtu, double u) {
   const double l_opt = m.mtu.optimal_fiber_length_m;
-  const double l_ce = isometricFiberLength_m(
-      m.mtu, l_mtu, [&](double l) { return hatzeActivity(h, u, l, l_opt); });
+  const double l_ce =
+      isometricFiberLength_m(m.mtu, l_mtu, [&](double l) { return hatzeActivity(h, u, l, l_opt); });
   if (l_ce <= 0.0) {
     const double l_slack = std::max(0.05 * l_opt, std::min(l_mtu - 1e-4, m.mtu.pee_rest_length_m));
     return {l_slack, 0.0, hatzeActivity(h, u, l_slack, l_opt)};
@@ -37,8 +36,8 @@ Eigen::VectorXd HumanArmPlant::consistentState(const Eigen::Vector2d& q,
   y.head<2>() = q;
   for (int i = 0; i < n; ++i) {
     const ArmMuscle& m = params_.muscles[i];
-    y[4 + i] = isometricMuscle(m, params_.activation, musclePathLength_m(m.path, q), u[i])
-                   .fiber_length_m;
+    y[4 + i] =
+        isometricMuscle(m, params_.activation, musclePathLength_m(m.path, q), u[i]).fiber_length_m;
     y[4 + n + i] = u[i];
   }
   return y;
@@ -108,8 +107,8 @@ ArmStaticEquilibrium HumanArmPlant::staticEquilibrium(const Eigen::VectorXd& u_i
 }
 
 Eigen::Matrix2d HumanArmPlant::staticHandStiffness_N_per_m(const Eigen::VectorXd& u,
-                                                          const Eigen::Vector2d& q_guess,
-                                                          double f) const {
+                                                           const Eigen::Vector2d& q_guess,
+                                                           double f) const {
   // compliance by central differences of the equilibrium under +-f along x and y
   const ArmStaticEquilibrium base = staticEquilibrium(u, q_guess);
   Eigen::Matrix2d C;
@@ -164,14 +163,18 @@ PlantSnapshot HumanArmPlant::snapshot() const {
     MusclePathSnapshot mp;
     mp.name = m.name;
     const bool crosses_shoulder = m.path.linear_m_per_rad[0] != 0.0;
-    const bool crosses_elbow = m.path.linear_m_per_rad[1] != 0.0 ||
-                               m.path.quadratic_m_per_rad2[1] != 0.0;
-    if (crosses_shoulder) mp.points_m.push_back(Eigen::Vector2d(0.05 * side_sh, 0.09));
-    else mp.points_m.push_back(shoulder + 0.35 * (elbow - shoulder) + 0.025 * side_el * n1);
+    const bool crosses_elbow =
+        m.path.linear_m_per_rad[1] != 0.0 || m.path.quadratic_m_per_rad2[1] != 0.0;
+    if (crosses_shoulder)
+      mp.points_m.push_back(Eigen::Vector2d(0.05 * side_sh, 0.09));
+    else
+      mp.points_m.push_back(shoulder + 0.35 * (elbow - shoulder) + 0.025 * side_el * n1);
     if (crosses_shoulder && crosses_elbow)
       mp.points_m.push_back(elbow + 0.035 * side_el * n1 - 0.02 * e1);
-    if (crosses_elbow) mp.points_m.push_back(elbow + 0.06 * e2 + 0.012 * side_el * n2);
-    else mp.points_m.push_back(shoulder + 0.45 * (elbow - shoulder) + 0.02 * side_sh * n1);
+    if (crosses_elbow)
+      mp.points_m.push_back(elbow + 0.06 * e2 + 0.012 * side_el * n2);
+    else
+      mp.points_m.push_back(shoulder + 0.45 * (elbow - shoulder) + 0.02 * side_sh * n1);
     mp.activation = ms.activity[i];
     mp.force_N = ms.force_N[i];
     mp.length_m = ms.mtu_length_m[i];

@@ -6,11 +6,16 @@ namespace eq {
 
 const char* stepStatusName(StepStatus s) {
   switch (s) {
-    case StepStatus::Ok: return "ok";
-    case StepStatus::SolverFailed: return "solver_failed";
-    case StepStatus::Diverged: return "diverged";
-    case StepStatus::Disconnected: return "disconnected";
-    case StepStatus::Stopped: return "stopped";
+    case StepStatus::Ok:
+      return "ok";
+    case StepStatus::SolverFailed:
+      return "solver_failed";
+    case StepStatus::Diverged:
+      return "diverged";
+    case StepStatus::Disconnected:
+      return "disconnected";
+    case StepStatus::Stopped:
+      return "stopped";
   }
   return "unknown";
 }

@@ -28,17 +28,17 @@ struct StepResult {
 
 /// Static description of a plant: control and observation names and bounds.
 struct PlantInfo {
-  std::string kind;                          ///< "human_arm", "pneumatic_arm", "remote", ...
-  std::vector<std::string> control_names;    ///< paper order, e.g. EF, EE, BiF, BiE, SF, SE
+  std::string kind;                            ///< "human_arm", "pneumatic_arm", "remote", ...
+  std::vector<std::string> control_names;      ///< paper order, e.g. EF, EE, BiF, BiE, SF, SE
   std::vector<std::string> observation_names;  ///< "hand_x_m", "hand_y_m"
-  Eigen::VectorXd control_min;               ///< per control, normalised units
+  Eigen::VectorXd control_min;                 ///< per control, normalised units
   Eigen::VectorXd control_max;
   /// antagonist pairs (indices into the controls) for exploration noise; unpaired controls are
   /// listed in `unpaired_controls`.
   std::vector<std::pair<int, int>> antagonist_pairs;
   std::vector<int> unpaired_controls;
-  bool has_exact_state{false};   ///< supports saveState/restoreState and external hand forces
-  bool is_deterministic{true};   ///< false when observations carry sensor noise or real time
+  bool has_exact_state{false};  ///< supports saveState/restoreState and external hand forces
+  bool is_deterministic{true};  ///< false when observations carry sensor noise or real time
   int controlCount() const { return static_cast<int>(control_names.size()); }
 };
 
@@ -48,8 +48,8 @@ struct MusclePathSnapshot {
   std::vector<Eigen::Vector2d> points_m;  ///< polyline of the muscle's path (for drawing)
   double activation{0.0};                 ///< CE activity in [0, 1] (drawing colour)
   double force_N{0.0};
-  double length_m{0.0};                   ///< MTU length
-  double fiber_length_m{0.0};             ///< CE length (0 where not applicable)
+  double length_m{0.0};        ///< MTU length
+  double fiber_length_m{0.0};  ///< CE length (0 where not applicable)
   double stimulation{0.0};
 };
 

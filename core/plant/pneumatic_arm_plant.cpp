@@ -101,8 +101,7 @@ const std::vector<FieldGroup<PneumaticArmParams>>& pneumaticArmFieldGroups() {
       {"valves",  // spec §10
        {field("max_pressure_bar", &P::max_pressure_bar, kTiny, 100.0, "bar", "set point at u = 1"),
         field("fill_time_constant_s", &P::valve_fill_time_constant_s, kTiny, 100.0, "s", "tau_in"),
-        field("vent_time_constant_s", &P::valve_vent_time_constant_s, kTiny, 100.0, "s",
-              "tau_out"),
+        field("vent_time_constant_s", &P::valve_vent_time_constant_s, kTiny, 100.0, "s", "tau_out"),
         field("dead_band_bar", &P::valve_dead_band_bar, kTiny, 10.0, "bar", "delta_p")}},
       {"sensor",  // spec §11
        {field("noise_sd_m", &P::sensor_noise_sd_m, 0.0, 1.0, "m", "sd per axis of the hand"),
@@ -317,9 +316,7 @@ Eigen::Matrix2d PneumaticArmPlant::handJacobian() const {
   return arm2HandJacobian(arm_, x_.q_rad);  // spec §3
 }
 
-Eigen::Vector2d PneumaticArmPlant::trueHand_m() const {
-  return arm2HandPosition_m(arm_, x_.q_rad);
-}
+Eigen::Vector2d PneumaticArmPlant::trueHand_m() const { return arm2HandPosition_m(arm_, x_.q_rad); }
 
 double PneumaticArmPlant::handSpeed_m_per_s() const {
   return (handJacobian() * x_.qdot_rad_per_s).norm();

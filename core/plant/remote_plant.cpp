@@ -13,8 +13,8 @@ namespace {
 
 constexpr auto fmt = &numberText;  // the one number format of messages (core/base)
 
-constexpr double kRampChunk_s = 0.01;    // longest hold while a set point is still ramping
-constexpr double kFarewell_s = 0.2;      // deadline of the best-effort zero on failure/exit
+constexpr double kRampChunk_s = 0.01;  // longest hold while a set point is still ramping
+constexpr double kFarewell_s = 0.2;    // deadline of the best-effort zero on failure/exit
 
 std::string excerpt(const std::string& line) {
   std::string out;
@@ -102,8 +102,8 @@ RemotePlant::RemotePlant(const RobotConnection& connection) : connection_(connec
   checkSettings(connection_);
   // connect and say hello, both within the connect timeout
   std::string error;
-  socket_ = LineSocket::connectTo(connection_.host, connection_.port,
-                                  connection_.connect_timeout_s, &error);
+  socket_ = LineSocket::connectTo(connection_.host, connection_.port, connection_.connect_timeout_s,
+                                  &error);
   if (!socket_.valid()) throw std::runtime_error(where() + ": cannot connect: " + error);
   RobotHello hello;
   hello.client = "equilibria";
@@ -118,8 +118,7 @@ RemotePlant::RemotePlant(const RobotConnection& connection) : connection_(connec
 RemotePlant::~RemotePlant() {
   if (!socket_.valid()) return;
   // leave the robot unstimulated: zero, then close (the server also zeroes on disconnect)
-  const std::string zero =
-      encodeRobotRequest(zeroSet(info_), static_cast<double>(next_id_++));
+  const std::string zero = encodeRobotRequest(zeroSet(info_), static_cast<double>(next_id_++));
   const Deadline deadline = deadlineIn(kFarewell_s);
   std::string line;
   if (socket_.writeLine(zero, deadline) == IoStatus::Ok) socket_.readLine(&line, deadline);
@@ -168,8 +167,8 @@ void RemotePlant::handleHello(const RobotHelloReply& r) {
     };
     socket_.close();
     throw std::runtime_error(where() + ": announces controls (" + join(info_.control_names) +
-                             ") but the project expects (" +
-                             join(connection_.expected_controls) + ")");
+                             ") but the project expects (" + join(connection_.expected_controls) +
+                             ")");
   }
   u_cmd_ = info_.control_min;
   last_x_ = Eigen::VectorXd::Zero(n);
@@ -200,12 +199,12 @@ bool RemotePlant::request(const RobotRequest& message, RobotReply* reply, double
   std::string error, line;
   const std::string what = std::string("'") + robotCommandName(message) + "'";
   // send, then wait for the one reply
-  IoStatus s = socket_.writeLine(encodeRobotRequest(message, static_cast<double>(id)), deadline,
-                                 &error);
+  IoStatus s =
+      socket_.writeLine(encodeRobotRequest(message, static_cast<double>(id)), deadline, &error);
   if (s == IoStatus::Ok) s = socket_.readLine(&line, deadline, &error);
   if (s == IoStatus::Timeout) {
-    latch(StepStatus::Disconnected, where() + ": no reply to " + what + " within " +
-                                        fmt(timeout_s) + " s (robot stalled?)");
+    latch(StepStatus::Disconnected,
+          where() + ": no reply to " + what + " within " + fmt(timeout_s) + " s (robot stalled?)");
   } else if (s == IoStatus::Closed) {
     latch(StepStatus::Disconnected,
           where() + ": connection lost during " + what + " (" + error + ")");
@@ -224,8 +223,8 @@ bool RemotePlant::request(const RobotRequest& message, RobotReply* reply, double
   } else if (!reply_id.isDouble() || reply_id.toDouble() != double(id)) {
     const std::string shown =
         QJsonDocument(QJsonObject{{"id", reply_id}}).toJson(QJsonDocument::Compact).toStdString();
-    latch(StepStatus::Disconnected, where() + ": reply to " + what + " has id " +
-                                        excerpt(shown) + ", expected " + std::to_string(id));
+    latch(StepStatus::Disconnected, where() + ": reply to " + what + " has id " + excerpt(shown) +
+                                        ", expected " + std::to_string(id));
   }
   if (!fault_.ok()) {
     *refusal = fault_;
@@ -234,12 +233,12 @@ bool RemotePlant::request(const RobotRequest& message, RobotReply* reply, double
   const auto* refused = std::get_if<RobotRefusal>(reply);
   if (!refused) return true;
   // a refusal: simulated plant failures are per-step outcomes, the rest end the session
-  const std::string text = where() + " refused " + what + ": " +
-                           robotErrorCode(refused->error) + ": " + refused->message;
+  const std::string text = where() + " refused " + what + ": " + robotErrorCode(refused->error) +
+                           ": " + refused->message;
   if (refused->error == RobotError::Diverged || refused->error == RobotError::SolverFailed) {
-    *refusal = {refused->error == RobotError::Diverged ? StepStatus::Diverged
-                                                       : StepStatus::SolverFailed,
-                time_s_, text};
+    *refusal = {
+        refused->error == RobotError::Diverged ? StepStatus::Diverged : StepStatus::SolverFailed,
+        time_s_, text};
     return false;
   }
   const bool stopped =
@@ -280,7 +279,8 @@ StepResult RemotePlant::advance(const Eigen::VectorXd& control, double dt_s) {
     throw std::invalid_argument("RemotePlant::advance: control has size " +
                                 std::to_string(control.size()) + ", expected " +
                                 std::to_string(info_.controlCount()));
-  if (!control.allFinite()) throw std::invalid_argument("RemotePlant::advance: control is not finite");
+  if (!control.allFinite())
+    throw std::invalid_argument("RemotePlant::advance: control is not finite");
   if (estop_requested_.load()) latch(StepStatus::Stopped, where() + ": emergency stop");
   if (!fault_.ok()) return fault_;
   // clamp to the robot's limits, then ramp towards the target at most max_rate_per_s
@@ -374,7 +374,8 @@ std::string sendEmergencyStop(const RobotConnection& connection) {
   std::string error;
   LineSocket socket =
       LineSocket::connectTo(connection.host, connection.port, connection.connect_timeout_s, &error);
-  if (!socket.valid()) throw std::runtime_error(addressOf(connection) + ": cannot connect: " + error);
+  if (!socket.valid())
+    throw std::runtime_error(addressOf(connection) + ": cannot connect: " + error);
   RobotHello hello;
   hello.client = "equilibria estop";
   exchange(socket, connection, hello, 1, connection.connect_timeout_s);

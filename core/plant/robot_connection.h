@@ -31,9 +31,9 @@ struct RobotConnection {
 
   bool operator==(const RobotConnection& o) const {
     return host == o.host && port == o.port && connect_timeout_s == o.connect_timeout_s &&
-           reply_timeout_s == o.reply_timeout_s &&
-           reset_timeout_s == o.reset_timeout_s && watchdog_s == o.watchdog_s &&
-           max_rate_per_s == o.max_rate_per_s && expected_controls == o.expected_controls;
+           reply_timeout_s == o.reply_timeout_s && reset_timeout_s == o.reset_timeout_s &&
+           watchdog_s == o.watchdog_s && max_rate_per_s == o.max_rate_per_s &&
+           expected_controls == o.expected_controls;
   }
   bool operator!=(const RobotConnection& o) const { return !(*this == o); }
 };

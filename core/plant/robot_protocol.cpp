@@ -70,8 +70,9 @@ class RequestFields {
     out->resize(a.size());
     for (int i = 0; i < a.size(); ++i) {
       if (!a[i].isDouble())
-        return fail(robot_refusal::wrongType(cmd_, std::string(key) + "[" + std::to_string(i) +
-                                                       "]", "a number"), r);
+        return fail(robot_refusal::wrongType(cmd_, std::string(key) + "[" + std::to_string(i) + "]",
+                                             "a number"),
+                    r);
       (*out)[i] = a[i].toDouble();
     }
     return true;
@@ -202,13 +203,14 @@ bool decodeChannels(const QJsonValue& v, const char* key, bool strict_order,
   for (int i = 0; i < a.size(); ++i) {
     const QJsonObject c = a[i].toObject();
     const QJsonValue lo = c.value("min"), hi = c.value("max");
-    const bool ordered = strict_order ? lo.toDouble() < hi.toDouble()
-                                      : lo.toDouble() <= hi.toDouble();
+    const bool ordered =
+        strict_order ? lo.toDouble() < hi.toDouble() : lo.toDouble() <= hi.toDouble();
     if (!c.value("name").isString() || !lo.isDouble() || !hi.isDouble() ||
         !std::isfinite(lo.toDouble()) || !std::isfinite(hi.toDouble()) || !ordered)
       return ReplyFields::fail(std::string(key) + "[" + std::to_string(i) +
                                    "] needs a name and finite min " +
-                                   (strict_order ? "< max" : "<= max"), e);
+                                   (strict_order ? "< max" : "<= max"),
+                               e);
     out->push_back({c.value("name").toString().toStdString(), lo.toDouble(), hi.toDouble()});
   }
   return true;
@@ -226,10 +228,9 @@ bool decodeHelloReply(const QJsonObject& o, RobotHelloReply* h, std::string* e) 
   for (const QJsonValue& v : o.value("antagonist_pairs").toArray()) {
     const QJsonArray p = v.toArray();
     long long a = -1, b = -1;
-    if (p.size() != 2 || !f.integer(p[0], &a) || !f.integer(p[1], &b) || a < 0 || b < 0 ||
-        a >= m || b >= m || a == b)
-      return ReplyFields::fail("antagonist_pairs entries must be two different control indices",
-                               e);
+    if (p.size() != 2 || !f.integer(p[0], &a) || !f.integer(p[1], &b) || a < 0 || b < 0 || a >= m ||
+        b >= m || a == b)
+      return ReplyFields::fail("antagonist_pairs entries must be two different control indices", e);
     h->antagonist_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
   }
   for (const QJsonValue& v : o.value("unpaired").toArray()) {
@@ -249,11 +250,11 @@ bool decodeHelloReply(const QJsonObject& o, RobotHelloReply* h, std::string* e) 
 QJsonObject toJson(const RobotHelloReply& h) {
   QJsonArray controls, observations, pairs, unpaired;
   for (const RobotChannel& c : h.controls)
-    controls.append(QJsonObject{
-        {"name", QString::fromStdString(c.name)}, {"min", c.min}, {"max", c.max}});
+    controls.append(
+        QJsonObject{{"name", QString::fromStdString(c.name)}, {"min", c.min}, {"max", c.max}});
   for (const RobotChannel& c : h.observations)
-    observations.append(QJsonObject{
-        {"name", QString::fromStdString(c.name)}, {"min", c.min}, {"max", c.max}});
+    observations.append(
+        QJsonObject{{"name", QString::fromStdString(c.name)}, {"min", c.min}, {"max", c.max}});
   for (const auto& [a, b] : h.antagonist_pairs) pairs.append(QJsonArray{a, b});
   for (int k : h.unpaired) unpaired.append(k);
   return {{"ok", true},
@@ -399,8 +400,7 @@ RobotRefusal missingCommand() {
           "'cmd' missing or not a string (known: " + knownCommands() + ")"};
 }
 RobotRefusal missingField(const char* cmd, const char* field, const char* type) {
-  return {RobotError::BadRequest,
-          std::string(cmd) + ": missing '" + field + "' (" + type + ")"};
+  return {RobotError::BadRequest, std::string(cmd) + ": missing '" + field + "' (" + type + ")"};
 }
 RobotRefusal wrongType(const char* cmd, const std::string& field, const char* type) {
   return {RobotError::BadRequest, std::string(cmd) + ": '" + field + "' must be " + type};
@@ -427,8 +427,8 @@ RobotRefusal wrongControlCount(int expected, int got) {
 }
 RobotRefusal controlOutOfRange(int index, const std::string& name, double value, double min,
                                double max) {
-  return {RobotError::OutOfRange, "u[" + std::to_string(index) + "] (" + name + ") = " +
-                                      fmt(value) + " is outside [" + fmt(min) + ", " +
+  return {RobotError::OutOfRange, "u[" + std::to_string(index) + "] (" + name +
+                                      ") = " + fmt(value) + " is outside [" + fmt(min) + ", " +
                                       fmt(max) + "]"};
 }
 RobotRefusal holdOutOfRange(double hold_s, double max_hold_s) {
@@ -440,8 +440,8 @@ RobotRefusal stopped() {
   return {RobotError::Stopped, "emergency stop is latched (zero stimulation)"};
 }
 RobotRefusal watchdogTripped(double watchdog_s) {
-  return {RobotError::Watchdog, "no message for " + fmt(watchdog_s) +
-                                    " s: stimulation was set to zero; reset first"};
+  return {RobotError::Watchdog,
+          "no message for " + fmt(watchdog_s) + " s: stimulation was set to zero; reset first"};
 }
 }  // namespace robot_refusal
 
@@ -451,9 +451,7 @@ bool RobotSet::operator==(const RobotSet& o) const {
   return sameVector(u, o.u) && hold_s == o.hold_s;
 }
 
-const char* robotCommandName(const RobotRequest& request) {
-  return kCommandNames[request.index()];
-}
+const char* robotCommandName(const RobotRequest& request) { return kCommandNames[request.index()]; }
 
 std::string encodeRobotRequest(const RobotRequest& request, const QJsonValue& id) {
   QJsonObject o{{"cmd", robotCommandName(request)}};
@@ -477,8 +475,8 @@ bool decodeRobotRequest(const std::string& line, RobotRequest* request, QJsonVal
   QJsonObject o;
   std::string error;
   if (!parseObject(line, &o, &error)) {
-    *refusal = error == "not a JSON object" ? robot_refusal::notAnObject()
-                                            : robot_refusal::notJson(error);
+    *refusal =
+        error == "not a JSON object" ? robot_refusal::notAnObject() : robot_refusal::notJson(error);
     return false;
   }
   // JSON allows a key twice and readers disagree on which counts (Qt keeps the last): refused
@@ -530,11 +528,10 @@ bool decodeRobotRequest(const std::string& line, RobotRequest* request, QJsonVal
 // ---- replies ----------------------------------------------------------------------------
 
 bool RobotHelloReply::operator==(const RobotHelloReply& o) const {
-  return version == o.version && server == o.server && plant == o.plant &&
-         controls == o.controls && observations == o.observations &&
-         antagonist_pairs == o.antagonist_pairs && unpaired == o.unpaired &&
-         deterministic == o.deterministic && clock == o.clock && watchdog_s == o.watchdog_s &&
-         max_hold_s == o.max_hold_s;
+  return version == o.version && server == o.server && plant == o.plant && controls == o.controls &&
+         observations == o.observations && antagonist_pairs == o.antagonist_pairs &&
+         unpaired == o.unpaired && deterministic == o.deterministic && clock == o.clock &&
+         watchdog_s == o.watchdog_s && max_hold_s == o.max_hold_s;
 }
 bool RobotSetReply::operator==(const RobotSetReply& o) const {
   return t_s == o.t_s && speed_m_per_s == o.speed_m_per_s && ready == o.ready &&
@@ -575,12 +572,42 @@ bool decodeRobotReply(const std::string& line, const RobotRequest& request, Robo
   // the reply type follows the request: the same alternative index
   bool ok = false;
   switch (request.index()) {
-    case 0: { RobotHelloReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
-    case 1: { RobotResetReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
-    case 2: { RobotSetReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
-    case 3: { RobotReadReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
-    case 4: { RobotStatusReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
-    default: { RobotStopReply r; ok = fromJson(o, &r, &e); *reply = r; break; }
+    case 0: {
+      RobotHelloReply r;
+      ok = fromJson(o, &r, &e);
+      *reply = r;
+      break;
+    }
+    case 1: {
+      RobotResetReply r;
+      ok = fromJson(o, &r, &e);
+      *reply = r;
+      break;
+    }
+    case 2: {
+      RobotSetReply r;
+      ok = fromJson(o, &r, &e);
+      *reply = r;
+      break;
+    }
+    case 3: {
+      RobotReadReply r;
+      ok = fromJson(o, &r, &e);
+      *reply = r;
+      break;
+    }
+    case 4: {
+      RobotStatusReply r;
+      ok = fromJson(o, &r, &e);
+      *reply = r;
+      break;
+    }
+    default: {
+      RobotStopReply r;
+      ok = fromJson(o, &r, &e);
+      *reply = r;
+      break;
+    }
   }
   return ok || ReplyFields::fail(e, error);
 }

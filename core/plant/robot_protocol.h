@@ -22,8 +22,16 @@ constexpr double kRobotMinWatchdog_s = 0.05;
 
 /// Why a request was refused: the "error" of a refusal. The table below is the one list.
 enum class RobotError {
-  Malformed, UnknownCommand, Version, BadRequest, OutOfRange, Busy, Stopped, Watchdog,
-  Diverged, SolverFailed
+  Malformed,
+  UnknownCommand,
+  Version,
+  BadRequest,
+  OutOfRange,
+  Busy,
+  Stopped,
+  Watchdog,
+  Diverged,
+  SolverFailed
 };
 
 /// One row of the list of refusal codes (docs/robot-protocol.md, "Replies", is checked
@@ -44,34 +52,32 @@ bool parseRobotError(const std::string& code, RobotError* error);
 struct RobotRefusal {
   RobotError error{RobotError::BadRequest};
   std::string message;
-  bool operator==(const RobotRefusal& o) const {
-    return error == o.error && message == o.message;
-  }
+  bool operator==(const RobotRefusal& o) const { return error == o.error && message == o.message; }
 };
 
 /// The refusal texts, all in one place (robot_protocol.cpp). Numbers as numberText()
 /// (core/base/number_text.h).
 namespace robot_refusal {
-RobotRefusal notJson(const std::string& parser_error);             // malformed
-RobotRefusal notAnObject();                                        // malformed
-RobotRefusal lineTooLong();                                        // malformed
-RobotRefusal duplicateKey(const std::string& key_path);            // bad_request
-RobotRefusal unknownCommand(const std::string& cmd);               // unknown_command
-RobotRefusal missingCommand();                                     // unknown_command
+RobotRefusal notJson(const std::string& parser_error);   // malformed
+RobotRefusal notAnObject();                              // malformed
+RobotRefusal lineTooLong();                              // malformed
+RobotRefusal duplicateKey(const std::string& key_path);  // bad_request
+RobotRefusal unknownCommand(const std::string& cmd);     // unknown_command
+RobotRefusal missingCommand();                           // unknown_command
 RobotRefusal missingField(const char* cmd, const char* field, const char* type);
 RobotRefusal wrongType(const char* cmd, const std::string& field, const char* type);
 RobotRefusal unknownField(const char* cmd, const std::string& field);
-RobotRefusal badSeed();                                            // bad_request
-RobotRefusal helloFirst();                                         // bad_request
-RobotRefusal helloTwice();                                         // bad_request
-RobotRefusal versionNotServed(long long asked);                    // version
-RobotRefusal wrongControlCount(int expected, int got);             // bad_request
+RobotRefusal badSeed();                                 // bad_request
+RobotRefusal helloFirst();                              // bad_request
+RobotRefusal helloTwice();                              // bad_request
+RobotRefusal versionNotServed(long long asked);         // version
+RobotRefusal wrongControlCount(int expected, int got);  // bad_request
 RobotRefusal controlOutOfRange(int index, const std::string& name, double value, double min,
-                               double max);                        // out_of_range
-RobotRefusal holdOutOfRange(double hold_s, double max_hold_s);     // out_of_range
-RobotRefusal busy();                                               // busy
-RobotRefusal stopped();                                            // stopped
-RobotRefusal watchdogTripped(double watchdog_s);                   // watchdog
+                               double max);                     // out_of_range
+RobotRefusal holdOutOfRange(double hold_s, double max_hold_s);  // out_of_range
+RobotRefusal busy();                                            // busy
+RobotRefusal stopped();                                         // stopped
+RobotRefusal watchdogTripped(double watchdog_s);                // watchdog
 }  // namespace robot_refusal
 
 // ---- requests ---------------------------------------------------------------------------
@@ -108,8 +114,8 @@ struct RobotStatus {
 struct RobotStop {
   bool operator==(const RobotStop&) const { return true; }
 };
-using RobotRequest = std::variant<RobotHello, RobotReset, RobotSet, RobotRead, RobotStatus,
-                                  RobotStop>;
+using RobotRequest =
+    std::variant<RobotHello, RobotReset, RobotSet, RobotRead, RobotStatus, RobotStop>;
 /// The "cmd" of a request ("hello", ...).
 const char* robotCommandName(const RobotRequest& request);
 
@@ -180,8 +186,8 @@ struct RobotStopReply {
   bool stopped{true};
   bool operator==(const RobotStopReply& o) const { return stopped == o.stopped; }
 };
-using RobotReply = std::variant<RobotHelloReply, RobotResetReply, RobotSetReply,
-                                RobotReadReply, RobotStatusReply, RobotStopReply, RobotRefusal>;
+using RobotReply = std::variant<RobotHelloReply, RobotResetReply, RobotSetReply, RobotReadReply,
+                                RobotStatusReply, RobotStopReply, RobotRefusal>;
 
 /// One reply line (compact JSON, no newline); `id` is echoed when defined. Doubles are written
 /// in shortest round-trip form, so they read back exactly.

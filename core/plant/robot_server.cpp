@@ -18,11 +18,11 @@ namespace {
 
 constexpr auto fmt = &numberText;  // the one number format of messages (core/base)
 
-constexpr int kPollMs = 20;               // longest sleep of the loop (stop flag, timeouts)
-constexpr int kLinesPerTurn = 16;         // lines answered per client and turn of the loop ...
+constexpr int kPollMs = 20;        // longest sleep of the loop (stop flag, timeouts)
+constexpr int kLinesPerTurn = 16;  // lines answered per client and turn of the loop ...
 constexpr std::size_t kBytesPerTurn = 64 * 1024;  // ... and bytes of them
 constexpr int kAcceptsPerTurn = 16;
-constexpr double kClosingGrace_s = 1.0;   // how long a refused client may take to read why
+constexpr double kClosingGrace_s = 1.0;  // how long a refused client may take to read why
 
 double secondsBetween(std::chrono::steady_clock::time_point a,
                       std::chrono::steady_clock::time_point b) {
@@ -37,10 +37,14 @@ RobotFault parseRobotFault(const std::string& text) {
   const std::size_t at = text.find('@');
   const std::string kind = text.substr(0, at);
   RobotFault f;
-  if (kind == "garble") f.kind = RobotFault::Kind::Garble;
-  else if (kind == "out-of-range") f.kind = RobotFault::Kind::OutOfRange;
-  else if (kind == "stall") f.kind = RobotFault::Kind::Stall;
-  else if (kind == "die") f.kind = RobotFault::Kind::Die;
+  if (kind == "garble")
+    f.kind = RobotFault::Kind::Garble;
+  else if (kind == "out-of-range")
+    f.kind = RobotFault::Kind::OutOfRange;
+  else if (kind == "stall")
+    f.kind = RobotFault::Kind::Stall;
+  else if (kind == "die")
+    f.kind = RobotFault::Kind::Die;
   else
     throw std::invalid_argument("--inject-fault '" + text +
                                 "': kind must be garble, out-of-range, stall or die (KIND@N)");
@@ -106,11 +110,11 @@ void RobotServer::acceptNew() {
       // stop polling it for a while instead of spinning
       if (error_number == EMFILE || error_number == ENFILE || error_number == ENOBUFS ||
           error_number == ENOMEM) {
-        accept_paused_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double>(
-                                                      options_.accept_backoff_s));
-        log(std::string("cannot accept (") + std::strerror(error_number) +
-            "): not accepting for " + fmt(options_.accept_backoff_s) + " s");
+        accept_paused_until_ =
+            Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(options_.accept_backoff_s));
+        log(std::string("cannot accept (") + std::strerror(error_number) + "): not accepting for " +
+            fmt(options_.accept_backoff_s) + " s");
       }
       return;
     }
@@ -201,8 +205,7 @@ void RobotServer::serveClient(Client& c, short revents, bool* die) {
     if (st == IoStatus::Closed || st == IoStatus::Error) c.drop_reason = error;
   }
   // a closed peer is dropped once every complete line it sent has been answered
-  if (c.peer_closed && !c.more_lines && c.drop_reason.empty())
-    c.drop_reason = c.peer_closed_reason;
+  if (c.peer_closed && !c.more_lines && c.drop_reason.empty()) c.drop_reason = c.peer_closed_reason;
 }
 
 bool RobotServer::serve(const std::atomic<bool>& stop) {
@@ -234,8 +237,10 @@ bool RobotServer::serve(const std::atomic<bool>& stop) {
     // the controlling client first, then the others in the order they connected
     std::vector<std::size_t> order;
     for (std::size_t i = 0; i < clients_.size(); ++i)
-      if (isController(clients_[i])) order.insert(order.begin(), i);
-      else order.push_back(i);
+      if (isController(clients_[i]))
+        order.insert(order.begin(), i);
+      else
+        order.push_back(i);
     for (std::size_t i : order) {
       bool die = false;
       serveClient(clients_[i], fds[i + 1].revents, &die);
@@ -259,8 +264,8 @@ bool RobotServer::serve(const std::atomic<bool>& stop) {
         (u_ - info_.control_min).cwiseAbs().maxCoeff() > 0.0 &&
         secondsBetween(last_message_, Clock::now()) > watchdog_s_) {
       watchdog_tripped_ = true;
-      zeroStimulation("watchdog: no message from the controlling client for " +
-                      fmt(watchdog_s_) + " s");
+      zeroStimulation("watchdog: no message from the controlling client for " + fmt(watchdog_s_) +
+                      " s");
     }
   }
 }
@@ -282,9 +287,8 @@ std::string RobotServer::handle(Client& client, const std::string& line, bool* d
   RobotRequest request;
   QJsonValue id;
   RobotRefusal refusal;
-  RobotReply reply = decodeRobotRequest(line, &request, &id, &refusal)
-                         ? dispatch(client, request)
-                         : RobotReply(refusal);
+  RobotReply reply = decodeRobotRequest(line, &request, &id, &refusal) ? dispatch(client, request)
+                                                                       : RobotReply(refusal);
   // out-of-range: the first read at or after request N reports the hand 1000 m away
   auto* reading = std::get_if<RobotReadReply>(&reply);
   if (fault_now && f.kind == RobotFault::Kind::OutOfRange && reading && !fault_done_) {
@@ -326,9 +330,9 @@ RobotReply RobotServer::helloReply(Client& client, const RobotHello& hello) {
   if (hello.version != kRobotProtocolVersion) return robot_refusal::versionNotServed(hello.version);
   client.said_hello = true;
   // this connection's watchdog, in force while it controls the robot
-  client.watchdog_s = std::clamp(hello.watchdog_s < 0.0 ? options_.default_watchdog_s
-                                                        : hello.watchdog_s,
-                                 kRobotMinWatchdog_s, options_.max_watchdog_s);
+  client.watchdog_s =
+      std::clamp(hello.watchdog_s < 0.0 ? options_.default_watchdog_s : hello.watchdog_s,
+                 kRobotMinWatchdog_s, options_.max_watchdog_s);
   RobotHelloReply r;
   r.server = robotServerName();
   r.plant = info_.kind;
@@ -378,8 +382,8 @@ bool RobotServer::takeControl(Client& client, RobotRefusal* refusal) {
   // a connection opened after an emergency stop that takes control is a deliberate restart
   if (stopped_) {
     stopped_ = false;
-    log("emergency stop released by a new session (client " +
-        std::to_string(client.accepted_seq) + ")");
+    log("emergency stop released by a new session (client " + std::to_string(client.accepted_seq) +
+        ")");
   }
   controller_seq_ = client.accepted_seq;
   if (first_controller_seq_ < 0) first_controller_seq_ = client.accepted_seq;
@@ -407,9 +411,9 @@ RobotReply RobotServer::setReply(Client& client, const RobotSet& set) {
   if (set.hold_s > 0.0) {  // a zero hold only records the set point (time passes only in holds)
     const StepResult r = plant_.advance(set.u, set.hold_s);
     if (!r.ok()) {
-      return RobotRefusal{r.status == StepStatus::Diverged ? RobotError::Diverged
-                                                           : RobotError::SolverFailed,
-                          r.message};
+      return RobotRefusal{
+          r.status == StepStatus::Diverged ? RobotError::Diverged : RobotError::SolverFailed,
+          r.message};
     }
   }
   RobotSetReply reply;

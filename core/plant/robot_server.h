@@ -29,12 +29,12 @@ RobotFault parseRobotFault(const std::string& text);
 std::string robotServerName();
 
 struct RobotServerOptions {
-  std::string host{"127.0.0.1"};  ///< address to listen on ("0.0.0.0": every interface)
-  int port{7130};                 ///< 0 = any free port (see RobotServer::port())
-  bool once{false};               ///< stop serving when the first controlling client leaves
-  double default_watchdog_s{1.0}; ///< watchdog when the client asks for none [s]
-  double max_watchdog_s{10.0};    ///< longest watchdog a client may ask for [s]
-  double max_hold_s{10.0};        ///< longest hold of one `set` [s]
+  std::string host{"127.0.0.1"};    ///< address to listen on ("0.0.0.0": every interface)
+  int port{7130};                   ///< 0 = any free port (see RobotServer::port())
+  bool once{false};                 ///< stop serving when the first controlling client leaves
+  double default_watchdog_s{1.0};   ///< watchdog when the client asks for none [s]
+  double max_watchdog_s{10.0};      ///< longest watchdog a client may ask for [s]
+  double max_hold_s{10.0};          ///< longest hold of one `set` [s]
   double observation_limit_m{2.0};  ///< announced range of a correct reading: [-limit, limit]
   /// A connection that has not said hello this long after connecting is closed [s].
   double hello_timeout_s{10.0};
@@ -78,10 +78,10 @@ class RobotServer {
     long long accepted_seq{0};
     Clock::time_point connected_at;
     bool said_hello{false};
-    double watchdog_s{1.0};   // from its hello (clamped); applies while it controls
-    bool stopped{false};      // open at an emergency stop: reset and set refused for good
-    bool stalled{false};      // fault injection: never answers again
-    bool closing{false};      // refused a too-long line: closed once the refusal is sent
+    double watchdog_s{1.0};  // from its hello (clamped); applies while it controls
+    bool stopped{false};     // open at an emergency stop: reset and set refused for good
+    bool stalled{false};     // fault injection: never answers again
+    bool closing{false};     // refused a too-long line: closed once the refusal is sent
     Clock::time_point closing_since;
     bool more_lines{false};   // complete lines left over when its turn ended
     bool peer_closed{false};  // the peer has closed; its buffered lines are still answered
@@ -115,13 +115,13 @@ class RobotServer {
   bool stopped_{false};
   bool watchdog_tripped_{false};
   double watchdog_s_{1.0};
-  long long controller_seq_{-1};   // accepted_seq of the controlling client, -1 = none
+  long long controller_seq_{-1};        // accepted_seq of the controlling client, -1 = none
   long long first_controller_seq_{-1};  // the first client that took control
-  bool controller_left_{false};    // that client has disconnected (--once)
+  bool controller_left_{false};         // that client has disconnected (--once)
   long long requests_{0};
-  bool fault_done_{false};         // the one-shot out-of-range fault has fired
+  bool fault_done_{false};  // the one-shot out-of-range fault has fired
   Eigen::VectorXd u_;
-  Clock::time_point last_message_;   // last line from the controlling client
+  Clock::time_point last_message_;  // last line from the controlling client
   Clock::time_point accept_paused_until_;
 };
 

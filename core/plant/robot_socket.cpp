@@ -55,12 +55,18 @@ IoStatus waitFor(int fd, short events, Deadline deadline, std::string* error) {
 
 const char* ioStatusName(IoStatus s) {
   switch (s) {
-    case IoStatus::Ok: return "ok";
-    case IoStatus::Timeout: return "timeout";
-    case IoStatus::Closed: return "closed";
-    case IoStatus::Error: return "error";
-    case IoStatus::TooLong: return "line too long";
-    case IoStatus::WouldBlock: return "would block";
+    case IoStatus::Ok:
+      return "ok";
+    case IoStatus::Timeout:
+      return "timeout";
+    case IoStatus::Closed:
+      return "closed";
+    case IoStatus::Error:
+      return "error";
+    case IoStatus::TooLong:
+      return "line too long";
+    case IoStatus::WouldBlock:
+      return "would block";
   }
   return "unknown";
 }
@@ -196,8 +202,8 @@ IoStatus LineSocket::flush(std::string* error) {
     return IoStatus::Closed;
   }
   while (output_sent_ < output_.size()) {
-    const ssize_t n = ::send(fd_, output_.data() + output_sent_, output_.size() - output_sent_,
-                             MSG_NOSIGNAL);
+    const ssize_t n =
+        ::send(fd_, output_.data() + output_sent_, output_.size() - output_sent_, MSG_NOSIGNAL);
     if (n > 0) {
       output_sent_ += static_cast<std::size_t>(n);
       continue;
@@ -287,10 +293,12 @@ void ListenSocket::listenOn(const std::string& host, int port) {
   hints.ai_flags = AI_PASSIVE;
   addrinfo* found = nullptr;
   const std::string service = std::to_string(port);
-  const int rc = ::getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(), &hints, &found);
+  const int rc =
+      ::getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(), &hints, &found);
   const std::string where = host + ":" + std::to_string(port);
   if (rc != 0 || !found)
-    throw std::runtime_error("robot server: cannot resolve " + where + " (" + gai_strerror(rc) + ")");
+    throw std::runtime_error("robot server: cannot resolve " + where + " (" + gai_strerror(rc) +
+                             ")");
   std::string last = "no address";
   for (addrinfo* a = found; a; a = a->ai_next) {
     const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
@@ -302,9 +310,8 @@ void ListenSocket::listenOn(const std::string& host, int port) {
       sockaddr_storage addr{};
       socklen_t len = sizeof addr;
       ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-      port_ = addr.ss_family == AF_INET6
-                  ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
-                  : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
+      port_ = addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
+                                         : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
       fd_ = fd;
       ::freeaddrinfo(found);
       return;

@@ -31,13 +31,13 @@ struct SettleOptions {
 
 /// Result of holding one stimulation.
 struct Equilibrium {
-  Eigen::VectorXd x;          ///< observed hand position at the end [m]
-  bool settled{false};        ///< criterion met before the timeout
-  double time_s{0.0};         ///< time held [s]
-  StepResult step;            ///< last step status (a solver failure ends the settle)
+  Eigen::VectorXd x;    ///< observed hand position at the end [m]
+  bool settled{false};  ///< criterion met before the timeout
+  double time_s{0.0};   ///< time held [s]
+  StepResult step;      ///< last step status (a solver failure ends the settle)
   std::vector<Eigen::Vector2d> trajectory_m;  ///< hand samples when recorded
   std::vector<double> trajectory_time_s;
-  bool left_guard{false};     ///< stopped by SettleOptions::guard_radius_m
+  bool left_guard{false};  ///< stopped by SettleOptions::guard_radius_m
   /// true when the sample may be used for learning: settled and no failure.
   bool usable() const { return settled && step.ok(); }
 };
@@ -51,10 +51,10 @@ Equilibrium settle(Plant& plant, const Eigen::VectorXd& u, const SettleOptions& 
 /// each, from the same saved state, and fit K from the displacements (least squares of
 /// dx = C f, K = C^-1, symmetrised). Needs Plant::info().has_exact_state.
 struct StiffnessResult {
-  Eigen::Matrix2d stiffness_N_per_m{Eigen::Matrix2d::Zero()};   ///< symmetric part of K
+  Eigen::Matrix2d stiffness_N_per_m{Eigen::Matrix2d::Zero()};      ///< symmetric part of K
   Eigen::Matrix2d raw_stiffness_N_per_m{Eigen::Matrix2d::Zero()};  ///< before symmetrising
-  Eigen::Vector2d eigenvalues_N_per_m{Eigen::Vector2d::Zero()};  ///< ascending
-  double major_axis_angle_rad{0.0};   ///< direction of the largest eigenvalue from the x axis
+  Eigen::Vector2d eigenvalues_N_per_m{Eigen::Vector2d::Zero()};    ///< ascending
+  double major_axis_angle_rad{0.0};  ///< direction of the largest eigenvalue from the x axis
   Eigen::Vector2d hand_m{Eigen::Vector2d::Zero()};  ///< equilibrium where it was measured
   bool ok{false};
   std::string message;

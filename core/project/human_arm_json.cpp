@@ -22,7 +22,8 @@ SettleOptions settleFromJson(JsonReader& r, const SettleOptions& d) {
   readFields(r, settleFields(), s);
   r.finish();
   if (s.hold_time_s >= s.timeout_s) r.fail("hold_time_s", "must be below timeout_s");
-  if (s.sample_interval_s > s.hold_time_s) r.fail("sample_interval_s", "must not exceed hold_time_s");
+  if (s.sample_interval_s > s.hold_time_s)
+    r.fail("sample_interval_s", "must not exceed hold_time_s");
   return s;
 }
 
@@ -65,10 +66,14 @@ HumanArmParams humanArmFromJson(JsonReader& plant) {
       if (!m.raw().contains("see_transition_force_N"))
         mtu.see_transition_force_N = 0.4 * mtu.max_isometric_force_N;
       JsonReader path = m.object("path");
-      muscle.path.linear_m_per_rad = path.vector("linear_m_per_rad", Eigen::Vector2d::Zero(), 2, -1, 1);
-      muscle.path.quadratic_m_per_rad2 = path.vector("quadratic_m_per_rad2", Eigen::Vector2d::Zero(), 2, -1, 1);
-      muscle.path.reference_rad = degrees2(path, "reference_deg", muscle.path.reference_rad, -360, 360);
-      muscle.optimum_posture_rad = degrees2(path, "optimum_posture_deg", Eigen::Vector2d::Zero(), -360, 360);
+      muscle.path.linear_m_per_rad =
+          path.vector("linear_m_per_rad", Eigen::Vector2d::Zero(), 2, -1, 1);
+      muscle.path.quadratic_m_per_rad2 =
+          path.vector("quadratic_m_per_rad2", Eigen::Vector2d::Zero(), 2, -1, 1);
+      muscle.path.reference_rad =
+          degrees2(path, "reference_deg", muscle.path.reference_rad, -360, 360);
+      muscle.optimum_posture_rad =
+          degrees2(path, "optimum_posture_deg", Eigen::Vector2d::Zero(), -360, 360);
       const bool explicit_offset = path.has("offset_m");
       muscle.path.offset_m = path.number("offset_m", 0.0, 0.0, 10.0);
       path.finish();
@@ -96,7 +101,8 @@ HumanArmParams humanArmFromJson(JsonReader& plant) {
     for (int i = 0; i < pairs.size(); ++i) {
       const QJsonArray pr = pairs[i].toArray();
       if (pr.size() != 2 || !pr[0].isDouble() || !pr[1].isDouble())
-        plant.fail("antagonist_pairs[" + std::to_string(i) + "]", "must be a pair of muscle indices");
+        plant.fail("antagonist_pairs[" + std::to_string(i) + "]",
+                   "must be a pair of muscle indices");
       const int a0 = pr[0].toInt(-1), b0 = pr[1].toInt(-1);
       if (a0 < 0 || b0 < 0 || a0 >= n || b0 >= n || a0 == b0)
         plant.fail("antagonist_pairs[" + std::to_string(i) + "]",
@@ -134,20 +140,25 @@ QJsonObject humanArmToJson(const HumanArmParams& p) {
   for (const ArmMuscle& m : p.muscles) {
     QJsonObject o = fieldsToJson(mtuFields(), m.mtu);
     o.insert("name", QString::fromStdString(m.name));
-    o.insert("path", QJsonObject{
-                         {"linear_m_per_rad", toJsonArray(Eigen::VectorXd(m.path.linear_m_per_rad))},
-                         {"quadratic_m_per_rad2", toJsonArray(Eigen::VectorXd(m.path.quadratic_m_per_rad2))},
-                         {"reference_deg", toJsonArray(Eigen::VectorXd(m.path.reference_rad / kDeg))},
-                         {"optimum_posture_deg", toJsonArray(Eigen::VectorXd(m.optimum_posture_rad / kDeg))},
-                         {"offset_m", m.path.offset_m}});
+    o.insert(
+        "path",
+        QJsonObject{
+            {"linear_m_per_rad", toJsonArray(Eigen::VectorXd(m.path.linear_m_per_rad))},
+            {"quadratic_m_per_rad2", toJsonArray(Eigen::VectorXd(m.path.quadratic_m_per_rad2))},
+            {"reference_deg", toJsonArray(Eigen::VectorXd(m.path.reference_rad / kDeg))},
+            {"optimum_posture_deg", toJsonArray(Eigen::VectorXd(m.optimum_posture_rad / kDeg))},
+            {"offset_m", m.path.offset_m}});
     muscles.append(o);
   }
   QJsonArray pairs;
   for (const auto& [x, y] : p.antagonist_pairs) pairs.append(QJsonArray{x, y});
   const QJsonObject ig = fieldsToJson(integratorFields(), p.integrator);
-  QJsonObject o{{"kind", "human_arm"},       {"skeleton", sk},
-                {"activation", act},         {"muscles", muscles},
-                {"antagonist_pairs", pairs}, {"integrator", ig},
+  QJsonObject o{{"kind", "human_arm"},
+                {"skeleton", sk},
+                {"activation", act},
+                {"muscles", muscles},
+                {"antagonist_pairs", pairs},
+                {"integrator", ig},
                 {"settle", settleToJson(p.settle)}};
   writeFields(o, humanArmFields(), p);
   return o;

@@ -11,7 +11,9 @@
 namespace eq {
 namespace {
 constexpr auto fmt = &numberText;
-std::string range(double min, double max) { return "allowed range [" + fmt(min) + ", " + fmt(max) + "]"; }
+std::string range(double min, double max) {
+  return "allowed range [" + fmt(min) + ", " + fmt(max) + "]";
+}
 }  // namespace
 
 void checkJsonText(const QByteArray& text, const std::string& file) {
@@ -26,8 +28,8 @@ void checkJsonText(const QByteArray& text, const std::string& file) {
       throw ProjectError(file + ": " + at + ": nested deeper than " +
                          std::to_string(kMaxJsonDepth) + " levels");
     case JsonTextIssue::Kind::DuplicateKey:
-      throw ProjectError(file + ": " + issue.path + ": given twice in one object (second at " +
-                         at + "); keep one");
+      throw ProjectError(file + ": " + issue.path + ": given twice in one object (second at " + at +
+                         "); keep one");
   }
 }
 
@@ -46,7 +48,8 @@ std::string JsonReader::where(const std::string& key) const {
 
 void JsonReader::fail(const std::string& key, const std::string& problem) const {
   // keys and problems may carry text from the file: escaped and bounded
-  throw ProjectError(file_ + ": " + printableText(where(key), 240) + ": " + printableText(problem, 400));
+  throw ProjectError(file_ + ": " + printableText(where(key), 240) + ": " +
+                     printableText(problem, 400));
 }
 
 bool JsonReader::has(const char* key) const { return object_.contains(key); }
@@ -62,7 +65,8 @@ double JsonReader::number(const char* key, double fallback, double min, double m
   if (v.isUndefined()) return fallback;
   if (!v.isDouble()) fail(key, "must be a number, " + range(min, max));
   const double d = v.toDouble();
-  if (!std::isfinite(d) || d < min || d > max) fail(key, fmt(d) + " is out of range (" + range(min, max) + ")");
+  if (!std::isfinite(d) || d < min || d > max)
+    fail(key, fmt(d) + " is out of range (" + range(min, max) + ")");
   return d;
 }
 
@@ -125,7 +129,8 @@ Eigen::VectorXd JsonReader::vector(const char* key, const Eigen::VectorXd& fallb
     fail(key, "has " + std::to_string(a.size()) + " entries, expected " + std::to_string(size));
   Eigen::VectorXd out(a.size());
   for (int i = 0; i < a.size(); ++i) {
-    if (!a[i].isDouble()) fail(std::string(key) + "[" + std::to_string(i) + "]", "must be a number");
+    if (!a[i].isDouble())
+      fail(std::string(key) + "[" + std::to_string(i) + "]", "must be a number");
     out[i] = a[i].toDouble();
     if (!std::isfinite(out[i]) || out[i] < min || out[i] > max)
       fail(std::string(key) + "[" + std::to_string(i) + "]",
@@ -143,7 +148,8 @@ std::vector<int> JsonReader::intVector(const char* key, const std::vector<int>& 
   const Eigen::VectorXd v = vector(key, Eigen::VectorXd(), -1, min, max);
   std::vector<int> out;
   for (int i = 0; i < v.size(); ++i) {
-    if (v[i] != std::floor(v[i])) fail(std::string(key) + "[" + std::to_string(i) + "]", "must be an integer");
+    if (v[i] != std::floor(v[i]))
+      fail(std::string(key) + "[" + std::to_string(i) + "]", "must be an integer");
     out.push_back(static_cast<int>(v[i]));
   }
   return out;

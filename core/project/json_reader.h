@@ -72,5 +72,4 @@ constexpr int kMaxJsonDepth = 256;
 /// is not echoed whole.
 std::string quoteForMessage(const std::string& text, size_t max_chars = 80);
 
-
 }  // namespace eq

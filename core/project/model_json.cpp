@@ -16,8 +16,9 @@ ModelSettings modelFromJson(JsonReader r) {
   TrainConfig& c = s.training;
   readFields(t, trainFields(), c);
   const std::string opt = t.string("optimizer", "sgd", kOptimizers);
-  c.optimizer = opt == "adam" ? OptimizerKind::Adam
-                : opt == "momentum" ? OptimizerKind::Momentum : OptimizerKind::Sgd;
+  c.optimizer = opt == "adam"       ? OptimizerKind::Adam
+                : opt == "momentum" ? OptimizerKind::Momentum
+                                    : OptimizerKind::Sgd;
   if (c.final_learning_rate > 0.0 && c.decay_until_samples <= c.decay_from_samples)
     t.fail("decay_until_samples", "must be greater than decay_from_samples (" +
                                       std::to_string(c.decay_from_samples) +

@@ -58,8 +58,8 @@ QJsonObject plantToJson(const Project& p) {
   } else if (p.plant_kind == "remote") {
     QJsonArray names;
     for (const std::string& n : p.robot.expected_controls) names.append(QString::fromStdString(n));
-    o = QJsonObject{{"kind", "remote"}, {"controls", names},
-                    {"settle", settleToJson(p.babbling.settle)}};
+    o = QJsonObject{
+        {"kind", "remote"}, {"controls", names}, {"settle", settleToJson(p.babbling.settle)}};
   } else {
     o = humanArmToJson(p.human_arm);
   }

@@ -32,7 +32,8 @@ PneumaticArmParams pneumaticArmFromJson(JsonReader& plant, SettleOptions* settle
     if (std::string(g.key) != "joints") continue;
     if (!(p.shoulder_min_rad < p.shoulder_max_rad))
       r.fail("shoulder_min_deg", "must be below shoulder_max_deg");
-    if (!(p.elbow_min_rad < p.elbow_max_rad)) r.fail("elbow_min_deg", "must be below elbow_max_deg");
+    if (!(p.elbow_min_rad < p.elbow_max_rad))
+      r.fail("elbow_min_deg", "must be below elbow_max_deg");
     if (!plant.has("msus")) continue;
     // the five units, in control order; a missing key keeps that unit's default
     const QJsonArray msus = plant.array("msus");

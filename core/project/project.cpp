@@ -72,7 +72,8 @@ Project parseProject(const QByteArray& text, const std::string& file) {
 Project loadProject(const std::string& path) {
   QFile f(QString::fromStdString(path));
   if (!f.exists()) throw ProjectError(path + ": file not found");
-  if (!f.open(QIODevice::ReadOnly)) throw ProjectError(path + ": cannot be read (" + f.errorString().toStdString() + ")");
+  if (!f.open(QIODevice::ReadOnly))
+    throw ProjectError(path + ": cannot be read (" + f.errorString().toStdString() + ")");
   const QByteArray text = f.readAll();
   if (f.error() != QFileDevice::NoError)
     throw ProjectError(path + ": cannot be read (" + f.errorString().toStdString() + ")");
@@ -99,8 +100,10 @@ Project applyOverride(const Project& p, const std::string& assignment, const std
   } else {
     bool ok = false;
     const double d = text.toDouble(&ok);
-    if (ok) value = d;
-    else if (text == "true" || text == "false") value = text == "true";
+    if (ok)
+      value = d;
+    else if (text == "true" || text == "false")
+      value = text == "true";
     else if (text.contains(',')) {
       QJsonArray a;
       for (const QString& part : text.split(',')) {
@@ -111,7 +114,8 @@ Project applyOverride(const Project& p, const std::string& assignment, const std
         a.append(v);
       }
       value = a;
-    } else value = text;
+    } else
+      value = text;
   }
   return projectFromJson(withJsonValueAt(projectToJson(p), keys, value),
                          file + " (with --set " + assignment + ")");

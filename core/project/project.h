@@ -24,7 +24,7 @@ constexpr int kProjectSchemaVersion = 1;
 /// A babbling history entry (error vs samples, setting changes).
 struct HistoryEntry {
   int samples{0};
-  std::string event;            ///< "evaluation", "setting", ...
+  std::string event;  ///< "evaluation", "setting", ...
   double grid_mean_error_mm{0.0};
   double grid_sd_error_mm{0.0};
   double grid_mean_stimulation{0.0};
@@ -36,8 +36,8 @@ struct Project {
   std::string description;
   std::uint64_t seed{1};
   std::string plant_kind{"human_arm"};  ///< "human_arm", "pneumatic_arm" or "remote"
-  HumanArmParams human_arm;              ///< kind "human_arm"
-  PneumaticArmParams pneumatic_arm;      ///< kind "pneumatic_arm"
+  HumanArmParams human_arm;             ///< kind "human_arm"
+  PneumaticArmParams pneumatic_arm;     ///< kind "pneumatic_arm"
   /// plant.connection: the robot of kind "remote" (expected_controls = plant.controls), and
   /// the settings `--robot host:port` uses with any other kind.
   RobotConnection robot;

@@ -70,8 +70,8 @@ ResourceEstimate estimateResources(const Project& p) {
   weights += double(previous) * 2 + 2;
   macs += double(previous) * 2;
   e.network_weights = weights;
-  const double activations = 4.0 * 4.0 * b.model.training.batch_size * widest * 
-                             (b.model.mlp.hidden_sizes.size() + 1);
+  const double activations =
+      4.0 * 4.0 * b.model.training.batch_size * widest * (b.model.mlp.hidden_sizes.size() + 1);
   const double dataset = double(b.samples) * (4.0 * m + 8.0) * 8.0 * 4.0;  // samples, JSON
   e.memory_bytes = weights * (6 * 4 + 64) + activations + dataset;
   // training: every retrain goes over the dataset so far, `epochs` times (about n^2 / 2k
@@ -108,13 +108,13 @@ void validateProject(const Project& p, const std::string& file) {
   for (int i = 0; i < m && i < policy.u0.size(); ++i) {
     const std::string at = "[" + std::to_string(i) + "]";
     if (policy.u0[i] > policy.u_max[i])
-      fail(file, "policy.u0" + at, number(policy.u0[i], "%g") + " is above policy.u_max" + at +
-                                       " = " + number(policy.u_max[i], "%g") +
-                                       " (u0 must lie in [u_min, u_max])");
+      fail(file, "policy.u0" + at,
+           number(policy.u0[i], "%g") + " is above policy.u_max" + at + " = " +
+               number(policy.u_max[i], "%g") + " (u0 must lie in [u_min, u_max])");
     if (policy.u0[i] < policy.u_min[i])
-      fail(file, "policy.u0" + at, number(policy.u0[i], "%g") + " is below policy.u_min" + at +
-                                       " = " + number(policy.u_min[i], "%g") +
-                                       " (u0 must lie in [u_min, u_max])");
+      fail(file, "policy.u0" + at,
+           number(policy.u0[i], "%g") + " is below policy.u_min" + at + " = " +
+               number(policy.u_min[i], "%g") + " (u0 must lie in [u_min, u_max])");
   }
   // the exploration noise the babbler will build (eq. 11/12)
   if (p.plant_kind == "human_arm") {
@@ -136,9 +136,9 @@ void validateProject(const Project& p, const std::string& file) {
     const std::vector<int>& hidden = p.babbling.model.mlp.hidden_sizes;
     const size_t layers = hidden.size() + 1;
     if (p.network->W.size() != layers)
-      fail(file, "state.network.layers", "has " + std::to_string(p.network->W.size()) +
-                                             " layers, model.hidden_sizes needs " +
-                                             std::to_string(layers));
+      fail(file, "state.network.layers",
+           "has " + std::to_string(p.network->W.size()) + " layers, model.hidden_sizes needs " +
+               std::to_string(layers));
     for (size_t l = 0; l < layers; ++l) {
       const long rows = l + 1 < layers ? hidden[l] : 2, cols = l == 0 ? m : hidden[l - 1];
       if (p.network->W[l].rows() != rows || p.network->W[l].cols() != cols)
@@ -155,8 +155,10 @@ void validateProject(const Project& p, const std::string& file) {
   if (memory > 0 && e.memory_bytes > memory)
     fail(file, "model.hidden_sizes",
          "a run needs about " + bytesText(e.memory_bytes) + " of memory (" +
-             number(e.network_weights, "%.3g") + " network weights with gradients, optimiser "
-             "state and the saved project), more than this machine's " + bytesText(memory));
+             number(e.network_weights, "%.3g") +
+             " network weights with gradients, optimiser "
+             "state and the saved project), more than this machine's " +
+             bytesText(memory));
 }
 
 }  // namespace eq

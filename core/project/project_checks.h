@@ -17,11 +17,11 @@ void validateProject(const Project& p, const std::string& file);
 /// What one `run` of the project is expected to take, from its settings alone (one core, this
 /// kind of machine: about 100 GFLOP/s of training, a few ms per settle; a robot is slower).
 struct ResourceEstimate {
-  double memory_bytes{0};    ///< peak: network with gradients and optimiser state, its save
+  double memory_bytes{0};  ///< peak: network with gradients and optimiser state, its save
   double network_weights{0};
-  double training_s{0};      ///< forward-model training over the whole babbling run
-  double simulation_s{0};    ///< babbling reaches and evaluation reaches
-  double circle_s{0};        ///< the circle evaluation
+  double training_s{0};    ///< forward-model training over the whole babbling run
+  double simulation_s{0};  ///< babbling reaches and evaluation reaches
+  double circle_s{0};      ///< the circle evaluation
   double total_s() const { return training_s + simulation_s + circle_s; }
   const char* dominant_field{""};  ///< the setting that costs most, e.g. "babbling.samples"
 };

@@ -64,18 +64,23 @@ void stateFromJson(JsonReader state, int m, Project& p) {
   }
   state.finish();
   if (state.has("network") && !state.has("x0_m"))
-    state.fail("x0_m", "is missing: a trained network predicts around the x0 it was trained at "
-                       "(write the x0_m of its run, or remove state.network to train anew)");
+    state.fail("x0_m",
+               "is missing: a trained network predicts around the x0 it was trained at "
+               "(write the x0_m of its run, or remove state.network to train anew)");
 }
 
 QJsonObject stateToJson(const Project& p) {
   QJsonObject state;
-  if (!p.dataset.samples.empty() || p.network) state.insert("x0_m", toJsonArray(Eigen::VectorXd(p.x0_m)));
+  if (!p.dataset.samples.empty() || p.network)
+    state.insert("x0_m", toJsonArray(Eigen::VectorXd(p.x0_m)));
   QJsonArray data;
   for (const Sample& s : p.dataset.samples) {
-    QJsonObject o{{"u", toJsonArray(s.u)}, {"u_policy", toJsonArray(s.u_policy)},
-                  {"x", toJsonArray(s.x)}, {"x_ref", toJsonArray(s.x_ref)},
-                  {"usable", s.usable},    {"noisy", s.noisy},
+    QJsonObject o{{"u", toJsonArray(s.u)},
+                  {"u_policy", toJsonArray(s.u_policy)},
+                  {"x", toJsonArray(s.x)},
+                  {"x_ref", toJsonArray(s.x_ref)},
+                  {"usable", s.usable},
+                  {"noisy", s.noisy},
                   {"settle_time_s", s.settle_time_s}};
     if (!s.failure.empty()) o.insert("failure", QString::fromStdString(s.failure));
     data.append(o);
@@ -84,8 +89,9 @@ QJsonObject stateToJson(const Project& p) {
   if (p.network) {
     QJsonArray layers;
     for (size_t l = 0; l < p.network->W.size(); ++l)
-      layers.append(QJsonObject{{"W", matrixToJson(p.network->W[l])},
-                                {"b", toJsonArray(Eigen::VectorXd(p.network->b[l].cast<double>()))}});
+      layers.append(
+          QJsonObject{{"W", matrixToJson(p.network->W[l])},
+                      {"b", toJsonArray(Eigen::VectorXd(p.network->b[l].cast<double>()))}});
     state.insert("network", QJsonObject{{"layers", layers}});
   }
   return state;

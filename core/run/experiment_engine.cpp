@@ -87,8 +87,8 @@ void ExperimentEngine::replay(const JournalContents& recorded, bool strict, bool
                                         RecordedMeasurement* m) {
     if (index < 0 || index >= static_cast<int>(replay_samples_.size())) return false;
     const Sample& s = replay_samples_[static_cast<std::size_t>(index)];
-    const bool same_u = s.u.size() == u.size() &&
-                        std::memcmp(s.u.data(), u.data(), sizeof(double) * u.size()) == 0;
+    const bool same_u =
+        s.u.size() == u.size() && std::memcmp(s.u.data(), u.data(), sizeof(double) * u.size()) == 0;
     if (!same_u) {
       if (replay_strict_)
         throw std::runtime_error("the journal diverges at sample " + std::to_string(index) +
@@ -303,11 +303,10 @@ FinalEvaluations ExperimentEngine::evaluateFinal() {
     circle.radius_m = evaluation_.circle_radius_m;
     circle.targets = evaluation_.circle_targets;
     circle.duration_s = evaluation_.circle_duration_s;
-    f.beyond = evaluateBeyondThePaper(plant_, babbler().model(), c.policy, c.settle, circle,
-                                      evaluation_.circle_enabled, evaluation_.stiffness,
-                                      evaluation_.stiffness_enabled &&
-                                          evaluation_.drift_free_enabled,
-                                      evaluation_.tracking);
+    f.beyond = evaluateBeyondThePaper(
+        plant_, babbler().model(), c.policy, c.settle, circle, evaluation_.circle_enabled,
+        evaluation_.stiffness, evaluation_.stiffness_enabled && evaluation_.drift_free_enabled,
+        evaluation_.tracking);
   }
   f.evaluation_s = secondsSince(t0);
   return f;

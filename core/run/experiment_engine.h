@@ -49,19 +49,19 @@ double estimateRemaining_s(int n_done, int budget, const TrainingCostModel& trai
 
 /// Progress of a run, for every front end.
 struct RunProgress {
-  int samples{0};        ///< dataset size now
-  int budget{0};         ///< dataset size at the end
-  int start_samples{0};  ///< dataset size at markRunStart()
-  double elapsed_s{0.0}; ///< wall time of the steps and evaluations since markRunStart()
-  double eta_s{-1.0};    ///< estimateRemaining_s (-1: unknown, no step since markRunStart)
+  int samples{0};         ///< dataset size now
+  int budget{0};          ///< dataset size at the end
+  int start_samples{0};   ///< dataset size at markRunStart()
+  double elapsed_s{0.0};  ///< wall time of the steps and evaluations since markRunStart()
+  double eta_s{-1.0};     ///< estimateRemaining_s (-1: unknown, no step since markRunStart)
 };
 
 /// What one stepOnce() did.
 struct EngineStep {
-  StepReport report;          ///< the babbling step (report.fatal: the plant ended the run)
-  bool evaluated{false};      ///< the grid was evaluated after this sample
-  GridEvaluation grid;        ///< that evaluation (when evaluated)
-  ReachSummary summary;       ///< grid.summary (when evaluated)
+  StepReport report;      ///< the babbling step (report.fatal: the plant ended the run)
+  bool evaluated{false};  ///< the grid was evaluated after this sample
+  GridEvaluation grid;    ///< that evaluation (when evaluated)
+  ReachSummary summary;   ///< grid.summary (when evaluated)
   RunProgress progress;
 };
 
@@ -69,7 +69,7 @@ struct EngineStep {
 /// Add a new final evaluation as a member here and a stage in evaluateFinal().
 struct FinalEvaluations {
   GridEvaluation grid;
-  ReachSummary grid_summary;   ///< grid.summary
+  ReachSummary grid_summary;  ///< grid.summary
   bool circle_run{false};
   CircleEvaluation circle;
   bool stiffness_run{false};
@@ -77,7 +77,7 @@ struct FinalEvaluations {
   /// Beyond the paper (core/eval/tracking.h), method `ours` only: the drift-free nullspace run,
   /// the tracking circle and the circle error vs duration of both modes.
   BeyondThePaper beyond;
-  double evaluation_s{0.0};    ///< wall time of the circle and stiffness evaluations [s]
+  double evaluation_s{0.0};  ///< wall time of the circle and stiffness evaluations [s]
 };
 
 /// One learner (a MethodLearner: `ours` is the plain Babbler) on one plant, with the project's
@@ -193,7 +193,7 @@ class ExperimentEngine {
   double evaluation_s_{0.0};
   double step_wall_s_{0.0};  ///< wall time inside stepOnce() (steps and their evaluations)
   int start_samples_{-1};
-  double start_wall_s_{0.0};   ///< step_wall_s_ at markRunStart()
+  double start_wall_s_{0.0};  ///< step_wall_s_ at markRunStart()
   // the training time per step since markRunStart(), for the fit of the ETA
   double fit_count_{0}, fit_sum_k_{0}, fit_sum_kk_{0}, fit_sum_t_{0}, fit_sum_kt_{0};
   int steps_since_start_{0};

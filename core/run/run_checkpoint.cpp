@@ -93,10 +93,26 @@ class In {
     if (std::memcmp(got, t, 4) != 0)
       fail(std::string("section '") + t + "' expected, '" + std::string(got, 4) + "' found");
   }
-  std::uint8_t u8() { std::uint8_t v; raw(&v, 1); return v; }
-  std::uint32_t u32() { std::uint32_t v; raw(&v, 4); return v; }
-  std::int64_t i64() { std::int64_t v; raw(&v, 8); return v; }
-  double f64() { double v; raw(&v, 8); return v; }
+  std::uint8_t u8() {
+    std::uint8_t v;
+    raw(&v, 1);
+    return v;
+  }
+  std::uint32_t u32() {
+    std::uint32_t v;
+    raw(&v, 4);
+    return v;
+  }
+  std::int64_t i64() {
+    std::int64_t v;
+    raw(&v, 8);
+    return v;
+  }
+  double f64() {
+    double v;
+    raw(&v, 8);
+    return v;
+  }
   std::string text() {
     const std::uint32_t n = u32();
     need(n);
@@ -349,8 +365,8 @@ CheckpointChoice findCheckpoint(const std::string& dir, const std::string& journ
   CheckpointChoice choice;
   std::ifstream in(journal_path, std::ios::binary);
   const std::string journal((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::int64_t usable = std::min<std::int64_t>(recorded.valid_bytes,
-                                                     static_cast<std::int64_t>(journal.size()));
+  const std::int64_t usable =
+      std::min<std::int64_t>(recorded.valid_bytes, static_cast<std::int64_t>(journal.size()));
   std::vector<RunCheckpoint> candidates;
   for (int slot = 0; slot < 2; ++slot) {
     const std::string path = checkpointPath(dir, slot);

@@ -34,7 +34,7 @@ struct RunCheckpoint {
   std::int64_t journal_bytes{0};  ///< the journal's length when it was taken
   std::uint32_t journal_crc{0};   ///< CRC-32 of those bytes (binds it to this journal)
   BabblerState babbler;
-  double evaluation_s{0.0};       ///< the engine's grid wall time so far (report timing)
+  double evaluation_s{0.0};  ///< the engine's grid wall time so far (report timing)
 };
 
 /// The file's bytes: a checksummed text header line, then the binary state with its CRC-32.

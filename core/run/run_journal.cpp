@@ -22,8 +22,8 @@ namespace {
 
 std::string hexDouble(double v) {
   std::array<char, 64> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v,
-                                    std::chars_format::hex);
+  const auto result =
+      std::to_chars(buffer.data(), buffer.data() + buffer.size(), v, std::chars_format::hex);
   return std::string(buffer.data(), result.ptr);
 }
 
@@ -150,8 +150,9 @@ std::vector<std::string> settingsDifferences(const QJsonObject& journal, const Q
     if (!a.contains(k)) keys.append(k);
   for (const QString& k : keys) {
     if (a.value(k) == b.value(k)) continue;
-    out.push_back((k + ": " + valueText(a.value(k)) + " in the journal, " + valueText(b.value(k)) +
-                   " now").toStdString());
+    out.push_back(
+        (k + ": " + valueText(a.value(k)) + " in the journal, " + valueText(b.value(k)) + " now")
+            .toStdString());
   }
   return out;
 }
@@ -229,8 +230,8 @@ JournalContents readJournal(const std::string& path) {
       j.curve.emplace_back(record.value("samples").toInt(),
                            parseSummary(record.value("summary").toObject(), where));
     } else if (type == "edit") {
-      j.edits.push_back({record.value("samples").toInt(), record.value("key").toString(),
-                         record.value("value")});
+      j.edits.push_back(
+          {record.value("samples").toInt(), record.value("key").toString(), record.value("value")});
     } else if (type == "end") {
       j.finished = true;
     } else {
@@ -308,7 +309,9 @@ JournalWriter::~JournalWriter() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void JournalWriter::startSyncThread() { sync_thread_ = std::thread([this] { syncLoop(); }); }
+void JournalWriter::startSyncThread() {
+  sync_thread_ = std::thread([this] { syncLoop(); });
+}
 
 void JournalWriter::syncLoop() {
   std::unique_lock<std::mutex> lock(mutex_);
@@ -341,9 +344,9 @@ void JournalWriter::appendRecord(const QJsonObject& record) {
   const auto t0 = std::chrono::steady_clock::now();
   const QByteArray payload = QJsonDocument(record).toJson(QJsonDocument::Compact);
   char crc_text[10];
-  std::snprintf(crc_text, sizeof crc_text, "%08x ",
-                static_cast<unsigned>(
-                    crc32(payload.constData(), static_cast<std::size_t>(payload.size()))));
+  std::snprintf(
+      crc_text, sizeof crc_text, "%08x ",
+      static_cast<unsigned>(crc32(payload.constData(), static_cast<std::size_t>(payload.size()))));
   // one write() per record, so a kill leaves at most the last record torn
   const QByteArray line = QByteArray(crc_text, 9) + payload + '\n';
   const char* data = line.constData();

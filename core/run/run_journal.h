@@ -43,19 +43,19 @@ struct JournalEdit {
 /// What a journal holds once read: the settings it was started with, the samples and curve
 /// points in order, and whether the run finished.
 struct JournalContents {
-  QJsonObject settings;             ///< journalSettings() of the project that started it
+  QJsonObject settings;  ///< journalSettings() of the project that started it
   std::string method{"ours"};
-  std::vector<Sample> samples;      ///< index 0: the u0 sample
+  std::vector<Sample> samples;                      ///< index 0: the u0 sample
   std::vector<std::pair<int, ReachSummary>> curve;  ///< (dataset size, grid summary)
   /// The workbench's journal: the project document (with its state) the session started from,
   /// and the settings edited since, in order. Empty for the CLI's journals.
   QJsonObject base;
   std::vector<JournalEdit> edits;
-  bool finished{false};             ///< an "end" record: the run and its files are complete
-  bool has_header{true};            ///< false: the file is empty or its header torn (a kill
-                                    ///< right at the start): nothing was recorded
-  std::int64_t valid_bytes{0};      ///< length of the valid prefix (a torn tail is cut here)
-  std::int64_t dropped_bytes{0};    ///< bytes of a torn last record, dropped
+  bool finished{false};           ///< an "end" record: the run and its files are complete
+  bool has_header{true};          ///< false: the file is empty or its header torn (a kill
+                                  ///< right at the start): nothing was recorded
+  std::int64_t valid_bytes{0};    ///< length of the valid prefix (a torn tail is cut here)
+  std::int64_t dropped_bytes{0};  ///< bytes of a torn last record, dropped
 };
 
 /// The settings a journal is bound to: the project document without its state and history.

@@ -45,8 +45,8 @@ void ReachPlayer::tick() {
   // playback clock in simulated seconds; a long queue (a dragged path) plays faster
   const double boost = queue_.size() > 3 ? 1.0 + 0.5 * (queue_.size() - 3) : 1.0;
   played_s_ += clock_.restart() / 1000.0 * speed_ * boost;
-  int index = speed_ <= 0.0 ? n - 1
-                            : static_cast<int>(played_s_ / std::max(phase_.frame_interval_s, 1e-6));
+  int index =
+      speed_ <= 0.0 ? n - 1 : static_cast<int>(played_s_ / std::max(phase_.frame_interval_s, 1e-6));
   index = std::min(index, n - 1);
   if (n > 0 && index != shown_) {
     shown_ = index;

@@ -47,8 +47,11 @@ void SessionWorker::compareMethods() {
                              static_cast<double>(methods.size() - k - 1) * this_method_s;
           setStatus(RunStatus::Activity::Evaluating,
                     QString("comparing methods: %1 (%2 of %3), sample %4 / %5")
-                        .arg(QString::fromStdString(d.label)).arg(k + 1).arg(methods.size())
-                        .arg(step.n).arg(budget),
+                        .arg(QString::fromStdString(d.label))
+                        .arg(k + 1)
+                        .arg(methods.size())
+                        .arg(step.n)
+                        .arg(budget),
                     done, total, eta);
         }
         return !aborting();
@@ -64,8 +67,10 @@ void SessionWorker::compareMethods() {
   }
   ev.ok = !aborting();
   endJob();
-  if (ev.ok) emit evaluationDone(ev);
-  else if (!shutdown_.load()) emit failed("method comparison cancelled");
+  if (ev.ok)
+    emit evaluationDone(ev);
+  else if (!shutdown_.load())
+    emit failed("method comparison cancelled");
   idle();
 }
 

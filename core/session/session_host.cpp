@@ -77,9 +77,8 @@ void SessionHost::evaluateStiffness() {
 }
 
 void SessionHost::recoverJournal(const QString& journal_path, const QString& project_path) {
-  post([w = worker_, journal_path, project_path] {
-    w->recoverJournal(journal_path, project_path);
-  });
+  post(
+      [w = worker_, journal_path, project_path] { w->recoverJournal(journal_path, project_path); });
 }
 void SessionHost::setJournalAside(const QString& journal_path) {
   post([w = worker_, journal_path] { w->setJournalAside(journal_path); });

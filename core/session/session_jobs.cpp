@@ -33,9 +33,10 @@ void SessionWorker::reach(const ReachRequest& rq) {
   const PolicyConfig& pc = s.project.babbling.policy;
   const int m = plant.info().controlCount();
   const int phases = 1 + std::max(0, rq.feedback_steps);
-  setStatus(RunStatus::Activity::Reaching,
-            QString("reaching (%1, %2) m").arg(rq.x_ref_m.x(), 0, 'f', 3).arg(rq.x_ref_m.y(), 0, 'f', 3),
-            0, phases);
+  setStatus(
+      RunStatus::Activity::Reaching,
+      QString("reaching (%1, %2) m").arg(rq.x_ref_m.x(), 0, 'f', 3).arg(rq.x_ref_m.y(), 0, 'f', 3),
+      0, phases);
   beginJob();
   PolicyResult policy;
   try {
@@ -86,8 +87,10 @@ void SessionWorker::reach(const ReachRequest& rq) {
     p.last = k == phases - 1 || p.error_m < 1e-4 || !e.step.ok() || aborting();
     emit reachPhase(p);
     setStatus(RunStatus::Activity::Reaching,
-              QString("reach: %1 %2, error %3").arg(k == 0 ? "policy" : "feedback step")
-                  .arg(k == 0 ? QString() : QString::number(k)).arg(mm(p.error_m)),
+              QString("reach: %1 %2, error %3")
+                  .arg(k == 0 ? "policy" : "feedback step")
+                  .arg(k == 0 ? QString() : QString::number(k))
+                  .arg(mm(p.error_m)),
               k + 1, phases);
     if (p.last) break;
   }
@@ -226,8 +229,8 @@ void SessionWorker::processNullspace() {
     Eigen::MatrixXd J;
     s.babbler->model().evaluate(s.nullspace_u, &J);
     s.nullspace_u = combinedNullspaceUpdate(J, s.nullspace_u, x_ref, s.nullspace_x,
-                                            rq.feedback ? rq.feedback_gain : 0.0,
-                                            rq.nullspace_step, rq.delta_a, &bounds);
+                                            rq.feedback ? rq.feedback_gain : 0.0, rq.nullspace_step,
+                                            rq.delta_a, &bounds);
     const Equilibrium e = settle(plant, s.nullspace_u, s.project.babbling.settle);
     if (superseded()) break;
     s.nullspace_x = e.x.head<2>();
@@ -319,7 +322,8 @@ void SessionWorker::evaluateCircle() {
     appendHistory({ev.samples, "circle", 0, 0, 0,
                    QString("mean distance from the circle %1 mm (held to equilibrium %2 mm)")
                        .arg(ev.circle.mean_path_error_mm, 0, 'f', 2)
-                       .arg(ev.circle.static_path_error_mm, 0, 'f', 2).toStdString()});
+                       .arg(ev.circle.static_path_error_mm, 0, 'f', 2)
+                       .toStdString()});
     emit evaluationDone(ev);
   } else if (!shutdown_.load()) {
     emit failed("circle evaluation: " + (ev.message.isEmpty() ? "cancelled" : ev.message));
@@ -336,21 +340,21 @@ void SessionWorker::evaluateStiffness() {
     emit failed("stiffness evaluation is off in this project (evaluation.stiffness_enabled)");
     return;
   }
-  setStatus(RunStatus::Activity::Evaluating,
-            QString("stiffness modulation: %1 projections with and without feedback")
-                .arg(c.projections), 0, 2);
+  setStatus(
+      RunStatus::Activity::Evaluating,
+      QString("stiffness modulation: %1 projections with and without feedback").arg(c.projections),
+      0, 2);
   beginJob();
   EvaluationSnapshot ev;
   ev.kind = EvaluationSnapshot::Kind::Stiffness;
   ev.samples = static_cast<int>(s.babbler->dataset().samples.size());
-  ev.with_feedback = evaluateStiffnessModulation(*s.plant, s.babbler->model(),
-                                                 s.project.babbling.policy, c,
-                                                 s.project.babbling.settle, true);
+  ev.with_feedback = evaluateStiffnessModulation(
+      *s.plant, s.babbler->model(), s.project.babbling.policy, c, s.project.babbling.settle, true);
   setStatus(RunStatus::Activity::Evaluating, "stiffness modulation without feedback", 1, 2);
   if (!aborting())
-    ev.without_feedback = evaluateStiffnessModulation(*s.plant, s.babbler->model(),
-                                                      s.project.babbling.policy, c,
-                                                      s.project.babbling.settle, false);
+    ev.without_feedback =
+        evaluateStiffnessModulation(*s.plant, s.babbler->model(), s.project.babbling.policy, c,
+                                    s.project.babbling.settle, false);
   ev.ok = ev.with_feedback.ok && ev.without_feedback.ok && !aborting();
   ev.message = QString::fromStdString(ev.with_feedback.message + ev.without_feedback.message);
   endJob();

@@ -92,8 +92,8 @@ void SessionWorker::moveJournalTo(const QString& project_path) {
   try {
     journal_->waitDurable();
     QFile::remove(target);
-    if (!QFile::copy(journal_path_, target)) throw std::runtime_error("cannot copy " +
-                                                                      journal_path_.toStdString());
+    if (!QFile::copy(journal_path_, target))
+      throw std::runtime_error("cannot copy " + journal_path_.toStdString());
     const std::int64_t size = QFileInfo(target).size();
     auto moved = std::make_unique<JournalWriter>(target.toStdString(), size);
     session_->engine->attachJournal(moved.get());
@@ -202,8 +202,8 @@ void SessionWorker::recoverJournal(const QString& journal_path, const QString& p
           engine.evaluateIfDue(&step);
           point_used[i] = true;
           const ReachSummary& g = step.summary;
-          s->project.history.push_back({n, "evaluation", g.mean_error_mm, g.sd_error_mm,
-                                        g.mean_stimulation, ""});
+          s->project.history.push_back(
+              {n, "evaluation", g.mean_error_mm, g.sd_error_mm, g.mean_stimulation, ""});
           break;
         }
       }

@@ -11,10 +11,10 @@
 namespace eq {
 
 struct SessionWorker::Session {
-  Project project;                        ///< settings and history (no dataset, no network)
-  std::unique_ptr<GuardedPlant> plant;    ///< declared before the engine, which refers to it
+  Project project;                           ///< settings and history (no dataset, no network)
+  std::unique_ptr<GuardedPlant> plant;       ///< declared before the engine, which refers to it
   std::unique_ptr<ExperimentEngine> engine;  ///< the run: learner, grid schedule, curve, ETA
-  Babbler* babbler{nullptr};              ///< the engine's learner (engine->babbler())
+  Babbler* babbler{nullptr};                 ///< the engine's learner (engine->babbler())
   PlantSnapshot rest, u0_posture;
   /// The project document the session was built from (with dataset and network): the base of
   /// its journal, from which a recovery rebuilds it before replaying the journal.

@@ -10,11 +10,14 @@ namespace eq {
 
 // Qt 5 copies queued signal arguments into `operator new(sizeof(T))` memory: 16-byte alignment
 template <typename... T>
-constexpr bool queueable() { return ((alignof(T) <= 16) && ...); }
-static_assert(queueable<Project, SessionSnapshot, StepSnapshot, RunStatus, ReachRequest, ReachPhase,
-                        NullspaceRequest, NullspaceState, EvaluationSnapshot, PlantSnapshot,
-                        HistoryEntry, RecoveryOffer>(),
-              "a session signal type needs more than 16-byte alignment (a fixed-size Eigen member?)");
+constexpr bool queueable() {
+  return ((alignof(T) <= 16) && ...);
+}
+static_assert(
+    queueable<Project, SessionSnapshot, StepSnapshot, RunStatus, ReachRequest, ReachPhase,
+              NullspaceRequest, NullspaceState, EvaluationSnapshot, PlantSnapshot, HistoryEntry,
+              RecoveryOffer>(),
+    "a session signal type needs more than 16-byte alignment (a fixed-size Eigen member?)");
 
 void registerSessionTypes() {
   static std::once_flag once;

@@ -21,12 +21,12 @@ namespace eq {
 /// (a Project without dataset and network), the plant's description, the learner's targets, the
 /// dataset so far, and reference postures.
 struct SessionSnapshot {
-  Project settings;            ///< dataset and network stripped; history kept
-  QString file_path;           ///< empty for an unsaved project
-  bool after_reset{false};     ///< a learner reset (the dataset differs from the file)
-  bool recovered{false};       ///< rebuilt from the journal of an interrupted session
+  Project settings;         ///< dataset and network stripped; history kept
+  QString file_path;        ///< empty for an unsaved project
+  bool after_reset{false};  ///< a learner reset (the dataset differs from the file)
+  bool recovered{false};    ///< rebuilt from the journal of an interrupted session
   PlantInfo info;
-  bool initialised{false};     ///< the learner has x0 and a model
+  bool initialised{false};  ///< the learner has x0 and a model
   Eigen::Vector2d x0_m{Eigen::Vector2d::Zero()};
   TargetList training_targets;
   TargetList grid_targets;
@@ -38,23 +38,23 @@ struct SessionSnapshot {
 
 /// One babbling step as the views see it.
 struct StepSnapshot {
-  StepReport report;           ///< target, u before/after noise, reached x, model error, timings
-  Sample sample;               ///< the stored sample
-  PlantSnapshot plant;         ///< the settled posture
-  int samples{0};              ///< dataset size after the step
-  int budget{0};               ///< babbling.samples
-  int run_done{0};             ///< steps done in the current run
-  int run_total{0};            ///< steps requested in the current run
-  double run_elapsed_s{0.0};   ///< wall time since the run started
-  double eta_s{-1.0};          ///< estimated wall time left in the run (< 0: unknown)
+  StepReport report;          ///< target, u before/after noise, reached x, model error, timings
+  Sample sample;              ///< the stored sample
+  PlantSnapshot plant;        ///< the settled posture
+  int samples{0};             ///< dataset size after the step
+  int budget{0};              ///< babbling.samples
+  int run_done{0};            ///< steps done in the current run
+  int run_total{0};           ///< steps requested in the current run
+  double run_elapsed_s{0.0};  ///< wall time since the run started
+  double eta_s{-1.0};         ///< estimated wall time left in the run (< 0: unknown)
 };
 
 /// What the worker is doing (status bar, run controls).
 struct RunStatus {
   enum class Activity { Idle, Loading, Babbling, Paused, Evaluating, Reaching, Nullspace, Saving };
   Activity activity{Activity::Idle};
-  QString text;                ///< human-readable, e.g. "babbling 12 / 50"
-  int done{0}, total{0};       ///< progress of the current job (total 0: indeterminate)
+  QString text;           ///< human-readable, e.g. "babbling 12 / 50"
+  int done{0}, total{0};  ///< progress of the current job (total 0: indeterminate)
   double eta_s{-1.0};
   bool busy() const { return activity != Activity::Idle && activity != Activity::Paused; }
 };
@@ -63,7 +63,7 @@ struct RunStatus {
 struct ReachRequest {
   Eigen::Vector2d x_ref_m{Eigen::Vector2d::Zero()};
   int feedback_steps{3};
-  double feedback_gain{0.8};     ///< alpha of eq. 8
+  double feedback_gain{0.8};          ///< alpha of eq. 8
   double frame_interval_s{1.0 / 60};  ///< simulated time between animation frames
 };
 
@@ -76,13 +76,13 @@ struct ReachPhase {
   Eigen::VectorXd u;
   Eigen::Vector2d x_m{Eigen::Vector2d::Zero()};
   double error_m{0.0};
-  bool reachable{true};         ///< the policy met eq. 4b on the model
-  double model_gap_m{0.0};      ///< |phi(u) - x_ref| of the policy's answer
+  bool reachable{true};     ///< the policy met eq. 4b on the model
+  double model_gap_m{0.0};  ///< |phi(u) - x_ref| of the policy's answer
   bool settled{false};
   /// A simulated plant with sensor noise: the true hand's distance from x_ref (error_m is the
   /// measured one, as on a robot). -1 where the plant has no noise or no truth to tell.
   double true_error_m{-1.0};
-  bool from_rest{false};        ///< this phase started from rest (a history-dependent plant)
+  bool from_rest{false};  ///< this phase started from rest (a history-dependent plant)
   std::vector<PlantSnapshot> frames;
   double frame_interval_s{1.0 / 60};
   bool last{false};
@@ -108,19 +108,19 @@ struct NullspaceRequest {
 
 /// State of the co-contraction update.
 struct NullspaceState {
-  int projections{0};           ///< done so far
+  int projections{0};  ///< done so far
   int requested{0};
   Eigen::Vector2d x_ref_m{Eigen::Vector2d::Zero()};
   Eigen::Vector2d x_m{Eigen::Vector2d::Zero()};
   Eigen::VectorXd u;
-  double drift_mm{0.0};         ///< |x - x_ref|
+  double drift_mm{0.0};  ///< |x - x_ref|
   PlantSnapshot plant;
   /// Measured at the end of a request (null while it runs). On the heap: Qt allocates queued
   /// signal arguments with plain operator new (16-byte aligned), too little for the Matrix2d in
   /// StiffnessResult under AVX.
   std::shared_ptr<const StiffnessResult> stiffness;
   bool hasStiffness() const { return stiffness && stiffness->ok; }
-  bool done{false};             ///< the request is complete
+  bool done{false};  ///< the request is complete
   /// Stiffness on command: "reached", "stimulation bound", "max projections" or the failure.
   std::string stiffen_outcome;
   double stiffen_requested_N_per_m{0.0};  ///< the minor eigenvalue asked for (scale: resolved)
@@ -130,11 +130,11 @@ struct NullspaceState {
 /// One method of the comparison (paper Fig. 6): babbled from u0 with the project's budget on a
 /// fresh plant, then evaluated on the grid.
 struct MethodResult {
-  std::string name, label;     ///< "ours" / "goal-directed babbling + eq. 4", ...
+  std::string name, label;  ///< "ours" / "goal-directed babbling + eq. 4", ...
   bool ok{false};
-  std::string message;         ///< why it failed
+  std::string message;  ///< why it failed
   int samples{0};
-  ReachSummary grid;           ///< unsettled reaches counted where the timeout left the hand
+  ReachSummary grid;  ///< unsettled reaches counted where the timeout left the hand
   double wall_s{0.0};
 };
 
@@ -160,9 +160,9 @@ struct EvaluationSnapshot {
 struct RecoveryOffer {
   QString project_path;
   QString journal_path;
-  int journal_samples{0};      ///< samples in the journal
-  int project_samples{0};      ///< samples in the saved project
-  QString journal_time;        ///< when the journal was last written (local time, ISO 8601)
+  int journal_samples{0};  ///< samples in the journal
+  int project_samples{0};  ///< samples in the saved project
+  QString journal_time;    ///< when the journal was last written (local time, ISO 8601)
 };
 
 /// Where the workbench journals a session (docs/journal-format.md): beside its project file,

@@ -62,8 +62,9 @@ void SessionWorker::idle() {
 
 // ---------------------------------------------------------------- session lifecycle
 
-std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(
-    Project project, QString* error, const JournalContents* replay, JournalWriter* journal) {
+std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(Project project, QString* error,
+                                                                    const JournalContents* replay,
+                                                                    JournalWriter* journal) {
   auto s = std::make_unique<Session>();
   try {
     s->base_document = projectToJson(project);
@@ -104,9 +105,8 @@ std::unique_ptr<SessionWorker::Session> SessionWorker::buildSession(
   }
 }
 
-void SessionWorker::install(std::unique_ptr<Session> session, const QString& path,
-                            bool after_reset, std::unique_ptr<JournalWriter> journal,
-                            bool recovered) {
+void SessionWorker::install(std::unique_ptr<Session> session, const QString& path, bool after_reset,
+                            std::unique_ptr<JournalWriter> journal, bool recovered) {
   // a new session ends the previous one's run
   run_total_ = run_done_ = 0;
   paused_ = false;
@@ -297,8 +297,9 @@ void SessionWorker::babbleNext() {
     idle();
     return;
   }
-  babbling_wall_s_.store(babbling_wall_s_.load() +
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  babbling_wall_s_.store(
+      babbling_wall_s_.load() +
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   ++run_done_;
   s.sample = b.dataset().samples.back();
   s.plant = session_->plant->snapshot();
@@ -314,8 +315,11 @@ void SessionWorker::babbleNext() {
   if (!status_clock_.isValid() || status_clock_.elapsed() >= 100 || run_done_ == run_total_) {
     status_clock_.start();
     setStatus(RunStatus::Activity::Babbling,
-              QString("babbling %1 / %2 (sample %3 of %4)").arg(run_done_).arg(run_total_)
-                  .arg(s.samples).arg(s.budget),
+              QString("babbling %1 / %2 (sample %3 of %4)")
+                  .arg(run_done_)
+                  .arg(run_total_)
+                  .arg(s.samples)
+                  .arg(s.budget),
               run_done_, run_total_, s.eta_s);
   }
   if (engine.evaluationDue()) {
@@ -353,8 +357,8 @@ bool SessionWorker::applySettingTo(Session& s, const QString& key, const QJsonVa
   s.engine->setBabblingConfig(next.babbling);
   if (next.babbling.model.mlp.hidden_sizes != s.project.babbling.model.mlp.hidden_sizes) {
     // a new architecture: a fresh network, trained on the dataset so far
-    ForwardModel model = makeForwardModel(s.plant->info().controlCount(), b.x0(),
-                                          next.babbling.model, next.seed);
+    ForwardModel model =
+        makeForwardModel(s.plant->info().controlCount(), b.x0(), next.babbling.model, next.seed);
     b.restore(b.dataset(), std::move(model), b.x0());
     b.retrain();
   }
@@ -364,8 +368,7 @@ bool SessionWorker::applySettingTo(Session& s, const QString& key, const QJsonVa
   if (key.startsWith("evaluation.")) s.engine->setEvaluationConfig(next.evaluation);
   QString note = key + ": " + settingText(before) + " -> " + settingText(value);
   if (key == "seed") note += " (applies at the next reset)";
-  *entry = {static_cast<int>(b.dataset().samples.size()), "setting", 0, 0, 0,
-            note.toStdString()};
+  *entry = {static_cast<int>(b.dataset().samples.size()), "setting", 0, 0, 0, note.toStdString()};
   return true;
 }
 

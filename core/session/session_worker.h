@@ -120,8 +120,7 @@ class SessionWorker : public QObject {
                                         JournalWriter* journal = nullptr);
   /// One setting on `s` (throws for a refused value); the history entry, or false when the value
   /// is unchanged. The edit of applySetting() and of a recovery's replay.
-  bool applySettingTo(Session& s, const QString& key, const QJsonValue& value,
-                      HistoryEntry* entry);
+  bool applySettingTo(Session& s, const QString& key, const QJsonValue& value, HistoryEntry* entry);
   // journal (session_recovery.cpp)
   bool journalingEnabled() const;
   /// Starts the session's journal if it has none: header with the base project, its samples.
@@ -147,9 +146,9 @@ class SessionWorker : public QObject {
   // journal (worker thread only, but discard_journal_at_exit_)
   std::unique_ptr<JournalWriter> journal_;  ///< the session engine writes to it
   QString journal_path_;
-  QString pending_recovery_;   ///< a journal offered for recovery, not answered yet
+  QString pending_recovery_;  ///< a journal offered for recovery, not answered yet
   bool journaling_{true};
-  bool journal_failed_{false}; ///< could not be created: said once, not retried every sample
+  bool journal_failed_{false};  ///< could not be created: said once, not retried every sample
   std::atomic<bool> discard_journal_at_exit_{false};
   // run state (worker thread only)
   int run_total_{0}, run_done_{0};

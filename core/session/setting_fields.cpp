@@ -15,10 +15,14 @@ using K = SettingField::Kind;
 
 K kindOf(FieldKind kind) {
   switch (kind) {
-    case FieldKind::Integer: return K::Integer;
-    case FieldKind::NumberList: return K::NumberList;
-    case FieldKind::IntegerList: return K::IntegerList;
-    default: return K::Number;
+    case FieldKind::Integer:
+      return K::Integer;
+    case FieldKind::NumberList:
+      return K::NumberList;
+    case FieldKind::IntegerList:
+      return K::IntegerList;
+    default:
+      return K::Number;
   }
 }
 
@@ -70,8 +74,8 @@ const std::vector<SettingField>& editableSettings() {
     for (const PanelEntry& e : kPanel) {
       const ProjectSetting* s = findProjectSetting(e.key);
       if (!s) continue;  // test_setting_fields checks that every entry has a table row
-      out.push_back({e.key, e.label, e.group, kindOf(s->info.kind), s->info.min, s->info.max,
-                     s->info.help});
+      out.push_back(
+          {e.key, e.label, e.group, kindOf(s->info.kind), s->info.min, s->info.max, s->info.help});
     }
     return out;
   }();
@@ -112,7 +116,8 @@ QJsonValue parseSettingText(const SettingField& field, const QString& text, QStr
 }
 
 Project withSetting(const Project& settings, const QString& key, const QJsonValue& value) {
-  const QJsonObject doc = withJsonValueAt(projectToJson(settingsOnly(settings)), key.split('.'), value);
+  const QJsonObject doc =
+      withJsonValueAt(projectToJson(settingsOnly(settings)), key.split('.'), value);
   try {
     Project p = projectFromJson(doc, "");
     p.x0_m = settings.x0_m;

@@ -14,12 +14,12 @@ namespace eq {
 /// One editable setting.
 struct SettingField {
   enum class Kind { Number, Integer, NumberList, IntegerList };
-  QString key;        ///< dotted project-file key, e.g. "policy.lambda"
-  QString label;      ///< short label for a form
-  QString group;      ///< panel section: "Policy", "Exploration", "Network", "Run"
+  QString key;    ///< dotted project-file key, e.g. "policy.lambda"
+  QString label;  ///< short label for a form
+  QString group;  ///< panel section: "Policy", "Exploration", "Network", "Run"
   Kind kind{Kind::Number};
   double min{0.0}, max{0.0};  ///< allowed range (per entry for lists)
-  QString help;       ///< one sentence on what it does
+  QString help;               ///< one sentence on what it does
   /// Tooltip text: help plus the allowed range.
   QString tooltip() const;
 };

@@ -25,10 +25,14 @@ class TestCli : public QObject {
   void badStimulationsExitWithCode2_data() {
     QTest::addColumn<QString>("u");
     QTest::addColumn<QString>("message");
-    QTest::newRow("count") << "0.1,0.2" << "expected 6 stimulations";
-    QTest::newRow("range") << "0.1,0.1,0.1,0.1,1.5,0.1" << "entry 5 (SF) = 1.500000 is out of range [0, 1]";
-    QTest::newRow("negative") << "-0.1,0.1,0.1,0.1,0.1,0.1" << "entry 1 (EF)";
-    QTest::newRow("text") << "a,b,c,d,e,f" << "'a' is not a number";
+    QTest::newRow("count") << "0.1,0.2"
+                           << "expected 6 stimulations";
+    QTest::newRow("range") << "0.1,0.1,0.1,0.1,1.5,0.1"
+                           << "entry 5 (SF) = 1.500000 is out of range [0, 1]";
+    QTest::newRow("negative") << "-0.1,0.1,0.1,0.1,0.1,0.1"
+                              << "entry 1 (EF)";
+    QTest::newRow("text") << "a,b,c,d,e,f"
+                          << "'a' is not a number";
   }
   void badStimulationsExitWithCode2() {
     QFETCH(QString, u);
@@ -52,12 +56,15 @@ class TestCli : public QObject {
   }
   void sameSeedGivesTheSameReportBitForBit() {
     QTemporaryDir a, b;
-    const QStringList common{"run", EQ_PROJECTS_DIR "/human-arm-fast.json", "--samples", "40",
-                             "--set", "evaluation.stiffness.projections=5", "--set",
-                             "evaluation.stiffness.measure_at=0,5", "--out"};
+    const QStringList common{"run",       EQ_PROJECTS_DIR "/human-arm-fast.json",
+                             "--samples", "40",
+                             "--set",     "evaluation.stiffness.projections=5",
+                             "--set",     "evaluation.stiffness.measure_at=0,5",
+                             "--out"};
     QCOMPARE(run(common + QStringList{a.path()}).code, 0);
     QCOMPARE(run(common + QStringList{b.path()}).code, 0);
-    for (const char* f : {"dataset.csv", "grid.csv", "circle.csv", "stiffness.csv", "error_vs_samples.csv"}) {
+    for (const char* f :
+         {"dataset.csv", "grid.csv", "circle.csv", "stiffness.csv", "error_vs_samples.csv"}) {
       QFile fa(a.path() + "/" + f), fb(b.path() + "/" + f);
       QVERIFY(fa.open(QIODevice::ReadOnly) && fb.open(QIODevice::ReadOnly));
       QVERIFY2(fa.readAll() == fb.readAll(), f);

@@ -62,8 +62,8 @@ class TestCliOptions : public QObject {
  private slots:
   void everySubcommandHasATable() {
     const QMap<QString, Command> commands = listCommands();
-    for (const char* name : {"settle", "run", "reach", "bench", "compare", "figures",
-                             "robot-server", "estop", "gui"})
+    for (const char* name :
+         {"settle", "run", "reach", "bench", "compare", "figures", "robot-server", "estop", "gui"})
       QVERIFY2(commands.contains(name), name);
     // and the usage text lists every option of it
     for (const Command& c : commands) {
@@ -103,11 +103,13 @@ class TestCliOptions : public QObject {
   }
   void theCasesOfIssue16AreRefused() {
     // each of these ran (or crashed) on the main of 2026-12-17
-    expectRefused({"run", kArm, "--out", "/tmp/never", "--sampels", "2"}, "unknown option '--sampels'");
+    expectRefused({"run", kArm, "--out", "/tmp/never", "--sampels", "2"},
+                  "unknown option '--sampels'");
     expectRefused({"settle", kArm, "--uu", "0.1"}, "unknown option '--uu'");
     expectRefused({"settle", kArm, kArm}, "unexpected argument");
-    expectRefused({"settle", kArm, "--u", "0.1,0.1,0.1,0.1,0.1,0.1", "--u", "0.2,0.2,0.2,0.2,0.2,0.2"},
-                  "--u: given twice");
+    expectRefused(
+        {"settle", kArm, "--u", "0.1,0.1,0.1,0.1,0.1,0.1", "--u", "0.2,0.2,0.2,0.2,0.2,0.2"},
+        "--u: given twice");
     expectRefused({"settle", kArm, "--u", ""}, "--u: empty value");
     expectRefused({"bench", kArm, "--settles", "3x"}, "--settles: '3x' is not an integer in [1, ");
     expectRefused({"bench", kArm, "--settles", "0"}, "--settles: '0' is not an integer in [1, ");

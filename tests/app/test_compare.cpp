@@ -26,8 +26,8 @@ QByteArray readFile(const QString& path) {
 /// Sample records in each run's journal under DIR/runs (0 for a run without one yet).
 std::vector<int> journalSamples(const QString& dir, const QStringList& runs) {
   std::vector<int> n;
-  for (const QString& r : runs) n.push_back(readFile(dir + "/runs/" + r + "/journal.eqj")
-                                                .count("\"type\":\"sample\""));
+  for (const QString& r : runs)
+    n.push_back(readFile(dir + "/runs/" + r + "/journal.eqj").count("\"type\":\"sample\""));
   return n;
 }
 
@@ -74,13 +74,16 @@ class TestCompare : public QObject {
   void ciSizedCompareWritesTableAndFiles() {
     QElapsedTimer t;
     t.start();
-    const Result r = run({"compare", kFast, "--methods", "ours,uniform", "--seeds", "3", "--samples",
-                          "60", "--set", "evaluation.evaluate_every=30", "--out", compareDir()});
+    const Result r =
+        run({"compare", kFast, "--methods", "ours,uniform", "--seeds", "3", "--samples", "60",
+             "--set", "evaluation.evaluate_every=30", "--out", compareDir()});
     qInfo("compare took %.1f s", t.elapsed() / 1000.0);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY(t.elapsed() < 60000);
-    QVERIFY2(r.out.contains("| ours (lambda = 1) |") && r.out.contains("| uniform babbling |"), qPrintable(r.out));
-    QVERIFY(r.out.contains("1.6 +- 1.1") && r.out.contains("87.8 +- 48.3"));  // the paper beside ours
+    QVERIFY2(r.out.contains("| ours (lambda = 1) |") && r.out.contains("| uniform babbling |"),
+             qPrintable(r.out));
+    QVERIFY(r.out.contains("1.6 +- 1.1") &&
+            r.out.contains("87.8 +- 48.3"));  // the paper beside ours
     for (const char* f : {"compare.json", "summary.md", "summary.csv", "error_vs_samples.csv",
                           "runs/ours-seed3/grid.csv", "runs/ours-seed3/dataset.csv",
                           "runs/uniform-seed3/error_vs_samples.csv"})
@@ -104,9 +107,10 @@ class TestCompare : public QObject {
   // "interrupted" with the command that resumes, exit 130; a second SIGINT stops at once; and
   // --resume then ends with the bits of a comparison that was never stopped
   void stopSignalsStopEveryRunCleanlyAndResumeGivesTheSameBits() {
-    const QStringList args{"compare", kFast, "--methods", "ours,uniform", "--seeds", "3",
-                           "--samples", "150", "--set", "evaluation.evaluate_every=30",
-                           "--jobs", "2"};
+    const QStringList args{
+        "compare", kFast,       "--methods", "ours,uniform", "--seeds",
+        "3",       "--samples", "150",       "--set",        "evaluation.evaluate_every=30",
+        "--jobs",  "2"};
     const QStringList runs{"ours-seed3", "uniform-seed3"};
     const QString ref = dir_.path() + "/cmp-ref", stopped = dir_.path() + "/cmp-stopped";
     Result r = run(args + QStringList{"--out", ref});
@@ -177,9 +181,11 @@ class TestCompare : public QObject {
   }
 
   void badMethodIsAUsageError() {
-    const Result r = run({"compare", kFast, "--methods", "ours,dstal", "--out", dir_.path() + "/bad"});
+    const Result r =
+        run({"compare", kFast, "--methods", "ours,dstal", "--out", dir_.path() + "/bad"});
     QCOMPARE(r.code, 2);
-    QVERIFY2(r.err.contains("unknown method 'dstal'") && r.err.contains("distal"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("unknown method 'dstal'") && r.err.contains("distal"),
+             qPrintable(r.err));
   }
 
   void figuresOfARunAndACompareAreExported() {
@@ -189,16 +195,18 @@ class TestCompare : public QObject {
     QVERIFY2(r.code == 0, qPrintable(r.err));
     r = run({"figures", run_dir, compareDir(), "--out", figs});
     QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
-    for (const char* f : {"fig4a_grid_reaching", "fig4b_circle", "fig5a_samples", "fig5b_elbow_stimulation",
-                          "fig6a_error_vs_samples", "fig6b_accuracy_stimulation", "fig7a_stiffness_ellipses",
-                          "fig7b_stimulation_force"}) {
+    for (const char* f :
+         {"fig4a_grid_reaching", "fig4b_circle", "fig5a_samples", "fig5b_elbow_stimulation",
+          "fig6a_error_vs_samples", "fig6b_accuracy_stimulation", "fig7a_stiffness_ellipses",
+          "fig7b_stimulation_force"}) {
       QVERIFY2(looksLikeAFigure(figs + "/" + f + ".png"), f);
       QVERIFY2(QFileInfo(figs + "/" + f + ".pdf").size() > 1000, f);
     }
     QFile index(figs + "/README.md");
     QVERIFY(index.open(QIODevice::ReadOnly));
     const QString text = index.readAll();
-    QVERIFY2(text.contains("fig6b_accuracy_stimulation.png") && text.contains("Fig. 4a"), qPrintable(text));
+    QVERIFY2(text.contains("fig6b_accuracy_stimulation.png") && text.contains("Fig. 4a"),
+             qPrintable(text));
     QVERIFY(QFile::exists(figs + "/index.html"));
   }
 

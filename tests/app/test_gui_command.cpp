@@ -39,7 +39,8 @@ class TestGuiCommand : public QObject {
     QTemporaryDir dir;
     const QString png = dir.filePath("shot.png");
     const Result r = run({"gui", kFast, "--screenshot", png, "--steps", "30", "--size", "1280x800",
-                          "--panels", dir.filePath("panels")}, true);
+                          "--panels", dir.filePath("panels")},
+                         true);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY(r.out.contains("screenshot: " + png));
     const QImage image(png);

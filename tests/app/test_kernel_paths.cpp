@@ -23,8 +23,8 @@ QByteArray readAll(const QString& path) {
 QStringList availableSets(const QString& project, const QString& dir) {
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
   env.insert("EQ_LEARN_KERNELS", "none");
-  const eq_test::Result r = eq_test::runEquilibria(
-      {"run", project, "--samples", "3", "--out", dir}, 120000, env);
+  const eq_test::Result r =
+      eq_test::runEquilibria({"run", project, "--samples", "3", "--out", dir}, 120000, env);
   const QString key = "this CPU runs: ";
   const int at = r.err.indexOf(key);
   if (at < 0) return {};

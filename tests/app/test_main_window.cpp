@@ -122,7 +122,10 @@ struct JournalingOn {
 class StatusLog : public QObject {
  public:
   explicit StatusLog(SessionWorker* w) {
-    connect(w, &SessionWorker::statusChanged, this, [this](const RunStatus& s) { last = s; ++count; });
+    connect(w, &SessionWorker::statusChanged, this, [this](const RunStatus& s) {
+      last = s;
+      ++count;
+    });
     connect(w, &SessionWorker::stepDone, this, [this](const StepSnapshot&) { ++steps; });
   }
   RunStatus last;
@@ -162,7 +165,8 @@ class TestMainWindow : public QObject {
 
     // 50 babbling steps through the worker
     w.session()->runSteps(50);
-    QVERIFY(QTest::qWaitFor([&] { return log.steps == 50 && log.last.activity == RunStatus::Activity::Idle; }, 120000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return log.steps == 50 && log.last.activity == RunStatus::Activity::Idle; }, 120000));
     QCOMPARE(w.runStatus().activity, RunStatus::Activity::Idle);
     QVERIFY(w.isDirty());
 
@@ -174,15 +178,17 @@ class TestMainWindow : public QObject {
     QTest::mouseClick(w.armView(), Qt::LeftButton, Qt::NoModifier, pixel);
     QVERIFY(shown.wait(60000));
     const ReachPhase last = shown.last()[0].value<ReachPhase>();
-    QVERIFY((last.x_ref_m - target).norm() < 1e-9);  // the click, in metres
+    QVERIFY((last.x_ref_m - target).norm() < 1e-9);               // the click, in metres
     const Eigen::Vector2d hand = w.armView()->snapshot().hand_m;  // what the view shows now
     qInfo("reach to (%.4f, %.4f): hand ended %.3f mm away after %d feedback steps", target.x(),
           target.y(), 1e3 * (hand - target).norm(), last.index);
-    QVERIFY2((hand - target).norm() < 3e-3, qPrintable(QString("%1 mm").arg(1e3 * (hand - target).norm())));
+    QVERIFY2((hand - target).norm() < 3e-3,
+             qPrintable(QString("%1 mm").arg(1e3 * (hand - target).norm())));
 
     // close with a run going: the worker is cancelled and joined
     w.session()->runToBudget();
-    QVERIFY(QTest::qWaitFor([&] { return log.last.activity == RunStatus::Activity::Babbling; }, 30000));
+    QVERIFY(
+        QTest::qWaitFor([&] { return log.last.activity == RunStatus::Activity::Babbling; }, 30000));
     QVERIFY(w.close());
     QVERIFY(!w.session()->running());
     QVERIFY(w.session()->worker() == nullptr);
@@ -197,7 +203,9 @@ class TestMainWindow : public QObject {
       QVERIFY(openFast(w));
       StatusLog log(w.session()->worker());
       w.session()->runSteps(10);
-      QVERIFY(QTest::qWaitFor([&] { return log.steps == 10 && log.last.activity == RunStatus::Activity::Idle; }, 60000));
+      QVERIFY(QTest::qWaitFor(
+          [&] { return log.steps == 10 && log.last.activity == RunStatus::Activity::Idle; },
+          60000));
       QSignalSpy saved(&w, &MainWindow::projectSaved);
       w.saveProjectAs(a);
       QVERIFY(saved.wait(10000));
@@ -238,9 +246,11 @@ class TestMainWindow : public QObject {
       QVERIFY(openFast(w));
       StatusLog log(w.session()->worker());
       w.session()->runSteps(base_samples - 1);
-      QVERIFY(QTest::qWaitFor([&] { return log.steps == base_samples - 1 &&
-                                           log.last.activity == RunStatus::Activity::Idle; },
-                              60000));
+      QVERIFY(QTest::qWaitFor(
+          [&] {
+            return log.steps == base_samples - 1 && log.last.activity == RunStatus::Activity::Idle;
+          },
+          60000));
       QSignalSpy saved(&w, &MainWindow::projectSaved);
       w.saveProjectAs(project);
       QVERIFY(saved.wait(10000));
@@ -260,14 +270,16 @@ class TestMainWindow : public QObject {
       StatusLog log(w.session()->worker());
       w.session()->applySetting("evaluation.evaluate_every", 10);
       w.session()->runSteps(babbled / 2);
-      QVERIFY(QTest::qWaitFor([&] { return log.steps == babbled / 2 &&
-                                           log.last.activity == RunStatus::Activity::Idle; },
-                              60000));
+      QVERIFY(QTest::qWaitFor(
+          [&] {
+            return log.steps == babbled / 2 && log.last.activity == RunStatus::Activity::Idle;
+          },
+          60000));
       w.session()->applySetting("babbling.noise.sigma1", 0.05);
       w.session()->runSteps(babbled / 2);
-      QVERIFY(QTest::qWaitFor([&] { return log.steps == babbled &&
-                                           log.last.activity == RunStatus::Activity::Idle; },
-                              60000));
+      QVERIFY(QTest::qWaitFor(
+          [&] { return log.steps == babbled && log.last.activity == RunStatus::Activity::Idle; },
+          60000));
       QVERIFY(QFile::exists(journal));
       QVERIFY(QFile::copy(journal, backup));
       QSignalSpy saved(&w, &MainWindow::projectSaved);
@@ -365,9 +377,9 @@ class TestMainWindow : public QObject {
       QVERIFY(ready.wait(60000));
       StatusLog log(w.session()->worker());
       w.session()->runSteps(150);  // long enough a replay to be cancelled in the middle
-      QVERIFY(QTest::qWaitFor([&] { return log.steps == 150 &&
-                                           log.last.activity == RunStatus::Activity::Idle; },
-                              300000));
+      QVERIFY(QTest::qWaitFor(
+          [&] { return log.steps == 150 && log.last.activity == RunStatus::Activity::Idle; },
+          300000));
     }  // destroyed without closing: a crash
     const QByteArray crashed = fileBytes(journal);
     QVERIFY(!crashed.isEmpty());
@@ -385,8 +397,8 @@ class TestMainWindow : public QObject {
       QPushButton* cancel = button(w, "Cancel");
       QVERIFY(cancel && cancel->isEnabled());
       cancel->click();
-      QVERIFY(QTest::qWaitFor([&] { return log.last.activity == RunStatus::Activity::Idle; },
-                              60000));
+      QVERIFY(
+          QTest::qWaitFor([&] { return log.last.activity == RunStatus::Activity::Idle; }, 60000));
       QVERIFY2(w.lastError().contains("recovery cancelled"), qPrintable(w.lastError()));
       QVERIFY(!w.isDirty());  // the saved project, as it was opened
       QCOMPARE(fileBytes(journal), crashed);
@@ -467,8 +479,12 @@ class TestMainWindow : public QObject {
     for (const QPointF& t : targets)
       if (!x.contains(t.x()) || !y.contains(t.y())) ++outside;
     QVERIFY2(outside == 0, qPrintable(QString("%1 of %2 targets outside x [%3, %4] y [%5, %6]")
-                                          .arg(outside).arg(targets.size()).arg(x.lower)
-                                          .arg(x.upper).arg(y.lower).arg(y.upper)));
+                                          .arg(outside)
+                                          .arg(targets.size())
+                                          .arg(x.lower)
+                                          .arg(x.upper)
+                                          .arg(y.lower)
+                                          .arg(y.upper)));
     // and the view stays undistorted: one metre is as long on both axes
     const double px_per_m_x = plot->axisRect()->width() / x.size();
     const double px_per_m_y = plot->axisRect()->height() / y.size();
@@ -499,7 +515,8 @@ class TestMainWindow : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return paused > 0; }, 30000));
     QVERIFY(!runAction(w, "Step")->isEnabled() || w.runControls()->stepButton()->isEnabled());
     w.session()->cancel();
-    QVERIFY(QTest::qWaitFor([&] { return w.runStatus().activity == RunStatus::Activity::Idle; }, 30000));
+    QVERIFY(QTest::qWaitFor([&] { return w.runStatus().activity == RunStatus::Activity::Idle; },
+                            30000));
     QTest::qWait(50);
     QVERIFY2(mismatches.isEmpty(), qPrintable(mismatches.join('\n')));
     QCOMPARE(menuButtonMismatch(w), QString());
@@ -518,7 +535,8 @@ class TestMainWindow : public QObject {
     QVERIFY(!w.isWindowModified());
     StatusLog log(w.session()->worker());
     w.session()->step();
-    QVERIFY(QTest::qWaitFor([&] { return log.steps == 1 && log.last.activity == RunStatus::Activity::Idle; }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return log.steps == 1 && log.last.activity == RunStatus::Activity::Idle; }, 30000));
     QVERIFY(w.isWindowModified());
     QSignalSpy saved(&w, &MainWindow::projectSaved);
     w.saveProjectAs(b);
@@ -568,7 +586,8 @@ class TestMainWindow : public QObject {
     QVERIFY(openFast(w));
     StatusLog log(w.session()->worker());
     w.session()->runSteps(60);
-    QVERIFY(QTest::qWaitFor([&] { return log.steps == 60 && log.last.activity == RunStatus::Activity::Idle; }, 120000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return log.steps == 60 && log.last.activity == RunStatus::Activity::Idle; }, 120000));
     int done = 0;
     connect(w.session()->worker(), &SessionWorker::nullspaceChanged, this,
             [&](const NullspaceState& s) { done += s.done ? 1 : 0; });
@@ -616,12 +635,15 @@ class TestMainWindow : public QObject {
       if (bar->text() != expected) wrong << bar->text() + " (expected " + expected + ")";
     });
     w.session()->runSteps(30);
-    QVERIFY(QTest::qWaitFor([&] { return samples > 0 && w.runStatus().activity == RunStatus::Activity::Idle; }, 120000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return samples > 0 && w.runStatus().activity == RunStatus::Activity::Idle; },
+        120000));
     QTest::qWait(100);
     QVERIFY(checked > 0);
     QVERIFY2(wrong.isEmpty(), qPrintable(wrong.join('\n')));
     const QString panel = shownText(w.runControls());
-    QVERIFY2(panel.contains(QString("%1 of %2 samples").arg(samples).arg(budget)), qPrintable(panel));
+    QVERIFY2(panel.contains(QString("%1 of %2 samples").arg(samples).arg(budget)),
+             qPrintable(panel));
     QCOMPARE(bar->text(), QString("%1 / %2 samples").arg(samples).arg(budget));
   }
 

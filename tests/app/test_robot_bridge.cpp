@@ -34,10 +34,12 @@ class Server : public eq_test::RobotServerProcess {
 
 // the run options every loopback test uses: bit-identical ramps, short timeouts
 QStringList robotRun(const QString& out, int samples) {
-  return {"run", kFast, "--samples", QString::number(samples), "--out", out,
-          "--set", "plant.connection.max_rate_per_s=0",
-          "--set", "plant.connection.reply_timeout_s=2",
-          "--set", "plant.connection.connect_timeout_s=1"};
+  return {"run",       kFast,
+          "--samples", QString::number(samples),
+          "--out",     out,
+          "--set",     "plant.connection.max_rate_per_s=0",
+          "--set",     "plant.connection.reply_timeout_s=2",
+          "--set",     "plant.connection.connect_timeout_s=1"};
 }
 
 QString readFile(const QString& path) {
@@ -112,9 +114,11 @@ class TestRobotBridge : public QObject {
     QVERIFY2(r.out.contains("8.0 +- 4.0"), qPrintable(r.out));  // the paper's robot result
     QVERIFY(r.out.contains("training precision, samples 100-199"));
     QVERIFY(r.out.contains("BI"));
-    const QJsonObject report = QJsonDocument::fromJson(readFile(dir.path() + "/report.json").toUtf8()).object();
+    const QJsonObject report =
+        QJsonDocument::fromJson(readFile(dir.path() + "/report.json").toUtf8()).object();
     QCOMPARE(report.value("status").toString(), QString("ok"));
-    const QJsonArray batches = report.value("precision_per_batch").toObject().value("batches").toArray();
+    const QJsonArray batches =
+        report.value("precision_per_batch").toObject().value("batches").toArray();
     QCOMPARE(batches.size(), 3);  // 1-99 (noise-free after sample 30), 100-199, 200-249
     QCOMPARE(batches[0].toObject().value("count").toInt(), 70);
     QCOMPARE(batches[1].toObject().value("first_sample").toInt(), 100);
@@ -136,7 +140,8 @@ class TestRobotBridge : public QObject {
     server.process().kill();
     const Result res = r.finish();
     QCOMPARE(res.code, 1);
-    QVERIFY2(res.err.contains("robot 127.0.0.1:" + QString::number(server.port())), qPrintable(res.err));
+    QVERIFY2(res.err.contains("robot 127.0.0.1:" + QString::number(server.port())),
+             qPrintable(res.err));
     QVERIFY2(res.err.contains("connection lost"), qPrintable(res.err));
     QVERIFY2(res.err.contains("the run ended early"), qPrintable(res.err));
     checkSavedSoFar(dir.path(), 5);
@@ -149,8 +154,8 @@ class TestRobotBridge : public QObject {
     QTemporaryDir dir;
     QElapsedTimer t;
     t.start();
-    const Result res =
-        run(robotRun(dir.path(), 20) + QStringList{"--robot", "127.0.0.1:" + QString::number(silent.port())});
+    const Result res = run(robotRun(dir.path(), 20) +
+                           QStringList{"--robot", "127.0.0.1:" + QString::number(silent.port())});
     QCOMPARE(res.code, 1);
     QVERIFY2(res.err.contains("no reply to 'hello' within 1 s"), qPrintable(res.err));
     QVERIFY(t.elapsed() < 10000);
@@ -159,20 +164,24 @@ class TestRobotBridge : public QObject {
   void brokenServerEndsTheRunWithTheDataSaved_data() {
     QTest::addColumn<QString>("fault");
     QTest::addColumn<QString>("message");
-    QTest::newRow("stalled") << "stall@1500" << "no reply to 'set' within 0.5";
-    QTest::newRow("garbled line") << "garble@1500" << "malformed reply to 'set'";
-    QTest::newRow("out-of-range reply") << "out-of-range@1500"
-                                        << "reply to 'read' out of range: hand_x_m = 1000 is outside [-2, 2]";
-    QTest::newRow("died") << "die@1500" << "connection lost";
+    QTest::newRow("stalled") << "stall@1500"
+                             << "no reply to 'set' within 0.5";
+    QTest::newRow("garbled line") << "garble@1500"
+                                  << "malformed reply to 'set'";
+    QTest::newRow("out-of-range reply")
+        << "out-of-range@1500"
+        << "reply to 'read' out of range: hand_x_m = 1000 is outside [-2, 2]";
+    QTest::newRow("died") << "die@1500"
+                          << "connection lost";
   }
   void brokenServerEndsTheRunWithTheDataSaved() {
     QFETCH(QString, fault);
     QFETCH(QString, message);
     QTemporaryDir dir;
     Server server({"--inject-fault", fault});
-    const Result res = run(robotRun(dir.path(), 60) +
-                           QStringList{"--robot", server.address(), "--set",
-                                       "plant.connection.reply_timeout_s=0.5"});
+    const Result res =
+        run(robotRun(dir.path(), 60) + QStringList{"--robot", server.address(), "--set",
+                                                   "plant.connection.reply_timeout_s=0.5"});
     QCOMPARE(res.code, 1);
     QVERIFY2(res.err.contains(message), qPrintable(res.err));
     QVERIFY2(res.err.contains("samples so far are saved in"), qPrintable(res.err));
@@ -202,7 +211,8 @@ class TestRobotBridge : public QObject {
     probe.close();  // nothing listens there now
     const Result res = run({"estop", "127.0.0.1:" + QString::number(port), "--timeout", "0.5"});
     QCOMPARE(res.code, 1);
-    QVERIFY2(res.err.contains("NOT STOPPED") && res.err.contains("cannot connect"), qPrintable(res.err));
+    QVERIFY2(res.err.contains("NOT STOPPED") && res.err.contains("cannot connect"),
+             qPrintable(res.err));
     QCOMPARE(run({"estop", "nowhere"}).code, 2);
   }
 

@@ -19,10 +19,12 @@ const QString kBinary = EQ_BINARY_DIR "/app/equilibria";
 const QString kFast = EQ_PROJECTS_DIR "/pneumatic-robot-fast.json";
 
 QStringList robotRun(const QString& out) {
-  return {"run", kFast, "--samples", "40", "--out", out,
-          "--set", "plant.connection.max_rate_per_s=0",  // bit-identical to the run in process
-          "--set", "plant.connection.reply_timeout_s=5",
-          "--set", "plant.connection.connect_timeout_s=2"};
+  return {"run",       kFast,
+          "--samples", "40",
+          "--out",     out,
+          "--set",     "plant.connection.max_rate_per_s=0",  // bit-identical to the run in process
+          "--set",     "plant.connection.reply_timeout_s=5",
+          "--set",     "plant.connection.connect_timeout_s=2"};
 }
 
 QByteArray readFile(const QString& path) {

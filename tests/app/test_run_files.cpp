@@ -17,9 +17,12 @@ using eq_test::Result;
 const QString kFast = EQ_PROJECTS_DIR "/human-arm-fast.json";
 // a short run: 20 samples, no circle, no stiffness, no grid during babbling
 QStringList shortRun(const QString& out) {
-  return {"run", kFast, "--samples", "20", "--set", "evaluation.circle_enabled=false", "--set",
-          "evaluation.stiffness_enabled=false", "--set", "evaluation.evaluate_every=0", "--out",
-          out};
+  return {"run",       kFast,
+          "--samples", "20",
+          "--set",     "evaluation.circle_enabled=false",
+          "--set",     "evaluation.stiffness_enabled=false",
+          "--set",     "evaluation.evaluate_every=0",
+          "--out",     out};
 }
 QByteArray readAll(const QString& path) {
   QFile f(path);
@@ -40,7 +43,8 @@ Result runWithFileSizeLimit(int blocks, const QStringList& args) {
   QStringList quoted;
   for (const QString& a : args) quoted << "'" + a + "'";
   p.start("bash", {"-c", QString("trap '' XFSZ; ulimit -f %1; exec '%2' %3")
-                             .arg(blocks).arg(EQ_BINARY_DIR "/app/equilibria", quoted.join(' '))});
+                             .arg(blocks)
+                             .arg(EQ_BINARY_DIR "/app/equilibria", quoted.join(' '))});
   p.waitForFinished(300000);
   return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
 }
@@ -51,8 +55,8 @@ class TestRunFiles : public QObject {
  private slots:
   void benchJsonThatCannotBeWrittenIsExit1() {
     // --quick --no-peer: the write is what is tested (the full bench runs the project too)
-    const Result r = eq_test::runEquilibria({"bench", kFast, "--quick", "--no-peer", "--settles",
-                                             "1", "--json", "/proc/x.json"});
+    const Result r = eq_test::runEquilibria(
+        {"bench", kFast, "--quick", "--no-peer", "--settles", "1", "--json", "/proc/x.json"});
     QVERIFY2(r.code == 1, qPrintable(r.out + r.err));
     QVERIFY2(r.err.contains("/proc/x.json: cannot create a temporary file in /proc ("),
              qPrintable(r.err));
@@ -86,10 +90,12 @@ class TestRunFiles : public QObject {
     const QByteArray trained = readAll(out.path() + "/trained-project.json");
     QVERIFY(trained.size() > 64 * 1024);  // bigger than the limit below
     // 64 KiB per file: the CSVs fit, the trained project does not
-    const Result r = runWithFileSizeLimit(64, shortRun(out.path()) << "--seed" << "2");
+    const Result r = runWithFileSizeLimit(64, shortRun(out.path()) << "--seed"
+                                                                   << "2");
     QVERIFY2(r.code == 1, qPrintable(r.err));
-    QVERIFY2(r.err.contains(out.path() + "/trained-project.json: cannot be written (File too large)"),
-             qPrintable(r.err));
+    QVERIFY2(
+        r.err.contains(out.path() + "/trained-project.json: cannot be written (File too large)"),
+        qPrintable(r.err));
     QCOMPARE(readAll(out.path() + "/trained-project.json"), trained);  // the previous one
     const QJsonObject rep = report(out.path());
     QCOMPARE(rep.value("seed").toInt(), 2);  // this run's report, written after the failure

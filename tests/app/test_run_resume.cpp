@@ -70,7 +70,9 @@ QJsonObject reportNumbers(const QString& dir) {
 
 /// What report.json says about the journal and the resume.
 QJsonObject reportJournal(const QString& dir) {
-  return QJsonDocument::fromJson(readFile(dir + "/report.json")).object().value("journal")
+  return QJsonDocument::fromJson(readFile(dir + "/report.json"))
+      .object()
+      .value("journal")
       .toObject();
 }
 
@@ -88,8 +90,8 @@ void runAndKillAt(const QString& dir, int seed, int samples, int checkpoint_ever
 
 /// The files a resumed run must share with the uninterrupted one, bit for bit.
 void compareWithReference(const QString& dir, const QString& ref) {
-  for (const char* name : {"dataset.csv", "trained-project.json", "error_vs_samples.csv",
-                           "grid.csv"}) {
+  for (const char* name :
+       {"dataset.csv", "trained-project.json", "error_vs_samples.csv", "grid.csv"}) {
     QVERIFY(!readFile(ref + "/" + name).isEmpty());
     QVERIFY2(readFile(dir + "/" + name) == readFile(ref + "/" + name), name);
   }
@@ -178,9 +180,10 @@ class TestRunResume : public QObject {
       if (every == 0) QCOMPARE(j.value("resumed_from_checkpoint").toInt(), 0);
       from_checkpoint += j.value("resumed_from_checkpoint").toInt() > 0 ? 1 : 0;
     }
-    qInfo("survived %d SIGKILLs (%d during a grid evaluation, %d inside a checkpoint write, %d "
-          "with a torn last record; %d of 2 last resumes from a checkpoint)", kills, grid_kills,
-          checkpoint_kills, torn, from_checkpoint);
+    qInfo(
+        "survived %d SIGKILLs (%d during a grid evaluation, %d inside a checkpoint write, %d "
+        "with a torn last record; %d of 2 last resumes from a checkpoint)",
+        kills, grid_kills, checkpoint_kills, torn, from_checkpoint);
     QVERIFY(kills >= 20);
     QVERIFY(grid_kills >= 3);
     QVERIFY(checkpoint_kills >= 3);
@@ -295,8 +298,11 @@ class TestRunResume : public QObject {
     eq_test::Result r = eq_test::runEquilibria(runArgs(dir.path(), 5, true));
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY2(r.err.contains("holds no journal; starting a new run"), qPrintable(r.err));
-    QCOMPARE(QJsonDocument::fromJson(readFile(dir.path() + "/report.json")).object()
-                 .value("status").toString(), QString("ok"));
+    QCOMPARE(QJsonDocument::fromJson(readFile(dir.path() + "/report.json"))
+                 .object()
+                 .value("status")
+                 .toString(),
+             QString("ok"));
     // a finished run: exit 0 without redoing it
     const QByteArray report = readFile(dir.path() + "/report.json");
     r = eq_test::runEquilibria(runArgs(dir.path(), 5, true));
@@ -311,10 +317,12 @@ class TestRunResume : public QObject {
 
   void compareResumesUnfinishedRunsAndSkipsFinishedOnes() {
     QTemporaryDir ref, dir;
-    const QStringList options{"--methods", "ours,uniform", "--seeds", "1", "--samples", "40",
-                              "--jobs", "1", "--set", "evaluation.evaluate_every=20"};
-    QCOMPARE(eq_test::runEquilibria(QStringList{"compare", kFast, "--out", ref.path()} + options)
-                 .code, 0);
+    const QStringList options{
+        "--methods", "ours,uniform", "--seeds", "1",     "--samples",
+        "40",        "--jobs",       "1",       "--set", "evaluation.evaluate_every=20"};
+    QCOMPARE(
+        eq_test::runEquilibria(QStringList{"compare", kFast, "--out", ref.path()} + options).code,
+        0);
     QProcess p;
     p.start(kBinary, QStringList{"compare", kFast, "--out", dir.path()} + options);
     QVERIFY(p.waitForStarted());
@@ -338,12 +346,12 @@ class TestRunResume : public QObject {
   void aTrainedProjectContinuesItsDataset() {
     // 30 samples saved, then continued to 60: the same bits as 60 in one go
     QTemporaryDir first, second, ref;
-    QStringList a{"run", kFast, "--out", first.path(), "--seed", "7", "--samples", "30",
-                  "--set", "evaluation.evaluate_every=20"};
+    QStringList a{"run", kFast,       "--out", first.path(), "--seed",
+                  "7",   "--samples", "30",    "--set",      "evaluation.evaluate_every=20"};
     QCOMPARE(eq_test::runEquilibria(a).code, 0);
     QCOMPARE(eq_test::runEquilibria(runArgs(ref.path(), 7, false)).code, 0);
-    QStringList b{"run", first.path() + "/trained-project.json", "--out", second.path(),
-                  "--samples", "60"};
+    QStringList b{
+        "run", first.path() + "/trained-project.json", "--out", second.path(), "--samples", "60"};
     const eq_test::Result r = eq_test::runEquilibria(b);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY2(r.err.contains("continuing the 30 samples"), qPrintable(r.err));

@@ -184,8 +184,8 @@ class TestSweep : public QObject {
     QCOMPARE(sm.value("format").toString(), QString("equilibria-sweep-manifest"));
     QCOMPARE(sm.value("runs_with_manifest").toInt(), 8);
     QCOMPARE(sm.value("sweep").toObject().value("sha256").toString().toLatin1(),
-             QCryptographicHash::hash(readFile(clean_ + "/sweep.json"),
-                                      QCryptographicHash::Sha256).toHex());
+             QCryptographicHash::hash(readFile(clean_ + "/sweep.json"), QCryptographicHash::Sha256)
+                 .toHex());
     const QJsonArray sm_runs = sm.value("runs").toArray();
     QCOMPARE(sm_runs.size(), 8);
     for (const QJsonValue& v : sm_runs) {
@@ -193,8 +193,8 @@ class TestSweep : public QObject {
       const QString rd = clean_ + "/" + e.value("dir").toString();
       QCOMPARE(e.value("state").toString(), QString("done"));
       QCOMPARE(e.value("manifest_sha256").toString().toLatin1(),
-               QCryptographicHash::hash(readFile(rd + "/manifest.json"),
-                                        QCryptographicHash::Sha256).toHex());
+               QCryptographicHash::hash(readFile(rd + "/manifest.json"), QCryptographicHash::Sha256)
+                   .toHex());
       // the run's inputs and task state are not results: a re-run does not write them
       for (const QJsonValue& f : readJson(rd + "/manifest.json").value("files").toArray()) {
         const QString path = f.toObject().value("path").toString();
@@ -202,8 +202,8 @@ class TestSweep : public QObject {
       }
     }
     // verify re-runs a sweep's run from its manifest; the sweep's own manifest is not a run's
-    const QString run0_dir = clean_ + "/" + sweepRuns(clean_).at(0).toObject().value("dir")
-                                                 .toString();
+    const QString run0_dir =
+        clean_ + "/" + sweepRuns(clean_).at(0).toObject().value("dir").toString();
     r = eq_test::runEquilibria({"verify", run0_dir});
     QVERIFY2(r.code == 0 && r.out.contains("same bits"), qPrintable(r.out + r.err));
     r = eq_test::runEquilibria({"verify", clean_});

@@ -27,11 +27,12 @@ QByteArray sha256(const QByteArray& bytes) {
 }
 
 // a short run of the fast arm: 30 samples, no circle, a short stiffness run
-const QStringList kRun{"run",   EQ_PROJECTS_DIR "/human-arm-fast.json",
-                       "--samples", "30", "--seed", "3",
-                       "--set", "evaluation.circle_enabled=false",
-                       "--set", "evaluation.stiffness.projections=3",
-                       "--set", "evaluation.stiffness.measure_at=0,3"};
+const QStringList kRun{"run",       EQ_PROJECTS_DIR "/human-arm-fast.json",
+                       "--samples", "30",
+                       "--seed",    "3",
+                       "--set",     "evaluation.circle_enabled=false",
+                       "--set",     "evaluation.stiffness.projections=3",
+                       "--set",     "evaluation.stiffness.measure_at=0,3"};
 
 }  // namespace
 
@@ -48,7 +49,8 @@ class TestVerify : public QObject {
     QVERIFY(!m.value("program").toObject().value("git_commit").toString().isEmpty());
     QVERIFY(!m.value("program").toObject().value("flags").toString().isEmpty());
     const QString kernels = m.value("machine").toObject().value("training_kernels").toString();
-    QVERIFY2(kernels == "avx512" || kernels == "portable" || kernels == "avx2", qPrintable(kernels));
+    QVERIFY2(kernels == "avx512" || kernels == "portable" || kernels == "avx2",
+             qPrintable(kernels));
     // the project file's hash is the SHA-256 of its bytes (independent computation here)
     QFile project(EQ_PROJECTS_DIR "/human-arm-fast.json");
     QVERIFY(project.open(QIODevice::ReadOnly));
@@ -106,7 +108,8 @@ class TestVerify : public QObject {
     QJsonArray files = m.value("files").toArray();
     for (int i = 0; i < files.size(); ++i) {
       QJsonObject e = files[i].toObject();
-      if (e.value("path") == "dataset.csv") e.insert("sha256", QString::fromLatin1(sha256(changed)));
+      if (e.value("path") == "dataset.csv")
+        e.insert("sha256", QString::fromLatin1(sha256(changed)));
       files[i] = e;
     }
     m.insert("files", files);

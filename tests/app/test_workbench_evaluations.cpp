@@ -50,8 +50,8 @@ QStringList historyRows(MainWindow& w) {
 bool babble(MainWindow& w, int n) {
   int steps = 0;
   bool idle = false;
-  QMetaObject::Connection a = QObject::connect(w.session()->worker(), &SessionWorker::stepDone,
-                                               &w, [&](const StepSnapshot&) { ++steps; });
+  QMetaObject::Connection a = QObject::connect(w.session()->worker(), &SessionWorker::stepDone, &w,
+                                               [&](const StepSnapshot&) { ++steps; });
   QMetaObject::Connection b = QObject::connect(
       w.session()->worker(), &SessionWorker::statusChanged, &w,
       [&](const RunStatus& s) { idle = steps >= n && s.activity == RunStatus::Activity::Idle; });
@@ -118,7 +118,9 @@ class TestWorkbenchEvaluations : public QObject {
     }
     QVERIFY2(seen.size() >= 5 && on_path == int(seen.size()) && distinct >= 3,
              qPrintable(QString("%1 frames seen, %2 on the path, %3 moves")
-                            .arg(seen.size()).arg(on_path).arg(distinct)));
+                            .arg(seen.size())
+                            .arg(on_path)
+                            .arg(distinct)));
     QCOMPARE(w.armView()->pathPointsShown(), int(circle.hand_m.size()));
     QStringList rows = historyRows(w);
     QVERIFY2(rows.last().contains("|circle|mean distance from the circle " +
@@ -186,14 +188,16 @@ class TestWorkbenchEvaluations : public QObject {
     QVERIFY(phases.size() >= 2);
     QStringList errors;  // the figures, for the log: measured (true) per phase
     for (const ReachPhase& p : phases)
-      errors << QString("%1 (%2)").arg(1e3 * p.error_m, 0, 'f', 2)
+      errors << QString("%1 (%2)")
+                    .arg(1e3 * p.error_m, 0, 'f', 2)
                     .arg(1e3 * p.true_error_m, 0, 'f', 2);
     qInfo("robot reach, error per phase in mm, measured (true): %s", qPrintable(errors.join(", ")));
     for (const ReachPhase& p : phases) {
       // from rest, as the model learnt and the grid is evaluated (evaluation.grid_from_rest)
       QVERIFY(p.from_rest && !p.frames.empty());
       QVERIFY2((p.frames.front().hand_m - session.rest.hand_m).norm() < 1e-6,
-               qPrintable(QString("phase %1 starts %2 mm from rest").arg(p.index)
+               qPrintable(QString("phase %1 starts %2 mm from rest")
+                              .arg(p.index)
                               .arg(1e3 * (p.frames.front().hand_m - session.rest.hand_m).norm())));
       // the measured error is the true one plus the sensor's noise; the true one is the hand's
       QVERIFY(p.true_error_m >= 0);
@@ -212,8 +216,9 @@ class TestWorkbenchEvaluations : public QObject {
     view.resize(360, 300);
     view.show();
     QVERIFY(QTest::qWaitForWindowExposed(&view));
-    const std::string note = "hand drift 3.85 mm with feedback, 17.30 mm without; stiffness "
-                             "24 / 229 N/m at 0 projections, 92 / 514 at 200";
+    const std::string note =
+        "hand drift 3.85 mm with feedback, 17.30 mm without; stiffness "
+        "24 / 229 N/m at 0 projections, 92 / 514 at 200";
     view.setHistory({{151, "circle", 0, 0, 0, "mean distance from the circle 6.01 mm"},
                      {151, "stiffness", 0, 0, 0, note}});
     QTest::qWait(50);
@@ -224,8 +229,10 @@ class TestWorkbenchEvaluations : public QObject {
       const QRect text = metrics.boundingRect(QRect(0, 0, cell.width() - 8, 100000),
                                               Qt::TextWordWrap, index.data().toString());
       QVERIFY2(cell.height() >= text.height(),
-               qPrintable(QString("row %1: %2 px high, its text needs %3").arg(row)
-                              .arg(cell.height()).arg(text.height())));
+               qPrintable(QString("row %1: %2 px high, its text needs %3")
+                              .arg(row)
+                              .arg(cell.height())
+                              .arg(text.height())));
     }
     QVERIFY(view.visualRect(view.model()->index(1, 2)).height() > 2 * metrics.height());
   }
@@ -249,8 +256,10 @@ class TestWorkbenchEvaluations : public QObject {
       QHelpEvent help(QEvent::ToolTip, QPoint(5, 5), c->mapToGlobal(QPoint(5, 5)));
       QApplication::sendEvent(c, &help);
       if (!Qt::mightBeRichText(QToolTip::text()))
-        one_line << QString("%1 (%2 px): %3").arg(c->metaObject()->className())
-                        .arg(metrics.horizontalAdvance(tip)).arg(QToolTip::text());
+        one_line << QString("%1 (%2 px): %3")
+                        .arg(c->metaObject()->className())
+                        .arg(metrics.horizontalAdvance(tip))
+                        .arg(QToolTip::text());
       QToolTip::hideText();
     }
     QVERIFY(long_tips >= 3);  // the panels have several (the table of u, the history)

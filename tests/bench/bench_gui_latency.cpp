@@ -27,9 +27,12 @@ int main(int argc, char** argv) {
   double seconds = 20;
   const QStringList args = app.arguments();
   for (int i = 1; i < args.size(); ++i) {
-    if (args[i] == "--seconds" && i + 1 < args.size()) seconds = args[++i].toDouble();
-    else if (args[i] == "--json" && i + 1 < args.size()) json = args[++i];
-    else project = args[i];
+    if (args[i] == "--seconds" && i + 1 < args.size())
+      seconds = args[++i].toDouble();
+    else if (args[i] == "--json" && i + 1 < args.size())
+      json = args[++i];
+    else
+      project = args[i];
   }
 
   eq::MainWindow window;
@@ -73,20 +76,29 @@ int main(int argc, char** argv) {
 
   std::sort(late_ms.begin(), late_ms.end());
   auto pct = [&](double p) {
-    return late_ms.empty() ? 0.0 : late_ms[std::min(late_ms.size() - 1, size_t(p / 100 * late_ms.size()))];
+    return late_ms.empty()
+               ? 0.0
+               : late_ms[std::min(late_ms.size() - 1, size_t(p / 100 * late_ms.size()))];
   };
   const double p99 = pct(99);
   std::printf("GUI event-loop latency while babbling (%s, %.0f s, %d babbling steps, %d resets)\n",
               qPrintable(project), seconds, steps, runs);
-  std::printf("  timer lateness over %zu ticks of 10 ms: median %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms\n",
-              late_ms.size(), pct(50), pct(90), p99, late_ms.empty() ? 0.0 : late_ms.back());
+  std::printf(
+      "  timer lateness over %zu ticks of 10 ms: median %.2f ms, p90 %.2f ms, p99 %.2f ms, max "
+      "%.2f ms\n",
+      late_ms.size(), pct(50), pct(90), p99, late_ms.empty() ? 0.0 : late_ms.back());
   std::printf("  target: p99 < 50 ms -> %s\n", p99 < 50 ? "ok" : "FAILED");
   if (!json.isEmpty()) {
     QFile f(json);
     if (f.open(QIODevice::WriteOnly))
-      f.write(QJsonDocument(QJsonObject{{"benchmark", "gui_latency"}, {"project", project},
-                                        {"seconds", seconds}, {"steps", steps}, {"ticks", int(late_ms.size())},
-                                        {"median_ms", pct(50)}, {"p90_ms", pct(90)}, {"p99_ms", p99},
+      f.write(QJsonDocument(QJsonObject{{"benchmark", "gui_latency"},
+                                        {"project", project},
+                                        {"seconds", seconds},
+                                        {"steps", steps},
+                                        {"ticks", int(late_ms.size())},
+                                        {"median_ms", pct(50)},
+                                        {"p90_ms", pct(90)},
+                                        {"p99_ms", p99},
                                         {"max_ms", late_ms.empty() ? 0.0 : late_ms.back()}})
                   .toJson());
   }

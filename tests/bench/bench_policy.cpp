@@ -170,8 +170,8 @@ int main(int argc, char** argv) try {
       "median %.0f mean %.1f, success %.1f%% (constraint met %.1f%%), phi %.1f us, "
       "phi+J %.1f us, 1200 solves %.2f s\n",
       a.net.c_str(), a.targets, a.repeats, med_ms, 1e3 * percentile(times_s, 90),
-      1e3 * percentile(times_s, 99), median(evals),
-      mean(evals), 100.0 * success_rate, 100.0 * met / a.targets, us_phi, us_jac, 1.2 * med_ms);
+      1e3 * percentile(times_s, 99), median(evals), mean(evals), 100.0 * success_rate,
+      100.0 * met / a.targets, us_phi, us_jac, 1.2 * med_ms);
   std::ostringstream json;
   json.precision(6);
   json << "{\n  \"bench\": \"bench_policy\", \"net\": \"" << a.net

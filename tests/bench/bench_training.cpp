@@ -44,20 +44,35 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument("missing value after " + k);
       return argv[++i];
     };
-    if (k == "--mode") a.mode = next();
-    else if (k == "--opt") a.opt = next();
-    else if (k == "--json") a.json = next();
-    else if (k == "--n") a.n = std::stoi(next());
-    else if (k == "--n-max") a.n_max = std::stoi(next());
-    else if (k == "--repeats") a.repeats = std::stoi(next());
-    else if (k == "--incremental-repeats") a.incremental_repeats = std::stoi(next());
-    else if (k == "--epochs") a.epochs = std::stoi(next());
-    else if (k == "--batch") a.batch = std::stoi(next());
-    else if (k == "--time-limit") a.time_limit_s = std::stod(next());
-    else if (k == "--seed") a.seed = std::stoull(next());
-    else if (k == "--threads") a.threads = std::stoi(next());
-    else if (k == "--kernels") a.kernels = next();
-    else throw std::invalid_argument("unknown option " + k + " (see the header of bench_training.cpp)");
+    if (k == "--mode")
+      a.mode = next();
+    else if (k == "--opt")
+      a.opt = next();
+    else if (k == "--json")
+      a.json = next();
+    else if (k == "--n")
+      a.n = std::stoi(next());
+    else if (k == "--n-max")
+      a.n_max = std::stoi(next());
+    else if (k == "--repeats")
+      a.repeats = std::stoi(next());
+    else if (k == "--incremental-repeats")
+      a.incremental_repeats = std::stoi(next());
+    else if (k == "--epochs")
+      a.epochs = std::stoi(next());
+    else if (k == "--batch")
+      a.batch = std::stoi(next());
+    else if (k == "--time-limit")
+      a.time_limit_s = std::stod(next());
+    else if (k == "--seed")
+      a.seed = std::stoull(next());
+    else if (k == "--threads")
+      a.threads = std::stoi(next());
+    else if (k == "--kernels")
+      a.kernels = next();
+    else
+      throw std::invalid_argument("unknown option " + k +
+                                  " (see the header of bench_training.cpp)");
   }
   if (a.mode != "single" && a.mode != "incremental" && a.mode != "both" && a.mode != "kernels")
     throw std::invalid_argument("--mode must be single, incremental, both or kernels");
@@ -87,9 +102,9 @@ void makeData(int n, std::uint64_t seed, Eigen::MatrixXd& u, Eigen::MatrixXd& x)
 }
 
 eq::ForwardModel makeModel(std::uint64_t seed) {
-  const eq::Normalisation norm = eq::normalisationFromBounds(
-      Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6), Eigen::Vector2d(-0.65, -0.65),
-      Eigen::Vector2d(0.65, 0.65));
+  const eq::Normalisation norm =
+      eq::normalisationFromBounds(Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6),
+                                  Eigen::Vector2d(-0.65, -0.65), Eigen::Vector2d(0.65, 0.65));
   return eq::ForwardModel(6, 2, eq::MlpConfig{}, norm, seed);
 }
 
@@ -129,7 +144,9 @@ std::string list(const std::vector<double>& v) {
   return "[" + o.str() + "]";
 }
 
-long long stepsFor(long long n, int epochs, int batch) { return epochs * ((n + batch - 1) / batch); }
+long long stepsFor(long long n, int epochs, int batch) {
+  return epochs * ((n + batch - 1) / batch);
+}
 
 }  // namespace
 
@@ -170,15 +187,16 @@ std::string compareKernels(const Args& a, const eq::TrainConfig& base, double fl
     bool same = result[v].W.size() == result[0].W.size();
     for (std::size_t l = 0; same && l < result[v].W.size(); ++l)
       same = result[v].W[l] == result[0].W[l] && result[v].b[l] == result[0].b[l];
-    std::printf("  %-8s %d thread%s: %.4f s (%.1f us/step, %.1f GFLOP/s), speed x%.2f, weights %s\n",
-                variants[v].kernels.c_str(), variants[v].threads, variants[v].threads > 1 ? "s" : " ",
-                t, 1e6 * t / steps, a.n * double(a.epochs) * flop_se / t / 1e9, ref / t,
-                same ? "same bits" : "DIFFERENT");
-    json << (v ? ", " : "") << "{\"kernels\": \"" << variants[v].kernels << "\", \"threads\": "
-         << variants[v].threads << ", \"times_s\": " << list(variants[v].times)
-         << ", \"median_s\": " << t << ", \"us_per_step\": " << 1e6 * t / steps
-         << ", \"speed_relative\": " << ref / t << ", \"same_bits\": " << (same ? "true" : "false")
-         << "}";
+    std::printf(
+        "  %-8s %d thread%s: %.4f s (%.1f us/step, %.1f GFLOP/s), speed x%.2f, weights %s\n",
+        variants[v].kernels.c_str(), variants[v].threads, variants[v].threads > 1 ? "s" : " ", t,
+        1e6 * t / steps, a.n * double(a.epochs) * flop_se / t / 1e9, ref / t,
+        same ? "same bits" : "DIFFERENT");
+    json << (v ? ", " : "") << "{\"kernels\": \"" << variants[v].kernels
+         << "\", \"threads\": " << variants[v].threads
+         << ", \"times_s\": " << list(variants[v].times) << ", \"median_s\": " << t
+         << ", \"us_per_step\": " << 1e6 * t / steps << ", \"speed_relative\": " << ref / t
+         << ", \"same_bits\": " << (same ? "true" : "false") << "}";
   }
   json << "]";
   return json.str();
@@ -191,13 +209,16 @@ int main(int argc, char** argv) try {
   const double flop_se = 6.0 * static_cast<double>(makeModel(a.seed).forwardMacsPerSample());
   std::ostringstream json;
   json.precision(6);
-  json << "{\n  \"bench\": \"bench_training\", \"opt\": \"" << a.opt << "\", \"epochs\": " << a.epochs
-       << ", \"batch\": " << a.batch << ", \"threads\": " << a.threads << ", \"kernels\": \""
+  json << "{\n  \"bench\": \"bench_training\", \"opt\": \"" << a.opt
+       << "\", \"epochs\": " << a.epochs << ", \"batch\": " << a.batch
+       << ", \"threads\": " << a.threads << ", \"kernels\": \""
        << eq::ForwardModel::trainingKernels() << "\", \"flops_per_sample_epoch\": " << flop_se
        << ", \"loadavg_start\": \"" << loadavg() << "\"";
-  std::printf("bench_training: 6-300-300-2 ReLU, opt=%s, batch %d, %d epochs, %.0f FLOP/sample-epoch,"
-              " %s kernels, %d thread(s) (load %s)\n", a.opt.c_str(), a.batch, a.epochs, flop_se,
-              eq::ForwardModel::trainingKernels(), a.threads, loadavg().c_str());
+  std::printf(
+      "bench_training: 6-300-300-2 ReLU, opt=%s, batch %d, %d epochs, %.0f FLOP/sample-epoch,"
+      " %s kernels, %d thread(s) (load %s)\n",
+      a.opt.c_str(), a.batch, a.epochs, flop_se, eq::ForwardModel::trainingKernels(), a.threads,
+      loadavg().c_str());
 
   if (a.mode == "kernels") json << compareKernels(a, cfg, flop_se);
   if (a.mode == "single" || a.mode == "both") {
@@ -224,11 +245,12 @@ int main(int argc, char** argv) try {
     const double t = median(times);
     const double se = static_cast<double>(a.n) * a.epochs;
     const long long steps = stepsFor(a.n, a.epochs, a.batch);
-    std::printf("[single] N=%d: median %.4f s over %d (min %.4f, max %.4f), %.0f sample-epochs/s,"
-                " %.1f us/step, %.1f GFLOP/s, final loss %.3e, train RMSE %.2f mm, cpu/wall %.2f\n",
-                a.n, t, a.repeats, *std::min_element(times.begin(), times.end()),
-                *std::max_element(times.begin(), times.end()), se / t, 1e6 * t / steps,
-                se * flop_se / t / 1e9, loss, rmse_mm, median(cpu_ratio));
+    std::printf(
+        "[single] N=%d: median %.4f s over %d (min %.4f, max %.4f), %.0f sample-epochs/s,"
+        " %.1f us/step, %.1f GFLOP/s, final loss %.3e, train RMSE %.2f mm, cpu/wall %.2f\n",
+        a.n, t, a.repeats, *std::min_element(times.begin(), times.end()),
+        *std::max_element(times.begin(), times.end()), se / t, 1e6 * t / steps,
+        se * flop_se / t / 1e9, loss, rmse_mm, median(cpu_ratio));
     // inference cost for the policy solver: phi(u) and phi(u) with its Jacobian (float64)
     eq::ForwardModel model = makeModel(a.seed);
     model.train(u, x, cfg, rng);
@@ -243,8 +265,8 @@ int main(int argc, char** argv) try {
     }
     std::printf("[evaluate] phi %.1f us, phi + Jacobian %.1f us (float64; checksum %.3f)\n",
                 1e6 * t_phi, 1e6 * t_jac, sink);
-    json << ",\n  \"evaluate\": {\"phi_us\": " << 1e6 * t_phi << ", \"phi_jacobian_us\": "
-         << 1e6 * t_jac << "}";
+    json << ",\n  \"evaluate\": {\"phi_us\": " << 1e6 * t_phi
+         << ", \"phi_jacobian_us\": " << 1e6 * t_jac << "}";
     json << ",\n  \"single\": {\"n\": " << a.n << ", \"times_s\": " << list(times)
          << ", \"median_s\": " << t << ", \"sample_epochs_per_s\": " << se / t
          << ", \"us_per_step\": " << 1e6 * t / steps << ", \"gflops\": " << se * flop_se / t / 1e9
@@ -283,10 +305,11 @@ int main(int argc, char** argv) try {
       gflops.push_back(se * flop_se / total / 1e9);
       us_step.push_back(1e6 * total / steps);
       cpu_ratio.push_back(cpu / total);
-      std::printf("[incremental] run %d: n=1..%d in %.2f s, %.0f sample-epochs/s, %.1f GFLOP/s,"
-                  " %.1f us/step, cpu/wall %.2f, RMSE %.2f mm; -> N=1200 by n^2 law: %.1f s\n",
-                  r + 1, reached, total, se / total, gflops.back(), us_step.back(), cpu / total,
-                  rmse_mm, extrapolated);
+      std::printf(
+          "[incremental] run %d: n=1..%d in %.2f s, %.0f sample-epochs/s, %.1f GFLOP/s,"
+          " %.1f us/step, cpu/wall %.2f, RMSE %.2f mm; -> N=1200 by n^2 law: %.1f s\n",
+          r + 1, reached, total, se / total, gflops.back(), us_step.back(), cpu / total, rmse_mm,
+          extrapolated);
     }
     std::printf("[incremental] median total %.2f s, %.1f GFLOP/s, %.1f us/step (N=%d)\n",
                 median(totals), median(gflops), median(us_step), reached);
@@ -294,8 +317,7 @@ int main(int argc, char** argv) try {
          << ", \"totals_s\": " << list(totals) << ", \"median_s\": " << median(totals)
          << ", \"gflops\": " << median(gflops) << ", \"us_per_step\": " << median(us_step)
          << ", \"extrapolated_1200_s\": " << extrapolated << ", \"final_rmse_mm\": " << rmse_mm
-         << ", \"cpu_over_wall\": " << median(cpu_ratio)
-         << "}";
+         << ", \"cpu_over_wall\": " << median(cpu_ratio) << "}";
   }
   json << ",\n  \"loadavg_end\": \"" << loadavg() << "\"\n}\n";
   std::ofstream(a.json) << json.str();

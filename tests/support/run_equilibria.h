@@ -15,8 +15,9 @@ struct Result {
 
 /// `equilibria ARGS` in `env` (default: this process's), waiting at most `timeout_ms`. A run
 /// that does not finish in time is killed and reported with code -1.
-inline Result runEquilibria(const QStringList& args, int timeout_ms = 300000,
-                            const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
+inline Result runEquilibria(
+    const QStringList& args, int timeout_ms = 300000,
+    const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
   QProcess p;
   p.setProcessEnvironment(env);
   p.start(EQ_BINARY_DIR "/app/equilibria", args);

@@ -70,7 +70,8 @@ class TestArmView : public QObject {
     }
     QTest::mouseRelease(&view, Qt::LeftButton, Qt::NoModifier, view.toScreen({0.5, 0.0}).toPoint());
     QCOMPARE(clicked.count(), 1);
-    QVERIFY2(dragged.count() >= 8 && dragged.count() <= 10, qPrintable(QString::number(dragged.count())));
+    QVERIFY2(dragged.count() >= 8 && dragged.count() <= 10,
+             qPrintable(QString::number(dragged.count())));
     double last_x = 0.40;
     for (const QList<QVariant>& d : dragged) {
       const double x = d[0].toPointF().x();
@@ -99,7 +100,8 @@ class TestArmView : public QObject {
     const QImage image = view.grab().toImage();
     QCOMPARE(image.size(), QSize(500, 400));
     // the active muscle is drawn in red-ish
-    const QPointF mid = view.toScreen(0.5 * (u0.muscles[0].points_m[0] + u0.muscles[0].points_m[1]));
+    const QPointF mid =
+        view.toScreen(0.5 * (u0.muscles[0].points_m[0] + u0.muscles[0].points_m[1]));
     const QColor c = image.pixelColor(mid.toPoint());
     QVERIFY2(c.red() > c.blue(), qPrintable(c.name()));
   }
@@ -180,7 +182,6 @@ class TestArmView : public QObject {
     QVERIFY(view.hint().isEmpty());
   }
 };
-
 
 QTEST_MAIN(TestArmView)
 #include "test_arm_view.moc"

@@ -127,6 +127,5 @@ class TestCocontractionPanel : public QObject {
   }
 };
 
-
 QTEST_MAIN(TestCocontractionPanel)
 #include "test_cocontraction_panel.moc"

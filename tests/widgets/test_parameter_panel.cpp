@@ -54,12 +54,30 @@ class TestParameterPanel : public QObject {
     QTest::addColumn<QString>("text");
     QTest::addColumn<QString>("previous");
     QTest::addColumn<QString>("message");
-    QTest::newRow("negative lambda") << "policy.lambda" << "-1" << "1" << "allowed range [0, 1000000]";
-    QTest::newRow("sigma above 1") << "babbling.noise.sigma1" << "2" << "0.0666667" << "allowed range [0, 1]";
-    QTest::newRow("not a number") << "model.training.learning_rate" << "fast" << "0.003" << "not a number";
-    QTest::newRow("u0 too short") << "policy.u0" << "0.1, 0.2" << "0.23, 0.1, 0.1, 0.1, 0.2, 0.1" << "expected 6";
-    QTest::newRow("n1 after n2") << "babbling.noise.schedule_full_until" << "500" << "40" << "schedule_zero_at";
-    QTest::newRow("zero batch") << "model.training.batch_size" << "0" << "32" << "allowed range [1, 1000000]";
+    QTest::newRow("negative lambda") << "policy.lambda"
+                                     << "-1"
+                                     << "1"
+                                     << "allowed range [0, 1000000]";
+    QTest::newRow("sigma above 1") << "babbling.noise.sigma1"
+                                   << "2"
+                                   << "0.0666667"
+                                   << "allowed range [0, 1]";
+    QTest::newRow("not a number") << "model.training.learning_rate"
+                                  << "fast"
+                                  << "0.003"
+                                  << "not a number";
+    QTest::newRow("u0 too short") << "policy.u0"
+                                  << "0.1, 0.2"
+                                  << "0.23, 0.1, 0.1, 0.1, 0.2, 0.1"
+                                  << "expected 6";
+    QTest::newRow("n1 after n2") << "babbling.noise.schedule_full_until"
+                                 << "500"
+                                 << "40"
+                                 << "schedule_zero_at";
+    QTest::newRow("zero batch") << "model.training.batch_size"
+                                << "0"
+                                << "32"
+                                << "allowed range [1, 1000000]";
   }
   void invalidValueIsRefusedAndThePreviousValueKept() {
     QFETCH(QString, key);

@@ -52,9 +52,11 @@ class TestPlots : public QObject {
   void everyPlotExportsPngPdfAndCsv() {
     QTemporaryDir dir;
     WorkspacePlot ws;
-    ws.setSession({{0.5, 0.0}, {0.51, 0.0}}, {{0.52, 0.01}}, {0.5, 0.0}, {sample(0.2, 0.1, 0.5, 0.0, true)});
+    ws.setSession({{0.5, 0.0}, {0.51, 0.0}}, {{0.52, 0.01}}, {0.5, 0.0},
+                  {sample(0.2, 0.1, 0.5, 0.0, true)});
     ErrorCurvePlot err;
-    err.setHistory({{50, "evaluation", 12.0, 3.0, 0.12, ""}, {100, "setting", 0, 0, 0, "lambda"},
+    err.setHistory({{50, "evaluation", 12.0, 3.0, 0.12, ""},
+                    {100, "setting", 0, 0, 0, "lambda"},
                     {100, "evaluation", 5.0, 2.0, 0.13, ""}});
     QCOMPARE(err.pointCount(), 2);
     StimulationHistogram hist;
@@ -127,9 +129,11 @@ class TestPlots : public QObject {
     QTest::qWait(200);
     const QCPRange x = plot.xAxis->range(), y = plot.yAxis->range();
     for (const Eigen::Vector2d& t : star)
-      QVERIFY2(x.contains(t.x()) && y.contains(t.y()), qPrintable(QString("%1, %2").arg(t.x()).arg(t.y())));
+      QVERIFY2(x.contains(t.x()) && y.contains(t.y()),
+               qPrintable(QString("%1, %2").arg(t.x()).arg(t.y())));
     QVERIFY(x.contains(0.55) && y.contains(0.02));
-    const double ratio = (plot.axisRect()->width() / x.size()) / (plot.axisRect()->height() / y.size());
+    const double ratio =
+        (plot.axisRect()->width() / x.size()) / (plot.axisRect()->height() / y.size());
     QVERIFY2(std::abs(ratio - 1) < 0.02, qPrintable(QString::number(ratio)));
   }
 
@@ -148,7 +152,8 @@ class TestPlots : public QObject {
     plot.plotLayout()->update(QCPLayoutElement::upMargins);
     plot.plotLayout()->update(QCPLayoutElement::upLayout);
     const QCPRange x = plot.xAxis->range(), y = plot.yAxis->range();
-    const double ratio = (plot.axisRect()->width() / x.size()) / (plot.axisRect()->height() / y.size());
+    const double ratio =
+        (plot.axisRect()->width() / x.size()) / (plot.axisRect()->height() / y.size());
     QVERIFY2(std::abs(ratio - 1) < 0.02, qPrintable(QString::number(ratio)));
     plot.setViewport(plot.rect());
     plot.restoreAfterExport();
@@ -174,18 +179,21 @@ class TestPlots : public QObject {
     QVERIFY2(std::abs(ratio - 1) < 0.02, qPrintable(QString::number(ratio)));
     // room for five-digit labels: at least 45 pixels per tick
     const int ticks = plot.xAxis->tickVectorLabels().size();
-    QVERIFY2(ticks >= 2 && ticks <= plot.axisRect()->width() / 45, qPrintable(QString::number(ticks)));
+    QVERIFY2(ticks >= 2 && ticks <= plot.axisRect()->width() / 45,
+             qPrintable(QString::number(ticks)));
     QVERIFY(!plot.grab().isNull());
     QString shown;
     for (int i = 0; i < plot.plotLayout()->elementCount(); ++i)
-      if (auto* t = qobject_cast<QCPTextElement*>(plot.plotLayout()->elementAt(i))) shown += t->text();
+      if (auto* t = qobject_cast<QCPTextElement*>(plot.plotLayout()->elementAt(i)))
+        shown += t->text();
     QVERIFY2(shown.contains("axis 0°") && !shown.contains("-0"), qPrintable(shown));
     // no stiffness: the reason in its place, not the old numbers
     plot.setCurrent({}, "No stiffness shown: the arm did not settle at this target.");
     QVERIFY(!plot.hasCurrent());
     shown.clear();
     for (int i = 0; i < plot.plotLayout()->elementCount(); ++i)
-      if (auto* t = qobject_cast<QCPTextElement*>(plot.plotLayout()->elementAt(i))) shown += t->text();
+      if (auto* t = qobject_cast<QCPTextElement*>(plot.plotLayout()->elementAt(i)))
+        shown += t->text();
     QVERIFY2(shown.contains("did not settle") && !shown.contains("N/m"), qPrintable(shown));
   }
 
@@ -202,11 +210,13 @@ class TestPlots : public QObject {
     // they only ever grow, to all three (how many a poll sees in between depends on the load)
     int last = 0;
     bool shrank = false;
-    QVERIFY(QTest::qWaitFor([&] {
-      shrank = shrank || plot.referenceCount() < last;
-      last = plot.referenceCount();
-      return played.count() == 1;
-    }, 10000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          shrank = shrank || plot.referenceCount() < last;
+          last = plot.referenceCount();
+          return played.count() == 1;
+        },
+        10000));
     QVERIFY(!shrank);
     QCOMPARE(plot.referenceCount(), 3);
   }
@@ -234,7 +244,8 @@ class TestPlots : public QObject {
         if (a->text().contains("PDF")) a->trigger();
       menu->close();
     });
-    QContextMenuEvent event(QContextMenuEvent::Mouse, QPoint(50, 50), bars.mapToGlobal(QPoint(50, 50)));
+    QContextMenuEvent event(QContextMenuEvent::Mouse, QPoint(50, 50),
+                            bars.mapToGlobal(QPoint(50, 50)));
     QApplication::sendEvent(&bars, &event);
     QCOMPARE(exported.count(), 1);
     QCOMPARE(exported[0][0].toString(), QString("pdf"));

@@ -167,8 +167,8 @@ class TestRng : public QObject {
   void namedStreamsAreDistinctAndPinned() {
     using eq::RandomStream;
     const RandomStream all[] = {RandomStream::kNetworkWeights, RandomStream::kExplorationNoise,
-                                RandomStream::kTraining, RandomStream::kGridEvaluation,
-                                RandomStream::kInverseModel, RandomStream::kUniformBabbling,
+                                RandomStream::kTraining,       RandomStream::kGridEvaluation,
+                                RandomStream::kInverseModel,   RandomStream::kUniformBabbling,
                                 RandomStream::kSettleBenchmark};
     std::set<std::uint64_t> seeds;
     for (RandomStream s : all) seeds.insert(eq::Rng::deriveSeed(1, s));

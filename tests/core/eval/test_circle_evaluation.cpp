@@ -36,16 +36,19 @@ class TestCircleEvaluation : public QObject {
     settle.hold_time_s = 0.01;
     settle.timeout_s = 30.0;
     settle.polish_static = false;
-    const CircleEvaluation c = evaluateCircle(plant, exact, center, radius_m, 50, duration_s, settle, 0.001);
+    const CircleEvaluation c =
+        evaluateCircle(plant, exact, center, radius_m, 50, duration_s, settle, 0.001);
     QVERIFY2(c.ok, c.message.c_str());
     QCOMPARE(int(c.targets.size()), 50);
     QCOMPARE(int(c.static_hand_m.size()), 50);
     // the quasi-static reference reaches every target (exact policy, settled to 1e-6 m/s)
-    QVERIFY2(c.static_target_error_mm < 1e-3, qPrintable(QString::number(c.static_target_error_mm)));
+    QVERIFY2(c.static_target_error_mm < 1e-3,
+             qPrintable(QString::number(c.static_target_error_mm)));
     QVERIFY(c.static_path_error_mm < 1e-3);
     // after the start transient (6 tau), the hand circles at radius r |H(i w)|
     const double w = 2.0 * M_PI / duration_s;
-    const double expected_mm = 1e3 * radius_m * (1.0 - 1.0 / std::sqrt(1.0 + w * w * tau_s * tau_s));
+    const double expected_mm =
+        1e3 * radius_m * (1.0 - 1.0 / std::sqrt(1.0 + w * w * tau_s * tau_s));
     double sum = 0.0;
     int n = 0;
     for (size_t k = 0; k < c.hand_m.size(); ++k) {
@@ -58,7 +61,8 @@ class TestCircleEvaluation : public QObject {
     qInfo("lag path error %.3f mm, first-order analytic %.3f mm", measured_mm, expected_mm);
     QVERIFY2(std::abs(measured_mm - expected_mm) < 0.03 * expected_mm,
              qPrintable(QString("lag path error %1 mm, first-order analytic %2 mm")
-                            .arg(measured_mm).arg(expected_mm)));
+                            .arg(measured_mm)
+                            .arg(expected_mm)));
     // the whole-path mean includes the start, where the hand leaves the circle: smaller
     QVERIFY(c.mean_path_error_mm < measured_mm);
     QVERIFY(c.mean_path_error_mm > 0.5 * expected_mm);
@@ -79,7 +83,8 @@ class TestCircleEvaluation : public QObject {
     settle.speed_threshold_m_per_s = 1e-6;
     settle.hold_time_s = 0.01;
     settle.polish_static = false;
-    const CircleEvaluation c = evaluateCircle(plant, exact, {0.5, 0.0}, 0.05, 50, 5.0, settle, 0.001);
+    const CircleEvaluation c =
+        evaluateCircle(plant, exact, {0.5, 0.0}, 0.05, 50, 5.0, settle, 0.001);
     QVERIFY(c.ok);
     // the hand jumps between the 50 vertices: chords of the circle, no radial error at the
     // vertices, and the target error is zero

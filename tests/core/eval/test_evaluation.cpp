@@ -42,9 +42,10 @@ class TestEvaluation : public QObject {
 
  private slots:
   void theSummaryCountsAsThePaperReports() {
-    std::vector<ReachResult> reaches{
-        reachOf(1.0, true, Eigen::Vector2d(0.2, 0.4)), reachOf(2.0, true, Eigen::Vector2d(0.0, 0.6)),
-        reachOf(6.0, true, Eigen::Vector2d(0.5, 0.5)), reachOf(50.0, false, Eigen::Vector2d(1, 1))};
+    std::vector<ReachResult> reaches{reachOf(1.0, true, Eigen::Vector2d(0.2, 0.4)),
+                                     reachOf(2.0, true, Eigen::Vector2d(0.0, 0.6)),
+                                     reachOf(6.0, true, Eigen::Vector2d(0.5, 0.5)),
+                                     reachOf(50.0, false, Eigen::Vector2d(1, 1))};
     const ReachSummary s = summariseReaches(reaches);
     QCOMPARE(s.count, 4);
     QCOMPARE(s.failed, 1);  // not settled: out of the errors and the stimulation
@@ -86,7 +87,8 @@ class TestEvaluation : public QObject {
     std::sort(wanted.begin(), wanted.end());
     QVERIFY(reached == wanted);
     const GridEvaluation again = evaluateGrid(plant, pi, targets, settle, false, 11);
-    for (size_t i = 0; i < g.reaches.size(); ++i) QCOMPARE(again.reaches[i].x_ref, g.reaches[i].x_ref);
+    for (size_t i = 0; i < g.reaches.size(); ++i)
+      QCOMPARE(again.reaches[i].x_ref, g.reaches[i].x_ref);
   }
 
   void anExactJacobianCoContractsWithoutMovingTheHand() {

@@ -71,8 +71,8 @@ class TestTracking : public QObject {
     const double tau_s = 0.3;
     LagPlant plant(diagonal2(0.2), Eigen::Vector2d(0.4, -0.1), tau_s);
     const LinearMap exact(diagonal2(0.2), Eigen::Vector2d(0.4, -0.1));
-    const StepResponse s = measureStepResponse(plant, exact, policyFor(2), {0.5, 0.0},
-                                               fineSettle());
+    const StepResponse s =
+        measureStepResponse(plant, exact, policyFor(2), {0.5, 0.0}, fineSettle());
     QVERIFY2(s.ok, s.message.c_str());
     qInfo("measured tau %.4f / %.4f s, true %.4f s", s.tau_s.x(), s.tau_s.y(), tau_s);
     QVERIFY(std::abs(s.tau_s.x() - tau_s) <= 0.006);
@@ -87,10 +87,10 @@ class TestTracking : public QObject {
     const LinearMap exact(diagonal2(0.2), Eigen::Vector2d(0.4, -0.1));
     const Eigen::Vector2d c(0.5, 0.0);
     const TimedPath path = circlePath(c, 0.05, 5.0);
-    const TrackingResult none = evaluateTracking(plant, exact, policyFor(2), path,
-                                                 only(false, false), {}, fineSettle());
-    const TrackingResult lead = evaluateTracking(plant, exact, policyFor(2), path,
-                                                 only(true, false), {}, fineSettle());
+    const TrackingResult none =
+        evaluateTracking(plant, exact, policyFor(2), path, only(false, false), {}, fineSettle());
+    const TrackingResult lead =
+        evaluateTracking(plant, exact, policyFor(2), path, only(true, false), {}, fineSettle());
     QVERIFY2(none.ok && lead.ok, (none.message + lead.message).c_str());
     const double w = 2.0 * M_PI / 5.0;
     const double shrink_mm = 50.0 * (1.0 - 1.0 / std::sqrt(1.0 + w * w * tau_s * tau_s));
@@ -107,12 +107,12 @@ class TestTracking : public QObject {
     LagPlant plant(diagonal2(0.2), Eigen::Vector2d(0.4, -0.1), 0.05);
     const LinearMap wrong(diagonal2(0.23), Eigen::Vector2d(0.403, -0.1));
     const TimedPath path = circlePath({0.5, 0.0}, 0.05, 10.0);
-    const TrackingResult open = evaluateTracking(plant, wrong, policyFor(2), path,
-                                                 only(false, false), {}, fineSettle());
+    const TrackingResult open =
+        evaluateTracking(plant, wrong, policyFor(2), path, only(false, false), {}, fineSettle());
     TrackingConfig with_feedback = only(false, true);
     with_feedback.feedback_gain = 0.2;  // this plant's lag is short: a faster integral is stable
-    const TrackingResult closed = evaluateTracking(plant, wrong, policyFor(2), path,
-                                                   with_feedback, {}, fineSettle());
+    const TrackingResult closed =
+        evaluateTracking(plant, wrong, policyFor(2), path, with_feedback, {}, fineSettle());
     QVERIFY(open.ok && closed.ok);
     qInfo("model error: open loop %.2f mm, with feedback %.2f mm from x_ref(t)",
           open.mean_target_error_mm, closed.mean_target_error_mm);
@@ -165,14 +165,16 @@ class TestTracking : public QObject {
     request.scale = 1.6;
     request.measure_every = 10;
     request.max_projections = 400;
-    const StiffenResult r = stiffenToRequest(arm, babbler.model(), p.babbling.policy, walk,
-                                             request, p.babbling.settle);
+    const StiffenResult r =
+        stiffenToRequest(arm, babbler.model(), p.babbling.policy, walk, request, p.babbling.settle);
     QVERIFY2(r.ok, r.message.c_str());
     const StiffenStep& last = r.path.back();
-    qInfo("minor stiffness %.1f -> %.1f N/m (asked %.1f) after %d projections, drift %.2f mm, "
-          "max %.2f mm: %s", r.path.front().stiffness.eigenvalues_N_per_m[0],
-          last.stiffness.eigenvalues_N_per_m[0], r.requested_N_per_m, last.projections,
-          last.drift_mm, r.max_drift_mm, r.stop_reason.c_str());
+    qInfo(
+        "minor stiffness %.1f -> %.1f N/m (asked %.1f) after %d projections, drift %.2f mm, "
+        "max %.2f mm: %s",
+        r.path.front().stiffness.eigenvalues_N_per_m[0], last.stiffness.eigenvalues_N_per_m[0],
+        r.requested_N_per_m, last.projections, last.drift_mm, r.max_drift_mm,
+        r.stop_reason.c_str());
     QVERIFY(r.reached);
     QCOMPARE(QString::fromStdString(r.stop_reason), QString("reached"));
     QVERIFY(last.drift_mm < 1.0);

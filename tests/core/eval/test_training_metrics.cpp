@@ -25,9 +25,9 @@ class TestTrainingMetrics : public QObject {
   void batchesLeaveOutNoisyUnusableAndU0() {
     Dataset d;
     d.samples.push_back(sample(0.0, false));  // u0: its target is its own result
-    for (int i = 1; i < 200; ++i) d.samples.push_back(sample(0.050, true));   // noisy
+    for (int i = 1; i < 200; ++i) d.samples.push_back(sample(0.050, true));  // noisy
     for (int i = 200; i < 300; ++i) d.samples.push_back(sample(0.002, false));
-    d.samples[250] = sample(0.9, false, false);                             // unsettled
+    d.samples[250] = sample(0.9, false, false);  // unsettled
     for (int i = 300; i < 350; ++i) d.samples.push_back(sample(i % 2 ? 0.001 : 0.003, false));
     const std::vector<BatchPrecision> b = precisionPerBatch(d, 100);
     QCOMPARE(b.size(), size_t(2));  // 0-99 and 100-199 hold only noisy samples (and u0)
@@ -55,7 +55,8 @@ class TestTrainingMetrics : public QObject {
     QVERIFY((meanStimulationPerMuscle(reaches) - Eigen::Vector3d(0.2, 0.3, 0.4)).norm() < 1e-15);
     QCOMPARE(meanStimulationPerMuscle(std::vector<ReachResult>{}).size(), Eigen::Index(0));
     Dataset d;
-    d.samples = {sample(0, false, true, 0.2), sample(0, true, true, 0.8), sample(0, false, false, 1.0)};
+    d.samples = {sample(0, false, true, 0.2), sample(0, true, true, 0.8),
+                 sample(0, false, false, 1.0)};
     QVERIFY(std::abs(meanStimulationPerMuscle(d, true)[0] - 0.2) < 1e-15);
     QVERIFY(std::abs(meanStimulationPerMuscle(d, false)[1] - 0.5) < 1e-15);
   }

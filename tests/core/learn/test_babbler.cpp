@@ -25,14 +25,15 @@ class TestBabbler : public QObject {
     Babbler b(arm, p.babbling);
     QVERIFY(b.initialise());
     // the model trained on the single u0 sample: the policy cannot tell targets apart
-    const GridEvaluation before = evaluateGrid(arm, b.model(), p.babbling.policy, gridOf(p, b),
-                                               p.babbling.settle, false, 3);
+    const GridEvaluation before =
+        evaluateGrid(arm, b.model(), p.babbling.policy, gridOf(p, b), p.babbling.settle, false, 3);
     b.run(p.babbling.samples);
     QCOMPARE(int(b.dataset().samples.size()), p.babbling.samples);
-    const GridEvaluation after = evaluateGrid(arm, b.model(), p.babbling.policy, gridOf(p, b),
-                                              p.babbling.settle, false, 3);
-    qInfo("grid error untrained %.2f mm, after %d samples %.2f +- %.2f mm", before.summary.mean_error_mm,
-          p.babbling.samples, after.summary.mean_error_mm, after.summary.sd_error_mm);
+    const GridEvaluation after =
+        evaluateGrid(arm, b.model(), p.babbling.policy, gridOf(p, b), p.babbling.settle, false, 3);
+    qInfo("grid error untrained %.2f mm, after %d samples %.2f +- %.2f mm",
+          before.summary.mean_error_mm, p.babbling.samples, after.summary.mean_error_mm,
+          after.summary.sd_error_mm);
     QCOMPARE(after.summary.failed, 0);
     QVERIFY(after.summary.mean_error_mm < 0.25 * before.summary.mean_error_mm);
     QVERIFY(after.summary.mean_error_mm < 10.0);
@@ -87,7 +88,8 @@ class TestBabbler : public QObject {
     };
     const double constant = weightChangeOfLastStep(0.0);
     const double frozen = weightChangeOfLastStep(1e-9 * p.babbling.model.training.learning_rate);
-    qInfo("last-step weight change: constant rate %.3g, decayed to 1e-9 of it %.3g", constant, frozen);
+    qInfo("last-step weight change: constant rate %.3g, decayed to 1e-9 of it %.3g", constant,
+          frozen);
     QVERIFY(constant > 1e-5);
     QVERIFY(frozen < 1e-6 * constant);
     TrainConfig c;

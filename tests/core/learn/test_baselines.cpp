@@ -126,7 +126,8 @@ class TestBaselines : public QObject {
     const LinearMap lin(Eigen::MatrixXd::Identity(2, 6), Eigen::Vector2d::Zero());
     const Eigen::MatrixXd GL = residualGradients(lin, U, X, w);
     QVERIFY((GL.row(0).head(2).transpose() -
-             w.cwiseProduct(U.row(0).head(2).transpose() - X.row(0).transpose())).norm() < 1e-12);
+             w.cwiseProduct(U.row(0).head(2).transpose() - X.row(0).transpose()))
+                .norm() < 1e-12);
   }
 
   void distalTeacherInvertsAKnownInvertibleMap() {
@@ -194,8 +195,8 @@ class TestBaselines : public QObject {
       moved = std::max(moved, double((wb.W[l] - w0.W[l]).cwiseAbs().maxCoeff()));
       differ = std::max(differ, double((wa.W[l] - wb.W[l]).cwiseAbs().maxCoeff()));
     }
-    qInfo("one distal epoch: weights moved up to %.3g, fused vs row by row differ by %.3g",
-          moved, differ);
+    qInfo("one distal epoch: weights moved up to %.3g, fused vs row by row differ by %.3g", moved,
+          differ);
     QVERIFY(moved > 1e-4);
     QVERIFY(differ < 1e-3 * moved);
   }
@@ -273,7 +274,7 @@ class TestBaselines : public QObject {
             x, uw[1], cc_expected, up[1]);
       QVERIFY(std::abs(uw[1] - cc_expected) < 0.03);
       QVERIFY(std::abs(up[1] - 0.5 * c) < 0.03);
-      QVERIFY(uw[1] < 0.5 * c - 0.1);             // much nearer the low branch than the high one
+      QVERIFY(uw[1] < 0.5 * c - 0.1);               // much nearer the low branch than the high one
       QVERIFY(std::abs(uw[0] - uw[1] - x) < 0.03);  // still reaches x
       QVERIFY(uw.sum() < up.sum() - 0.15);          // less stimulation than plain regression
     }
@@ -319,7 +320,8 @@ class TestBaselines : public QObject {
     try {
       parseMethod("dstal");
     } catch (const std::invalid_argument& e) {
-      threw = QString(e.what()).contains("known: ours, distal, distal_reached, weighted, uniform, lambda0");
+      threw = QString(e.what()).contains(
+          "known: ours, distal, distal_reached, weighted, uniform, lambda0");
     }
     QVERIFY(threw);
   }

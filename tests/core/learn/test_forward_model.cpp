@@ -21,7 +21,8 @@ Eigen::MatrixXd uniformRows(int n, int m, double lo, double hi, std::uint64_t se
   std::mt19937_64 g(seed);
   Eigen::MatrixXd u(n, m);
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < m; ++k) u(i, k) = lo + (hi - lo) * (static_cast<double>(g() >> 11) * 0x1.0p-53);
+    for (int k = 0; k < m; ++k)
+      u(i, k) = lo + (hi - lo) * (static_cast<double>(g() >> 11) * 0x1.0p-53);
   return u;
 }
 
@@ -45,7 +46,8 @@ eq::Normalisation someNormalisation(int m, int d) {
   return n;
 }
 
-eq::MlpConfig mlp(std::vector<int> hidden, eq::OutputActivation out = eq::OutputActivation::Linear) {
+eq::MlpConfig mlp(std::vector<int> hidden,
+                  eq::OutputActivation out = eq::OutputActivation::Linear) {
   eq::MlpConfig c;
   c.hidden_sizes = std::move(hidden);
   c.output_activation = out;
@@ -75,9 +77,13 @@ eq::MlpWeights referenceGradient(const eq::ForwardModel& f, const Eigen::MatrixX
   const int L = static_cast<int>(net.W.size());
   std::vector<Eigen::MatrixXd> a(L + 1);
   a[0] = ((u.rowwise() - nm.input_offset.transpose()).array().rowwise() /
-          nm.input_scale.transpose().array()).matrix().transpose();
+          nm.input_scale.transpose().array())
+             .matrix()
+             .transpose();
   const Eigen::MatrixXd t = ((x.rowwise() - nm.output_offset.transpose()).array().rowwise() /
-                             nm.output_scale.transpose().array()).matrix().transpose();
+                             nm.output_scale.transpose().array())
+                                .matrix()
+                                .transpose();
   for (int l = 0; l < L; ++l) {
     a[l + 1] = (net.W[l].cast<double>() * a[l]).colwise() + net.b[l].cast<double>();
     if (l + 1 < L) a[l + 1] = a[l + 1].cwiseMax(0.0);
@@ -158,8 +164,10 @@ class TestForwardModel : public QObject {
       const Eigen::MatrixXd fd = centralDifferences(f, u, 1e-6);
       const double err = (J - fd).cwiseAbs().maxCoeff(), scale = J.cwiseAbs().maxCoeff();
       QVERIFY2(scale > 0.0, "Jacobian is identically zero");
-      QVERIFY2(err <= 1e-6 * scale, qPrintable(QString("point %1: max |J - FD| = %2, max |J| = %3")
-                                                   .arg(p).arg(err).arg(scale)));
+      QVERIFY2(
+          err <= 1e-6 * scale,
+          qPrintable(
+              QString("point %1: max |J - FD| = %2, max |J| = %3").arg(p).arg(err).arg(scale)));
     }
   }
 
@@ -170,12 +178,14 @@ class TestForwardModel : public QObject {
     const Eigen::MatrixXd u = uniformRows(7, 6, -0.5, 1.5, 8);
     const Eigen::MatrixXd batch = f.predictBatch(u);
     for (int i = 0; i < u.rows(); ++i) {
-      Eigen::VectorXd a = (u.row(i).transpose() - norm.input_offset).cwiseQuotient(norm.input_scale);
+      Eigen::VectorXd a =
+          (u.row(i).transpose() - norm.input_offset).cwiseQuotient(norm.input_scale);
       a = (w.W[0].cast<double>() * a + w.b[0].cast<double>()).cwiseMax(0.0);
       a = (w.W[1].cast<double>() * a + w.b[1].cast<double>()).cwiseMax(0.0);
       a = w.W[2].cast<double>() * a + w.b[2].cast<double>();
       const Eigen::VectorXd expected = norm.output_offset + norm.output_scale.cwiseProduct(a);
-      QVERIFY((f.evaluate(u.row(i).transpose()) - expected).norm() <= 1e-12 * (1 + expected.norm()));
+      QVERIFY((f.evaluate(u.row(i).transpose()) - expected).norm() <=
+              1e-12 * (1 + expected.norm()));
       QVERIFY((batch.row(i).transpose() - expected).norm() <= 1e-12 * (1 + expected.norm()));
     }
   }
@@ -227,10 +237,12 @@ class TestForwardModel : public QObject {
       const Eigen::MatrixXf stepW = (before.W[l] - f.weights().W[l]) / 0.1f;
       const Eigen::VectorXf stepb = (before.b[l] - f.weights().b[l]) / 0.1f;
       const float scale = std::max(g.W[l].cwiseAbs().maxCoeff(), g.b[l].cwiseAbs().maxCoeff());
-      const float err = std::max((stepW - g.W[l]).cwiseAbs().maxCoeff(),
-                                 (stepb - g.b[l]).cwiseAbs().maxCoeff());
-      QVERIFY2(err <= 1e-4f * scale, qPrintable(QString("layer %1: max error %2 of max gradient %3")
-                                                    .arg(l + 1).arg(err).arg(scale)));
+      const float err =
+          std::max((stepW - g.W[l]).cwiseAbs().maxCoeff(), (stepb - g.b[l]).cwiseAbs().maxCoeff());
+      QVERIFY2(
+          err <= 1e-4f * scale,
+          qPrintable(
+              QString("layer %1: max error %2 of max gradient %3").arg(l + 1).arg(err).arg(scale)));
     }
   }
 
@@ -254,8 +266,8 @@ class TestForwardModel : public QObject {
     cfg.epochs = 3;
     cfg.weight_decay = 1e-3;
     cfg.batch_size = 20;
-    const eq::MlpConfig net = mlp({300, 45, 9}, sigmoid ? eq::OutputActivation::Sigmoid
-                                                        : eq::OutputActivation::Linear);
+    const eq::MlpConfig net =
+        mlp({300, 45, 9}, sigmoid ? eq::OutputActivation::Sigmoid : eq::OutputActivation::Linear);
     const eq::ForwardModel init(6, 2, net, someNormalisation(6, 2), 16);
     std::vector<eq::MlpWeights> trained;
     std::vector<double> losses;
@@ -263,8 +275,8 @@ class TestForwardModel : public QObject {
     for (const std::string& k : sets) {
       eq::ForwardModel f = init;
       std::mt19937_64 rng(2);
-      withKernels(k, [&] { losses.push_back(f.train(u, x, cfg, rng, sigmoid ? &w : nullptr)
-                                                .final_loss); });
+      withKernels(
+          k, [&] { losses.push_back(f.train(u, x, cfg, rng, sigmoid ? &w : nullptr).final_loss); });
       trained.push_back(f.weights());
     }
     QVERIFY(!sameWeights(trained.front(), init.weights()));
@@ -312,7 +324,8 @@ class TestForwardModel : public QObject {
     const eq::LinearMap truth(A, vec({0.1, -0.2}));
     const Eigen::MatrixXd u = uniformRows(200, 3, 0.0, 1.0, 95);
     Eigen::MatrixXd x(200, 2);
-    for (int i = 0; i < 200; ++i) x.row(i) = truth.evaluate(u.row(i).transpose(), nullptr).transpose();
+    for (int i = 0; i < 200; ++i)
+      x.row(i) = truth.evaluate(u.row(i).transpose(), nullptr).transpose();
     eq::ForwardModel f(3, 2, mlp({}), someNormalisation(3, 2), 17);
     eq::TrainConfig cfg;
     cfg.optimizer = eq::OptimizerKind::Adam;
@@ -322,8 +335,8 @@ class TestForwardModel : public QObject {
     f.train(u, x, cfg, rng);
     Eigen::MatrixXd J;
     f.evaluate(vec({0.3, 0.6, 0.9}), &J);
-    QVERIFY2((J - A).cwiseAbs().maxCoeff() < 1e-3, qPrintable(QString("|J - A| = %1")
-                                                                   .arg((J - A).cwiseAbs().maxCoeff())));
+    QVERIFY2((J - A).cwiseAbs().maxCoeff() < 1e-3,
+             qPrintable(QString("|J - A| = %1").arg((J - A).cwiseAbs().maxCoeff())));
   }
 
   void warmStartContinuesFromThePreviousLoss() {
@@ -337,7 +350,8 @@ class TestForwardModel : public QObject {
     QVERIFY(first.final_loss < 0.1 * first.initial_loss);
     QVERIFY2(second.initial_loss < 1.5 * first.final_loss,
              qPrintable(QString("second call starts at %1, first ended at %2")
-                            .arg(second.initial_loss).arg(first.final_loss)));
+                            .arg(second.initial_loss)
+                            .arg(first.final_loss)));
     QVERIFY(second.final_loss < first.final_loss);
   }
 
@@ -387,8 +401,9 @@ class TestForwardModel : public QObject {
     // reinitialise(seed) is a fresh model with that seed
     eq::ForwardModel f(6, 2, eq::MlpConfig{}, someNormalisation(6, 2), 99);
     f.reinitialise(7);
-    QVERIFY(sameWeights(f.weights(), eq::ForwardModel(6, 2, eq::MlpConfig{},
-                                                      someNormalisation(6, 2), 7).weights()));
+    QVERIFY(
+        sameWeights(f.weights(),
+                    eq::ForwardModel(6, 2, eq::MlpConfig{}, someNormalisation(6, 2), 7).weights()));
   }
 
   void twoThreadsGiveTheSameBitsAsOne_data() {
@@ -433,8 +448,8 @@ class TestForwardModel : public QObject {
   }
 
   void normalisationFromBoundsMapsTheBoxToPlusMinusOne() {
-    const eq::Normalisation n =
-        eq::normalisationFromBounds(vec({0, -1}), vec({1, 3}), vec({-0.5, 0, 2}), vec({0.5, 0.2, 4}));
+    const eq::Normalisation n = eq::normalisationFromBounds(vec({0, -1}), vec({1, 3}),
+                                                            vec({-0.5, 0, 2}), vec({0.5, 0.2, 4}));
     QVERIFY(n.input_offset == vec({0.5, 1.0}));
     QVERIFY(n.input_scale == vec({0.5, 2.0}));
     QVERIFY(n.output_offset == vec({0.0, 0.1, 3.0}));
@@ -451,10 +466,11 @@ class TestForwardModel : public QObject {
   void sigmoidOutputStaysInTheUnitInterval() {
     // an inverse model x (2-D) -> u in [0,1]^6, targets touching 0 and 1
     const Eigen::MatrixXd x = uniformRows(200, 2, -1.0, 1.0, 61);
-    Eigen::MatrixXd u = (0.5 + 0.7 * x.col(0).array().sin()).cwiseMax(0.0).cwiseMin(1.0).matrix()
-                            .replicate(1, 6);
+    Eigen::MatrixXd u =
+        (0.5 + 0.7 * x.col(0).array().sin()).cwiseMax(0.0).cwiseMin(1.0).matrix().replicate(1, 6);
     u.col(1) = 1.0 - u.col(0).array();
-    eq::ForwardModel inv(2, 6, mlp({32, 32}, eq::OutputActivation::Sigmoid), eq::Normalisation{}, 4);
+    eq::ForwardModel inv(2, 6, mlp({32, 32}, eq::OutputActivation::Sigmoid), eq::Normalisation{},
+                         4);
     eq::TrainConfig cfg;
     cfg.optimizer = eq::OptimizerKind::Adam;
     cfg.learning_rate = 3e-3;
@@ -535,14 +551,16 @@ class TestForwardModel : public QObject {
     QVERIFY_EXCEPTION_THROWN(eq::ForwardModel(6, 2, mlp({300, 0}), {}, 1), std::invalid_argument);
     eq::Normalisation bad = someNormalisation(6, 2);
     bad.input_scale[2] = 0.0;
-    QVERIFY_EXCEPTION_THROWN(eq::ForwardModel(6, 2, eq::MlpConfig{}, bad, 1), std::invalid_argument);
+    QVERIFY_EXCEPTION_THROWN(eq::ForwardModel(6, 2, eq::MlpConfig{}, bad, 1),
+                             std::invalid_argument);
     QVERIFY_EXCEPTION_THROWN(eq::ForwardModel(6, 2, eq::MlpConfig{}, someNormalisation(5, 2), 1),
                              std::invalid_argument);
     eq::ForwardModel f(6, 2, mlp({4}), {}, 1);
     QVERIFY_EXCEPTION_THROWN(f.evaluate(Eigen::VectorXd::Zero(5)), std::invalid_argument);
     std::mt19937_64 rng(1);
     const Eigen::MatrixXd u = Eigen::MatrixXd::Zero(4, 6);
-    QVERIFY_EXCEPTION_THROWN(f.train(u, Eigen::MatrixXd::Zero(3, 2), {}, rng), std::invalid_argument);
+    QVERIFY_EXCEPTION_THROWN(f.train(u, Eigen::MatrixXd::Zero(3, 2), {}, rng),
+                             std::invalid_argument);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(4);
     QVERIFY_EXCEPTION_THROWN(f.train(u, Eigen::MatrixXd::Zero(4, 2), {}, rng, &zero),
                              std::invalid_argument);

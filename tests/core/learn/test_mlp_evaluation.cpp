@@ -18,9 +18,9 @@ eq::ForwardModel makeNet(eq::OutputActivation out) {
   eq::MlpConfig c;
   c.hidden_sizes = {37, 21};  // not multiples of 8: the padding is exercised
   c.output_activation = out;
-  const eq::Normalisation norm = eq::normalisationFromBounds(
-      Eigen::VectorXd::Zero(5), Eigen::VectorXd::Ones(5), Eigen::Vector2d(-0.6, -0.3),
-      Eigen::Vector2d(0.7, 0.4));
+  const eq::Normalisation norm =
+      eq::normalisationFromBounds(Eigen::VectorXd::Zero(5), Eigen::VectorXd::Ones(5),
+                                  Eigen::Vector2d(-0.6, -0.3), Eigen::Vector2d(0.7, 0.4));
   eq::ForwardModel f(5, 2, c, norm, 11);
   eq::MlpWeights w = f.weights();
   std::mt19937_64 g(5);
@@ -124,9 +124,9 @@ class TestMlpEvaluation : public QObject {
   void jacobianOfThePaperSizeNetMatchesCentralDifferences() {
     eq::MlpConfig c;
     c.hidden_sizes = {300, 300};
-    const eq::Normalisation norm = eq::normalisationFromBounds(
-        Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6), Eigen::Vector2d(-0.65, -0.65),
-        Eigen::Vector2d(0.65, 0.65));
+    const eq::Normalisation norm =
+        eq::normalisationFromBounds(Eigen::VectorXd::Zero(6), Eigen::VectorXd::Ones(6),
+                                    Eigen::Vector2d(-0.65, -0.65), Eigen::Vector2d(0.65, 0.65));
     eq::ForwardModel f(6, 2, c, norm, 17);
     eq::MlpWeights w = f.weights();
     std::mt19937_64 g(23);

@@ -47,7 +47,11 @@ bool sameBits(const float* a, const float* b, std::size_t n, std::size_t* where 
 
 QString mismatch(const char* set, const char* what, std::size_t at, float got, float want) {
   return QString("%1 %2: first difference at %3: %4 against %5")
-      .arg(set).arg(what).arg(at).arg(double(got), 0, 'g', 9).arg(double(want), 0, 'g', 9);
+      .arg(set)
+      .arg(what)
+      .arg(at)
+      .arg(double(got), 0, 'g', 9)
+      .arg(double(want), 0, 'g', 9);
 }
 
 }  // namespace
@@ -148,7 +152,8 @@ class TestMlpKernels : public QObject {
     o.step_size = 0.0123f, o.inv_sqrt_bc2 = 3.7f, o.eps = 1e-8f;
     const std::vector<float> D = randomFloats(std::size_t(M) * P, 6), X = randomFloats(K * P, 7);
     const std::vector<float> W0 = randomFloats(std::size_t(M) * K, 8);
-    const std::vector<float> m0 = randomFloats(W0.size(), 9), v0 = randomFloats(W0.size(), 10, 0, 1);
+    const std::vector<float> m0 = randomFloats(W0.size(), 9),
+                             v0 = randomFloats(W0.size(), 10, 0, 1);
     // the definition, scalar: DT, db by sequential sums, g by fma chains, update by updateOne
     std::vector<float> DTw(std::size_t(B) * M), dbw(M), Ww = W0, mw = m0, vw = v0;
     for (int i = 0; i < M; ++i) {

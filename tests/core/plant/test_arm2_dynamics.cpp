@@ -57,7 +57,8 @@ class TestArm2Dynamics : public QObject {
     for (int j = 0; j < 2; ++j) {
       Eigen::Vector2d h = Eigen::Vector2d::Zero();
       h[j] = 1e-6;
-      const Eigen::Vector2d fd = (arm2HandPosition_m(p, q + h) - arm2HandPosition_m(p, q - h)) / 2e-6;
+      const Eigen::Vector2d fd =
+          (arm2HandPosition_m(p, q + h) - arm2HandPosition_m(p, q - h)) / 2e-6;
       QVERIFY((fd - J.col(j)).norm() < 1e-9);
     }
   }
@@ -70,8 +71,8 @@ class TestArm2Dynamics : public QObject {
     for (int j = 0; j < 2; ++j) {
       Eigen::Vector2d h = Eigen::Vector2d::Zero();
       h[j] = 1e-6;
-      const double dV = (arm2MechanicalEnergy_J(p, q + h, zero) -
-                         arm2MechanicalEnergy_J(p, q - h, zero)) / 2e-6;
+      const double dV =
+          (arm2MechanicalEnergy_J(p, q + h, zero) - arm2MechanicalEnergy_J(p, q - h, zero)) / 2e-6;
       QVERIFY(std::abs(dV - G[j]) < 1e-7);
       const Eigen::Vector2d dG =
           (arm2GravityTorque_Nm(p, q + h) - arm2GravityTorque_Nm(p, q - h)) / 2e-6;

@@ -19,7 +19,13 @@ class TestCvodeIntegrator : public QObject {
     CvodeOptions o;
     o.relative_tolerance = 1e-10;
     o.absolute_tolerance = Eigen::VectorXd::Constant(1, 1e-14);
-    CvodeIntegrator ode(1, [](double, const double* y, double* yd) { yd[0] = -11.3 * y[0]; return 0; }, o);
+    CvodeIntegrator ode(
+        1,
+        [](double, const double* y, double* yd) {
+          yd[0] = -11.3 * y[0];
+          return 0;
+        },
+        o);
     Eigen::VectorXd y(1);
     y << 1.0;
     ode.reinitialise(0.0, y);
@@ -92,11 +98,14 @@ class TestCvodeIntegrator : public QObject {
   void failingRightHandSideIsReportedNotThrown() {
     CvodeOptions o;
     o.absolute_tolerance = Eigen::VectorXd::Constant(1, 1e-8);
-    CvodeIntegrator ode(1, [](double t, const double*, double* yd) -> int {
-      if (t > 0.5) throw std::runtime_error("boom");  // must not unwind through CVODE
-      yd[0] = 1.0;
-      return 0;
-    }, o);
+    CvodeIntegrator ode(
+        1,
+        [](double t, const double*, double* yd) -> int {
+          if (t > 0.5) throw std::runtime_error("boom");  // must not unwind through CVODE
+          yd[0] = 1.0;
+          return 0;
+        },
+        o);
     Eigen::VectorXd y = Eigen::VectorXd::Zero(1);
     ode.reinitialise(0.0, y);
     std::string message;

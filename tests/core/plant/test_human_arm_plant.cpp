@@ -44,16 +44,24 @@ class TestHumanArmPlant : public QObject {
     QTest::addColumn<double>("r_sh_m");
     QTest::addColumn<double>("r_el_m");
     // arm-model.md §12.2 at P0 (0, 0), P1 (90, 90), P2 (49.393, 77.760)
-    const double rows[][6] = {
-        {0, 0, 0, 0.26400, 0, 0.01400},         {0, 90, 90, 0.23214, 0, 0.02657},
-        {0, 49.393, 77.760, 0.23763, 0, 0.02486}, {1, 0, 0, 0.24616, 0, -0.02500},
-        {1, 90, 90, 0.28000, 0, -0.01809},      {1, 49.393, 77.760, 0.27604, 0, -0.01903},
-        {2, 0, 0, 0.36755, 0.03, 0.01600},      {2, 90, 90, 0.28123, 0.03, 0.03391},
-        {2, 49.393, 77.760, 0.30948, 0.03, 0.03147}, {3, 0, 0, 0.28479, -0.03, -0.03000},
-        {3, 90, 90, 0.37114, -0.03, -0.01995},  {3, 49.393, 77.760, 0.34547, -0.03, -0.02131},
-        {4, 0, 0, 0.17824, 0.03, 0},            {4, 90, 90, 0.13111, 0.03, 0},
-        {4, 49.393, 77.760, 0.15237, 0.03, 0},  {5, 0, 0, 0.14840, -0.03, 0},
-        {5, 90, 90, 0.19553, -0.03, 0},         {5, 49.393, 77.760, 0.17427, -0.03, 0}};
+    const double rows[][6] = {{0, 0, 0, 0.26400, 0, 0.01400},
+                              {0, 90, 90, 0.23214, 0, 0.02657},
+                              {0, 49.393, 77.760, 0.23763, 0, 0.02486},
+                              {1, 0, 0, 0.24616, 0, -0.02500},
+                              {1, 90, 90, 0.28000, 0, -0.01809},
+                              {1, 49.393, 77.760, 0.27604, 0, -0.01903},
+                              {2, 0, 0, 0.36755, 0.03, 0.01600},
+                              {2, 90, 90, 0.28123, 0.03, 0.03391},
+                              {2, 49.393, 77.760, 0.30948, 0.03, 0.03147},
+                              {3, 0, 0, 0.28479, -0.03, -0.03000},
+                              {3, 90, 90, 0.37114, -0.03, -0.01995},
+                              {3, 49.393, 77.760, 0.34547, -0.03, -0.02131},
+                              {4, 0, 0, 0.17824, 0.03, 0},
+                              {4, 90, 90, 0.13111, 0.03, 0},
+                              {4, 49.393, 77.760, 0.15237, 0.03, 0},
+                              {5, 0, 0, 0.14840, -0.03, 0},
+                              {5, 90, 90, 0.19553, -0.03, 0},
+                              {5, 49.393, 77.760, 0.17427, -0.03, 0}};
     for (const auto& r : rows)
       QTest::addRow("m%d_%g_%g", int(r[0]), r[1], r[2])
           << int(r[0]) << r[1] << r[2] << r[3] << r[4] << r[5];
@@ -109,10 +117,10 @@ class TestHumanArmPlant : public QObject {
     QTest::newRow("u0") << kU0 << 49.6361 << 77.4921 << 0.50094 << 0.00088;
     QTest::newRow("uniform 0.1") << Eigen::VectorXd(Eigen::VectorXd::Constant(6, 0.1)) << 26.4936
                                  << 34.4312 << 0.42888 << -0.43837;
-    QTest::newRow("u0 + 0.1") << Eigen::VectorXd(kU0.array() + 0.1) << 38.0213 << 55.3788
-                              << 0.52274 << -0.22367;
-    QTest::newRow("u0 + 0.2") << Eigen::VectorXd(kU0.array() + 0.2) << 31.3476 << 40.7547
-                              << 0.47764 << -0.36623;
+    QTest::newRow("u0 + 0.1") << Eigen::VectorXd(kU0.array() + 0.1) << 38.0213 << 55.3788 << 0.52274
+                              << -0.22367;
+    QTest::newRow("u0 + 0.2") << Eigen::VectorXd(kU0.array() + 0.2) << 31.3476 << 40.7547 << 0.47764
+                              << -0.36623;
     QTest::newRow("all 1") << Eigen::VectorXd(Eigen::VectorXd::Ones(6)) << 25.7954 << 15.0059
                            << 0.35206 << -0.53028;
   }
@@ -133,7 +141,8 @@ class TestHumanArmPlant : public QObject {
     QVERIFY((e.x - Eigen::Vector2d(x_m, y_m)).norm() < 1.5e-3);
     const ArmStaticEquilibrium s = arm.staticEquilibrium(u, arm.state().head<2>());
     QVERIFY(s.converged);
-    QVERIFY(std::abs(s.q_rad[0] / kDeg - q1_deg) < 2e-4 && std::abs(s.q_rad[1] / kDeg - q2_deg) < 2e-4);
+    QVERIFY(std::abs(s.q_rad[0] / kDeg - q1_deg) < 2e-4 &&
+            std::abs(s.q_rad[1] / kDeg - q2_deg) < 2e-4);
     QVERIFY(std::abs(s.hand_m.x() - x_m) < 1e-5 && std::abs(s.hand_m.y() - y_m) < 1e-5);
   }
 
@@ -171,8 +180,10 @@ class TestHumanArmPlant : public QObject {
       t = r[0];
       const PlantSnapshot s = arm.snapshot();
       // half a unit of the printed digit plus the reference's own 0.005 deg spread (§15.1)
-      QVERIFY2(std::abs(s.joint_angles_rad[0] / kDeg - r[1]) < 0.01, qPrintable(QString::number(t)));
-      QVERIFY2(std::abs(s.joint_angles_rad[1] / kDeg - r[2]) < 0.01, qPrintable(QString::number(t)));
+      QVERIFY2(std::abs(s.joint_angles_rad[0] / kDeg - r[1]) < 0.01,
+               qPrintable(QString::number(t)));
+      QVERIFY2(std::abs(s.joint_angles_rad[1] / kDeg - r[2]) < 0.01,
+               qPrintable(QString::number(t)));
       QVERIFY(std::abs(s.hand_m.x() - r[3]) < 1e-4 && std::abs(s.hand_m.y() - r[4]) < 1e-4);
       for (int i = 0; i < 6; ++i) QVERIFY(std::abs(s.muscles[i].activation - r[5 + i]) < 1e-3);
     }
@@ -205,8 +216,9 @@ class TestHumanArmPlant : public QObject {
     ArmMuscleState ms;
     arm.rightHandSide(arm.state(), kU0, Eigen::Vector2d::Zero(), ydot.data(), &ms);
     const Eigen::Vector2d q = arm.state().head<2>();
-    const Eigen::Vector2d net = ms.muscle_torque_Nm - arm2GravityTorque_Nm(arm.params().skeleton, q) +
-                                arm2LimitTorque_Nm(arm.params().skeleton, q, Eigen::Vector2d::Zero());
+    const Eigen::Vector2d net =
+        ms.muscle_torque_Nm - arm2GravityTorque_Nm(arm.params().skeleton, q) +
+        arm2LimitTorque_Nm(arm.params().skeleton, q, Eigen::Vector2d::Zero());
     QVERIFY(net.norm() < 1e-6);
     QVERIFY(ydot.cwiseAbs().maxCoeff() < 1e-6);  // every state at rest, every CE isometric
   }
@@ -226,7 +238,8 @@ class TestHumanArmPlant : public QObject {
     for (int k = 0; k < 200; ++k) {
       QVERIFY(arm.advance(Eigen::VectorXd(), 0.01).ok());
       const Eigen::VectorXd s = arm.state();
-      worst = std::max(worst, std::abs(arm2MechanicalEnergy_J(p.skeleton, s.head<2>(), s.tail<2>()) - e0));
+      worst = std::max(worst,
+                       std::abs(arm2MechanicalEnergy_J(p.skeleton, s.head<2>(), s.tail<2>()) - e0));
     }
     QVERIFY2(worst < 1e-6 * std::abs(e0) + 1e-7, qPrintable(QString::number(worst)));
   }

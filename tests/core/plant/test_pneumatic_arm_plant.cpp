@@ -316,13 +316,12 @@ class TestPneumaticArmPlant : public QObject {
     for (int k = 0; k < 400; ++k) {  // 2 s
       plant.advance(VectorXd::Zero(5), 0.005);
       const eq::PneumaticArmState& x = plant.state();
-      kinetic_max = std::max(kinetic_max, energy() - eq::arm2MechanicalEnergy_J(
-                                                         links, x.q_rad, Vector2d::Zero()));
+      kinetic_max = std::max(
+          kinetic_max, energy() - eq::arm2MechanicalEnergy_J(links, x.q_rad, Vector2d::Zero()));
       worst = std::max(worst, std::abs(energy() - e0));
     }
-    qInfo("free links over 2 s: energy drift at most %.2e J of %.3f J kinetic", worst,
-          kinetic_max);
-    QVERIFY(kinetic_max > 0.05);      // it really swings
+    qInfo("free links over 2 s: energy drift at most %.2e J of %.3f J kinetic", worst, kinetic_max);
+    QVERIFY(kinetic_max > 0.05);  // it really swings
     QVERIFY(worst < 0.01 * kinetic_max);
   }
   void saveRestoreGivesIdenticalContinuation() {

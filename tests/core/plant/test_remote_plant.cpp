@@ -204,8 +204,9 @@ class TestRemotePlant : public QObject {
       RemotePlant robot(c);
       QFAIL("connected to nothing");
     } catch (const std::runtime_error& e) {
-      QVERIFY2(QString(e.what()).contains("127.0.0.1:" + QString::number(c.port) + ": cannot connect"),
-               e.what());
+      QVERIFY2(
+          QString(e.what()).contains("127.0.0.1:" + QString::number(c.port) + ": cannot connect"),
+          e.what());
     }
   }
 
@@ -255,7 +256,8 @@ class TestRemotePlant : public QObject {
     QVERIFY(!e.usable());
     QCOMPARE(int(e.step.status), status);
     QVERIFY2(QString::fromStdString(e.step.message).contains(message), e.step.message.c_str());
-    QVERIFY2(QString::fromStdString(e.step.message).contains("robot 127.0.0.1:"), e.step.message.c_str());
+    QVERIFY2(QString::fromStdString(e.step.message).contains("robot 127.0.0.1:"),
+             e.step.message.c_str());
     // latched: later calls fail at once and observe() keeps the last good reading
     QCOMPARE(int(robot.fault().status), status);
     QCOMPARE(int(robot.advance(u0(), 0.01).status), status);
@@ -324,7 +326,7 @@ class TestRemotePlant : public QObject {
     robot.reset(1);
     QVERIFY(robot.advance(u0(), 0.01).ok());
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // training between samples
-    robot.reset(2);                                                // the next reach from rest
+    robot.reset(2);                                               // the next reach from rest
     QVERIFY(robot.advance(u0(), 0.01).ok());
   }
 
@@ -353,7 +355,8 @@ class TestRemotePlant : public QObject {
     // the open session is refused ...
     const StepResult r = first.advance(u0(), 0.01);
     QCOMPARE(r.status, StepStatus::Stopped);
-    QVERIFY2(QString::fromStdString(r.message).contains("refused 'set': stopped"), r.message.c_str());
+    QVERIFY2(QString::fromStdString(r.message).contains("refused 'set': stopped"),
+             r.message.c_str());
   }
 
   void newSessionAfterEmergencyStopMayRunAgain() {

@@ -85,8 +85,8 @@ class TestRobotProtocol : public QObject {
     QVERIFY(!QString::fromStdString(encodeRobotRequest(bare)).contains("watchdog_s"));
   }
   void resetRoundTripsEvery64BitSeed() {
-    for (std::uint64_t seed : {std::uint64_t(0), std::uint64_t(1), std::uint64_t(1) << 53,
-                               ~std::uint64_t(0)}) {
+    for (std::uint64_t seed :
+         {std::uint64_t(0), std::uint64_t(1), std::uint64_t(1) << 53, ~std::uint64_t(0)}) {
       const RobotReset r{seed};
       QVERIFY(std::get<RobotReset>(roundTripRequest(r, QString("a"))) == r);
     }
@@ -163,49 +163,69 @@ class TestRobotProtocol : public QObject {
     QTest::addColumn<QString>("line");
     QTest::addColumn<QString>("code");
     QTest::addColumn<QString>("message");
-    QTest::newRow("not JSON") << "not json" << "malformed" << "malformed JSON at byte";
-    QTest::newRow("not an object") << "[1, 2]" << "malformed" << "not a JSON object";
-    QTest::newRow("two cmd keys")
-        << R"({"cmd": "read", "cmd": "stop", "id": 1})" << "bad_request" << "duplicate key 'cmd'";
-    QTest::newRow("nested duplicate")
-        << R"({"cmd": "read", "x": {"a": 1, "a": 2}})" << "bad_request" << "duplicate key 'x.a'";
-    QTest::newRow("no cmd") << R"({"id": 1})" << "unknown_command" << "'cmd' missing";
-    QTest::newRow("cmd not a string") << R"({"cmd": 3})" << "unknown_command" << "'cmd' missing";
-    QTest::newRow("unknown cmd") << R"({"cmd": "fly"})" << "unknown_command"
+    QTest::newRow("not JSON") << "not json"
+                              << "malformed"
+                              << "malformed JSON at byte";
+    QTest::newRow("not an object") << "[1, 2]"
+                                   << "malformed"
+                                   << "not a JSON object";
+    QTest::newRow("two cmd keys") << R"({"cmd": "read", "cmd": "stop", "id": 1})"
+                                  << "bad_request"
+                                  << "duplicate key 'cmd'";
+    QTest::newRow("nested duplicate") << R"({"cmd": "read", "x": {"a": 1, "a": 2}})"
+                                      << "bad_request"
+                                      << "duplicate key 'x.a'";
+    QTest::newRow("no cmd") << R"({"id": 1})"
+                            << "unknown_command"
+                            << "'cmd' missing";
+    QTest::newRow("cmd not a string") << R"({"cmd": 3})"
+                                      << "unknown_command"
+                                      << "'cmd' missing";
+    QTest::newRow("unknown cmd") << R"({"cmd": "fly"})"
+                                 << "unknown_command"
                                  << "unknown command 'fly' (known: hello, reset, set, read, "
                                     "status, stop)";
-    QTest::newRow("set without hold_s")
-        << R"({"cmd": "set", "u": [0, 0, 0, 0, 0]})" << "bad_request"
-        << "set: missing 'hold_s' (a number)";
-    QTest::newRow("hold_s a string")
-        << R"({"cmd": "set", "u": [0, 0, 0, 0, 0], "hold_s": "0.01"})" << "bad_request"
-        << "set: 'hold_s' must be a number";
-    QTest::newRow("set without u") << R"({"cmd": "set", "hold_s": 0})" << "bad_request"
+    QTest::newRow("set without hold_s") << R"({"cmd": "set", "u": [0, 0, 0, 0, 0]})"
+                                        << "bad_request"
+                                        << "set: missing 'hold_s' (a number)";
+    QTest::newRow("hold_s a string") << R"({"cmd": "set", "u": [0, 0, 0, 0, 0], "hold_s": "0.01"})"
+                                     << "bad_request"
+                                     << "set: 'hold_s' must be a number";
+    QTest::newRow("set without u") << R"({"cmd": "set", "hold_s": 0})"
+                                   << "bad_request"
                                    << "set: missing 'u' (an array of numbers)";
-    QTest::newRow("u entry a string")
-        << R"({"cmd": "set", "u": [0, "0", 0], "hold_s": 0})" << "bad_request"
-        << "set: 'u[1]' must be a number";
-    QTest::newRow("unknown field")
-        << R"({"cmd": "set", "u": [0], "hold_s": 0, "hold": 1})" << "bad_request"
-        << "set: unknown field 'hold'";
+    QTest::newRow("u entry a string") << R"({"cmd": "set", "u": [0, "0", 0], "hold_s": 0})"
+                                      << "bad_request"
+                                      << "set: 'u[1]' must be a number";
+    QTest::newRow("unknown field") << R"({"cmd": "set", "u": [0], "hold_s": 0, "hold": 1})"
+                                   << "bad_request"
+                                   << "set: unknown field 'hold'";
     QTest::newRow("field on a bare command") << R"({"cmd": "read", "fast": true})"
-                                             << "bad_request" << "read: unknown field 'fast'";
-    QTest::newRow("hello without version") << R"({"cmd": "hello"})" << "bad_request"
+                                             << "bad_request"
+                                             << "read: unknown field 'fast'";
+    QTest::newRow("hello without version") << R"({"cmd": "hello"})"
+                                           << "bad_request"
                                            << "hello: missing 'version' (an integer)";
     QTest::newRow("fractional version") << R"({"cmd": "hello", "version": 1.5})"
-                                        << "bad_request" << "hello: 'version' must be an integer";
-    QTest::newRow("watchdog a string")
-        << R"({"cmd": "hello", "version": 1, "watchdog_s": "1"})" << "bad_request"
-        << "hello: 'watchdog_s' must be a number";
+                                        << "bad_request"
+                                        << "hello: 'version' must be an integer";
+    QTest::newRow("watchdog a string") << R"({"cmd": "hello", "version": 1, "watchdog_s": "1"})"
+                                       << "bad_request"
+                                       << "hello: 'watchdog_s' must be a number";
     QTest::newRow("seed 2^53") << R"({"cmd": "reset", "seed": 9007199254740992})"
-                               << "bad_request" << "below 2^53";
-    QTest::newRow("seed fractional") << R"({"cmd": "reset", "seed": 1.5})" << "bad_request"
+                               << "bad_request"
+                               << "below 2^53";
+    QTest::newRow("seed fractional") << R"({"cmd": "reset", "seed": 1.5})"
+                                     << "bad_request"
                                      << "below 2^53";
-    QTest::newRow("seed negative") << R"({"cmd": "reset", "seed": -1})" << "bad_request"
+    QTest::newRow("seed negative") << R"({"cmd": "reset", "seed": -1})"
+                                   << "bad_request"
                                    << "below 2^53";
     QTest::newRow("seed 2^64 as text") << R"({"cmd": "reset", "seed": "18446744073709551616"})"
-                                       << "bad_request" << "decimal string (64-bit)";
-    QTest::newRow("seed with a sign") << R"({"cmd": "reset", "seed": "+1"})" << "bad_request"
+                                       << "bad_request"
+                                       << "decimal string (64-bit)";
+    QTest::newRow("seed with a sign") << R"({"cmd": "reset", "seed": "+1"})"
+                                      << "bad_request"
                                       << "decimal string";
   }
   void refusals() {
@@ -245,17 +265,17 @@ class TestRobotProtocol : public QObject {
     std::string error;
     QVERIFY(!decodeRobotReply(R"({"id": 1, "t": 0})", RobotSet{}, &reply, &id, &error));
     QCOMPARE(error, std::string("no 'ok' flag"));
-    QVERIFY(!decodeRobotReply(R"({"ok": true, "t": 0, "speed": 0})", RobotSet{}, &reply, &id,
-                              &error));
+    QVERIFY(
+        !decodeRobotReply(R"({"ok": true, "t": 0, "speed": 0})", RobotSet{}, &reply, &id, &error));
     QCOMPARE(error, std::string("no 'ready' flag"));
-    QVERIFY(!decodeRobotReply(R"({"ok": true, "t": "0", "x": [1]})", RobotRead{}, &reply, &id,
-                              &error));
+    QVERIFY(
+        !decodeRobotReply(R"({"ok": true, "t": "0", "x": [1]})", RobotRead{}, &reply, &id, &error));
     QCOMPARE(error, std::string("'t' is not a finite number"));
     QVERIFY(!decodeRobotReply(R"({"ok": false, "error": "exploded"})", RobotRead{}, &reply, &id,
                               &error));
     QVERIFY(!decodeRobotReply(R"({"ok": true, "version": 1, "controls": [],
-        "observations": [{"name": "x", "min": 0, "max": 1}]})", RobotHello{}, &reply, &id,
-                              &error));
+        "observations": [{"name": "x", "min": 0, "max": 1}]})",
+                              RobotHello{}, &reply, &id, &error));
     QVERIFY2(QString::fromStdString(error).contains("'controls' must list"), error.c_str());
     // a bridge may add fields of its own
     QVERIFY(decodeRobotReply(R"({"ok": true, "t": 0, "speed": 0, "ready": true, "temp_C": 31})",
@@ -277,8 +297,8 @@ class TestRobotProtocol : public QObject {
     QVERIFY(server.valid());
     const std::string at_limit(kRobotMaxLineBytes, 'a');
     std::thread writer([&] {
-      client.writeLine(at_limit, deadlineIn(10.0));                 // accepted
-      client.writeLine(at_limit + "b", deadlineIn(10.0));           // one byte too long
+      client.writeLine(at_limit, deadlineIn(10.0));        // accepted
+      client.writeLine(at_limit + "b", deadlineIn(10.0));  // one byte too long
     });
     std::string line;
     QCOMPARE(server.readLine(&line, deadlineIn(10.0), &error), IoStatus::Ok);

@@ -100,8 +100,8 @@ std::vector<Exchange> documentExchanges() {
       steps.back().text += " " + line.trimmed();
     } else if ((m = message.match(line)).hasMatch()) {
       const QString who = m.captured(1).isEmpty() ? "A" : m.captured(1);
-      steps.push_back({m.captured(2) == ">" ? Step::Send : Step::Expect, who, m.captured(3), 0,
-                       i + 1});
+      steps.push_back(
+          {m.captured(2) == ">" ? Step::Send : Step::Expect, who, m.captured(3), 0, i + 1});
     } else if ((m = closes.match(line)).hasMatch()) {
       steps.push_back({Step::Close, m.captured(1), {}, 0, i + 1});
     } else if ((m = wait.match(line)).hasMatch()) {
@@ -122,8 +122,10 @@ QString markNumbers(const QString& json) {
     const QChar c = json[i];
     if (in_string) {
       out += c;
-      if (c == '\\' && i + 1 < json.size()) out += json[++i];
-      else if (c == '"') in_string = false;
+      if (c == '\\' && i + 1 < json.size())
+        out += json[++i];
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
       out += c;
@@ -176,12 +178,11 @@ QString mismatch(const QJsonValue& expected, const QJsonValue& actual, const QSt
     }
     return {};
   }
-  return expected == actual ? QString() : path + ": expected " +
-                                              QJsonDocument(QJsonArray{expected})
-                                                  .toJson(QJsonDocument::Compact) +
-                                              ", got " +
-                                              QJsonDocument(QJsonArray{actual})
-                                                  .toJson(QJsonDocument::Compact);
+  return expected == actual
+             ? QString()
+             : path + ": expected " +
+                   QJsonDocument(QJsonArray{expected}).toJson(QJsonDocument::Compact) + ", got " +
+                   QJsonDocument(QJsonArray{actual}).toJson(QJsonDocument::Compact);
 }
 
 // ---- measuring -------------------------------------------------------------------------
@@ -244,8 +245,7 @@ class TestRobotServer : public QObject {
     QTest::addColumn<int>("index");
     const std::vector<Exchange> all = documentExchanges();
     for (std::size_t i = 0; i < all.size(); ++i)
-      QTest::newRow(qPrintable(QString("robot-protocol.md:%1").arg(all[i].first_line)))
-          << int(i);
+      QTest::newRow(qPrintable(QString("robot-protocol.md:%1").arg(all[i].first_line))) << int(i);
   }
   void everyExchangeOfTheDocumentHolds() {
     QFETCH(int, index);
@@ -473,8 +473,7 @@ class TestRobotServer : public QObject {
     std::vector<double> latency_s;
     for (int i = 0; i < 300; ++i) {
       double s = 0.0;
-      QVERIFY2(ask(R"({"cmd":"set","u":[0.2,0.4,0.2,0.2,0.2],"hold_s":0.001})", &s),
-               error.c_str());
+      QVERIFY2(ask(R"({"cmd":"set","u":[0.2,0.4,0.2,0.2,0.2],"hold_s":0.001})", &s), error.c_str());
       QVERIFY2(QString::fromStdString(line).contains("\"ok\":true"), line.c_str());
       latency_s.push_back(s);
     }
@@ -495,12 +494,14 @@ class TestRobotServer : public QObject {
       if (!std::fgets(load, sizeof load, f)) load[0] = 0;
       std::fclose(f);
     }
-    qInfo("flood: %.0f MB streamed without a newline, %lld pipelined requests (replies "
-          "read), %lld (replies unread)", streamed / 1e6, static_cast<long long>(piped),
-          static_cast<long long>(unread));
-    qInfo("controller set (1 ms hold) round trip: median %.2f ms, p99 %.2f ms, max %.2f ms "
-          "(mean %.2f ms, %zu requests)", 1e3 * p50, 1e3 * p99, 1e3 * max,
-          1e3 * sum / latency_s.size(), latency_s.size());
+    qInfo(
+        "flood: %.0f MB streamed without a newline, %lld pipelined requests (replies "
+        "read), %lld (replies unread)",
+        streamed / 1e6, static_cast<long long>(piped), static_cast<long long>(unread));
+    qInfo(
+        "controller set (1 ms hold) round trip: median %.2f ms, p99 %.2f ms, max %.2f ms "
+        "(mean %.2f ms, %zu requests)",
+        1e3 * p50, 1e3 * p99, 1e3 * max, 1e3 * sum / latency_s.size(), latency_s.size());
     qInfo("watchdog 0.5 s fired after %.3f s of silence", watchdog_delay_s);
     qInfo("peak RSS of the test process: %.1f MB before the flood, %.1f MB after", rss_before_MB,
           rss_after_MB);

@@ -87,7 +87,8 @@ class TestJsonReader : public QObject {
     QByteArray text = "{\"a\": 1}";
     text.insert(3, '\0');
     QVERIFY2(textError(text).startsWith("f.json: byte 3: NUL byte"), qPrintable(textError(text)));
-    const QByteArray deep = QByteArray(kMaxJsonDepth + 10, '[') + QByteArray(kMaxJsonDepth + 10, ']');
+    const QByteArray deep =
+        QByteArray(kMaxJsonDepth + 10, '[') + QByteArray(kMaxJsonDepth + 10, ']');
     QVERIFY2(textError(deep).contains("nested deeper than"), qPrintable(textError(deep)));
   }
   void malformedTextIsLeftToTheParser() {

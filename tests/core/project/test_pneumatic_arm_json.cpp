@@ -128,10 +128,12 @@ class TestPneumaticArmJson : public QObject {
     QTest::addColumn<QJsonValue>("value");
     QTest::addColumn<QString>("message");
     QTest::newRow("range") << QStringList{"plant", "joints", "elbow_max_deg"} << QJsonValue(200)
-                           << "robot.json: plant.joints.elbow_max_deg: 200 is out of range (allowed range [-180, 180])";
+                           << "robot.json: plant.joints.elbow_max_deg: 200 is out of range "
+                              "(allowed range [-180, 180])";
     QTest::newRow("order") << QStringList{"plant", "joints", "elbow_min_deg"} << QJsonValue(85)
                            << "plant.joints.elbow_min_deg: must be below elbow_max_deg";
-    QTest::newRow("positive") << QStringList{"plant", "valves", "fill_time_constant_s"} << QJsonValue(0)
+    QTest::newRow("positive") << QStringList{"plant", "valves", "fill_time_constant_s"}
+                              << QJsonValue(0)
                               << "plant.valves.fill_time_constant_s: 0 is out of range";
     QTest::newRow("type") << QStringList{"plant", "sensor", "noise_sd_m"} << QJsonValue("big")
                           << "plant.sensor.noise_sd_m: must be a number";
@@ -142,12 +144,15 @@ class TestPneumaticArmJson : public QObject {
     QTest::newRow("hysteresis") << QStringList{"plant", "hysteresis", "weights"}
                                 << QJsonValue(QJsonArray{0.25, 0.25})
                                 << "plant.hysteresis.weights: has 2 entries, expected 4";
-    QTest::newRow("kind") << QStringList{"plant", "kind"} << QJsonValue("octopus")
-                          << "plant.kind: 'octopus' is not one of: human_arm, pneumatic_arm, remote";
-    QTest::newRow("u0 size") << QStringList{"policy", "u0"} << QJsonValue(QJsonArray{0.1, 0.1, 0.1, 0.1, 0.1, 0.1})
+    QTest::newRow("kind")
+        << QStringList{"plant", "kind"} << QJsonValue("octopus")
+        << "plant.kind: 'octopus' is not one of: human_arm, pneumatic_arm, remote";
+    QTest::newRow("u0 size") << QStringList{"policy", "u0"}
+                             << QJsonValue(QJsonArray{0.1, 0.1, 0.1, 0.1, 0.1, 0.1})
                              << "policy.u0: has 6 entries, expected 5";
-    QTest::newRow("port") << QStringList{"plant", "connection", "port"} << QJsonValue(70000)
-                          << "plant.connection.port: 70000 is out of range (allowed range [1, 65535])";
+    QTest::newRow("port")
+        << QStringList{"plant", "connection", "port"} << QJsonValue(70000)
+        << "plant.connection.port: 70000 is out of range (allowed range [1, 65535])";
     QTest::newRow("settle") << QStringList{"plant", "settle", "hold_time_s"} << QJsonValue(7)
                             << "plant.settle.hold_time_s: must be below timeout_s";
   }
@@ -174,7 +179,8 @@ class TestPneumaticArmJson : public QObject {
     } catch (const ProjectError& e) {
       error = e.what();
     }
-    QVERIFY2(error.contains("plant.msus[3].rest_length_m: -0.2 is out of range"), qPrintable(error));
+    QVERIFY2(error.contains("plant.msus[3].rest_length_m: -0.2 is out of range"),
+             qPrintable(error));
   }
 
   void overridesReachEveryPlantField() {
@@ -188,14 +194,16 @@ class TestPneumaticArmJson : public QObject {
     QCOMPARE(p.babbling.settle.timeout_s, 8.0);
     p = applyOverride(p, "plant.connection.max_rate_per_s=0", kRobot);
     QCOMPARE(p.robot.max_rate_per_s, 0.0);
-    QVERIFY_EXCEPTION_THROWN(applyOverride(p, "plant.valves.dead_band_bar=-1", kRobot), ProjectError);
+    QVERIFY_EXCEPTION_THROWN(applyOverride(p, "plant.valves.dead_band_bar=-1", kRobot),
+                             ProjectError);
   }
 
   void remoteKindNeedsItsControls() {
     QJsonObject root = robotJson();
-    root["plant"] = QJsonObject{{"kind", "remote"},
-                                {"controls", QJsonArray{"SR", "SA", "EE", "EF", "BI"}},
-                                {"connection", QJsonObject{{"host", "robot.local"}, {"port", 7000}}}};
+    root["plant"] =
+        QJsonObject{{"kind", "remote"},
+                    {"controls", QJsonArray{"SR", "SA", "EE", "EF", "BI"}},
+                    {"connection", QJsonObject{{"host", "robot.local"}, {"port", 7000}}}};
     const Project p = projectFromJson(root, "remote.json");
     QCOMPARE(p.robot.host, std::string("robot.local"));
     QCOMPARE(p.robot.expected_controls.size(), size_t(5));
@@ -249,8 +257,8 @@ class TestPneumaticArmJson : public QObject {
     for (const Sample& s : b.dataset().samples) noisy += s.noisy ? 1 : 0;
     QCOMPARE(noisy, p.babbling.noise.noisy_samples_limit - 1);  // samples 1..limit-1 (0 is u0)
     const EvaluationConfig& e = p.evaluation;
-    const TargetList grid = evaluationGrid(b.x0(), e.grid_half_width_x_m, e.grid_half_width_y_m,
-                                           e.grid_nx, e.grid_ny);
+    const TargetList grid =
+        evaluationGrid(b.x0(), e.grid_half_width_x_m, e.grid_half_width_y_m, e.grid_nx, e.grid_ny);
     const GridEvaluation g =
         evaluateGrid(*plant, b.model(), p.babbling.policy, grid, p.babbling.settle, true, 5);
     qInfo("fast robot, %d samples: grid error %.2f +- %.2f mm", p.babbling.samples,

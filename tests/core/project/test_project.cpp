@@ -83,7 +83,8 @@ class TestProject : public QObject {
     writeAll(path, text);
     const QString e = loadError(path);
     QVERIFY2(e.contains("bad.json") && e.contains("plant.muscles[2].max_isometric_force_N") &&
-                 e.contains("-414") && e.contains("allowed range"), qPrintable(e));
+                 e.contains("-414") && e.contains("allowed range"),
+             qPrintable(e));
   }
 
   void malformedJsonUnknownFieldAndNewerSchemaAreRefused() {
@@ -96,14 +97,18 @@ class TestProject : public QObject {
     QVERIFY2(loadError(path).contains("policy.lamda: unknown field"), qPrintable(loadError(path)));
     writeAll(path, QByteArray(text).replace("\"schema_version\": 1", "\"schema_version\": 7"));
     QVERIFY2(loadError(path).contains("newer"), qPrintable(loadError(path)));
-    writeAll(path, QByteArray(text).replace("\"u0\": [0.23, 0.1, 0.1, 0.1, 0.2, 0.1]", "\"u0\": [0.23, 0.1]"));
-    QVERIFY2(loadError(path).contains("policy.u0: has 2 entries, expected 6"), qPrintable(loadError(path)));
+    writeAll(path, QByteArray(text).replace("\"u0\": [0.23, 0.1, 0.1, 0.1, 0.2, 0.1]",
+                                            "\"u0\": [0.23, 0.1]"));
+    QVERIFY2(loadError(path).contains("policy.u0: has 2 entries, expected 6"),
+             qPrintable(loadError(path)));
     QVERIFY(loadError(dir.path() + "/missing.json").contains("file not found"));
     // a learning-rate decay that ends before it starts
-    writeAll(path, QByteArray(text).replace("\"decay_until_samples\": 1200", "\"decay_until_samples\": 200"));
+    writeAll(path, QByteArray(text).replace("\"decay_until_samples\": 1200",
+                                            "\"decay_until_samples\": 200"));
     const QString decay = loadError(path);
     QVERIFY2(decay.contains("model.training.decay_until_samples") &&
-                 decay.contains("greater than decay_from_samples (300)"), qPrintable(decay));
+                 decay.contains("greater than decay_from_samples (300)"),
+             qPrintable(decay));
   }
 
   void failedSaveKeepsThePreviousFile() {

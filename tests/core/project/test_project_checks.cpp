@@ -21,8 +21,10 @@ QJsonObject bundled(const char* name) {
 // `root` with the value at the dotted `path` replaced (or removed when `value` is undefined)
 QJsonObject with(QJsonObject root, const QStringList& path, const QJsonValue& value) {
   if (path.size() == 1) {
-    if (value.isUndefined()) root.remove(path[0]);
-    else root.insert(path[0], value);
+    if (value.isUndefined())
+      root.remove(path[0]);
+    else
+      root.insert(path[0], value);
     return root;
   }
   root.insert(path[0], with(root.value(path[0]).toObject(), path.mid(1), value));
@@ -50,8 +52,8 @@ class TestProjectChecks : public QObject {
     }
   }
   void u0AboveUMaxIsRefused() {
-    const QJsonObject root = with(bundled("human-arm.json"), {"policy", "u_max"},
-                                  QJsonArray{1, 1, 0.05, 1, 1, 1});
+    const QJsonObject root =
+        with(bundled("human-arm.json"), {"policy", "u_max"}, QJsonArray{1, 1, 0.05, 1, 1, 1});
     const QString e = loadError(root);
     QVERIFY2(e.startsWith("p.json: policy.u0[2]: 0.1 is above policy.u_max[2] = 0.05"),
              qPrintable(e));
@@ -61,7 +63,8 @@ class TestProjectChecks : public QObject {
                                   QJsonArray{QJsonArray{0, 1}, QJsonArray{1, 2}});
     const QString e = loadError(root);
     QVERIFY2(e.startsWith("p.json: plant.antagonist_pairs[1]: shares a muscle with "
-                          "antagonist_pairs[0]"), qPrintable(e));
+                          "antagonist_pairs[0]"),
+             qPrintable(e));
   }
   void aTrainingPathItsSettingsCannotMakeIsRefusedAtLoad() {
     // without "rays" the star has the default 15 rays; 32 targets are not 2 x 15 x k
@@ -72,8 +75,8 @@ class TestProjectChecks : public QObject {
     QVERIFY2(e.contains("rays"), qPrintable(e));
   }
   void aNetworkThatCannotFitInMemoryIsRefusedWithTheEstimate() {
-    const QJsonObject root = with(bundled("human-arm.json"), {"model", "hidden_sizes"},
-                                  QJsonArray{100000, 100000});
+    const QJsonObject root =
+        with(bundled("human-arm.json"), {"model", "hidden_sizes"}, QJsonArray{100000, 100000});
     const QString e = loadError(root);
     QVERIFY2(e.startsWith("p.json: model.hidden_sizes: a run needs about "), qPrintable(e));
     QVERIFY2(e.contains(" GB of memory") && e.contains("more than this machine's"), qPrintable(e));
@@ -85,8 +88,8 @@ class TestProjectChecks : public QObject {
     QVERIFY(estimateResources(big).memory_bytes > 4e10);
   }
   void anHourLongRunIsWarnedAboutNotRefused() {
-    const QJsonObject root = with(bundled("human-arm-fast.json"), {"evaluation", "circle_targets"},
-                                  100000);
+    const QJsonObject root =
+        with(bundled("human-arm-fast.json"), {"evaluation", "circle_targets"}, 100000);
     QVERIFY(loadError(root).isEmpty());
     Project p = projectFromJson(root, "p.json");
     p.babbling.samples = 3;
@@ -96,7 +99,8 @@ class TestProjectChecks : public QObject {
     p.babbling.samples = 20000;  // training grows with the square of the samples
     const std::string w = slowRunWarning(p, "p.json");
     QVERIFY2(QString::fromStdString(w).startsWith("p.json: warning: a run of this project is "
-                                                  "estimated to take about "), w.c_str());
+                                                  "estimated to take about "),
+             w.c_str());
     QVERIFY2(QString::fromStdString(w).contains(" h on one core"), w.c_str());
   }
   void theEstimateOfTheBundledRunIsTheRightOrder() {

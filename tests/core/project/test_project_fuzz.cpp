@@ -21,8 +21,9 @@ constexpr int kMutantsPerFile = 3000;
 
 // values a careless edit or an unfriendly file puts in place of a number or a string
 const char* const kNastyValues[] = {
-    "4294967296", "-1", "0", "1e308", "-1e308", "NaN", "1e-320", "100000", "\"\"", "null",
-    "true", "[]", "{}", "[100000, 100000]", "\"\\u0000\"", "2147483648", "0.5", "[[0,1],[0,1]]"};
+    "4294967296",  "-1",         "0",    "1e308",        "-1e308", "NaN", "1e-320",
+    "100000",      "\"\"",       "null", "true",         "[]",     "{}",  "[100000, 100000]",
+    "\"\\u0000\"", "2147483648", "0.5",  "[[0,1],[0,1]]"};
 
 QByteArray mutate(QByteArray t, Rng& rng) {
   const int kinds = 8;
@@ -105,23 +106,33 @@ class TestProjectFuzz : public QObject {
           const QString rest = message.mid(int(file.size()) + 2);
           QVERIFY2(!message.contains(QChar(0)), "a NUL in the message");
           QVERIFY2(message.size() < 1000, qPrintable(message.left(200)));
-          if (offset.match(rest).hasMatch()) ++named_offset;
-          else if (rest == "the top level must be a JSON object") ++whole_document;
-          else if (field.match(rest).hasMatch()) ++named_field;
-          else QFAIL(qPrintable("refusal names no field or offset: " + message.left(300)));
+          if (offset.match(rest).hasMatch())
+            ++named_offset;
+          else if (rest == "the top level must be a JSON object")
+            ++whole_document;
+          else if (field.match(rest).hasMatch())
+            ++named_field;
+          else
+            QFAIL(qPrintable("refusal names no field or offset: " + message.left(300)));
         } catch (const std::exception& e) {
-          QFAIL(qPrintable(QString("mutant %1 of %2: not a ProjectError: %3")
-                               .arg(k).arg(name, e.what())));
+          QFAIL(qPrintable(
+              QString("mutant %1 of %2: not a ProjectError: %3").arg(k).arg(name, e.what())));
         }
       }
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const QString counts =
-        QString("files fuzzed %1, mutants %2, accepted %3, refused naming a field %4, "
-                "naming a byte offset %5, whole document %6, %7 s\n")
-            .arg(files.size()).arg(mutants).arg(accepted).arg(named_field).arg(named_offset)
-            .arg(whole_document).arg(seconds, 0, 'f', 1);
+        QString(
+            "files fuzzed %1, mutants %2, accepted %3, refused naming a field %4, "
+            "naming a byte offset %5, whole document %6, %7 s\n")
+            .arg(files.size())
+            .arg(mutants)
+            .arg(accepted)
+            .arg(named_field)
+            .arg(named_offset)
+            .arg(whole_document)
+            .arg(seconds, 0, 'f', 1);
     std::printf("%s", counts.toUtf8().constData());
     QFile out("project_fuzz_counts.txt");
     if (out.open(QIODevice::WriteOnly)) out.write(counts.toUtf8());

@@ -75,8 +75,8 @@ class TestProjectSettings : public QObject {
                             "[1e-07, 0.001] s"),
              qPrintable(plant));
     const Project p = loadProject(EQ_PROJECTS_DIR "/pneumatic-robot-fast.json");
-    const QString file = errorOf(
-        [&] { applyOverride(p, "plant.integration.time_step_s=5e-8", "r.json"); });
+    const QString file =
+        errorOf([&] { applyOverride(p, "plant.integration.time_step_s=5e-8", "r.json"); });
     QVERIFY2(file.contains("plant.integration.time_step_s: 5e-08 is out of range (allowed range "
                            "[1e-07, 0.001])"),
              qPrintable(file));

@@ -181,8 +181,7 @@ class TestRunCheckpoint : public QObject {
     QVERIFY(choice.checkpoint);
     QCOMPARE(choice.checkpoint->samples, 8);
     QCOMPARE(static_cast<int>(choice.notes.size()), 1);
-    QVERIFY2(QString::fromStdString(choice.notes[0]).contains("torn"),
-             choice.notes[0].c_str());
+    QVERIFY2(QString::fromStdString(choice.notes[0]).contains("torn"), choice.notes[0].c_str());
     // both damaged: none (the resume replays the whole journal)
     const std::string older = eq::checkpointPath(d, 1);
     std::string corrupt = readAll(older);

@@ -34,7 +34,8 @@ class PairSpy : public QObject {
  public:
   template <typename Signal>
   PairSpy(SessionWorker* w, Signal signal) {
-    connect(w, signal, this, [this](const QString& a, const QString& b) { items.emplace_back(a, b); });
+    connect(w, signal, this,
+            [this](const QString& a, const QString& b) { items.emplace_back(a, b); });
   }
   int count() const { return static_cast<int>(items.size()); }
   bool isEmpty() const { return items.empty(); }
@@ -63,17 +64,22 @@ class TestSessionWorker : public QObject {
   bool runAndWait(int steps) {
     const int target = steps_->count() + steps;
     host_->runSteps(steps);
-    return QTest::qWaitFor([&] {
-      return steps_->count() >= target && lastStatus(*status_).activity == RunStatus::Activity::Idle;
-    }, 120000);
+    return QTest::qWaitFor(
+        [&] {
+          return steps_->count() >= target &&
+                 lastStatus(*status_).activity == RunStatus::Activity::Idle;
+        },
+        120000);
   }
-  ReachPhase reachAndWait(const Eigen::Vector2d& x, int feedback_steps, std::vector<ReachPhase>* all = nullptr) {
+  ReachPhase reachAndWait(const Eigen::Vector2d& x, int feedback_steps,
+                          std::vector<ReachPhase>* all = nullptr) {
     Spy<ReachPhase> phases(host_->worker(), &SessionWorker::reachPhase);
     ReachRequest r;
     r.x_ref_m = x;
     r.feedback_steps = feedback_steps;
     host_->reach(r);
-    const bool finished = QTest::qWaitFor([&] { return !phases.isEmpty() && phases.last().last; }, 30000);
+    const bool finished =
+        QTest::qWaitFor([&] { return !phases.isEmpty() && phases.last().last; }, 30000);
     if (all) *all = phases.items;
     if (finished) return phases.last();
     ReachPhase timed_out;  // fails every error check of the callers
@@ -140,8 +146,12 @@ class TestSessionWorker : public QObject {
     host_->applySetting("babbling.noise.sigma1", 0.05);
     QVERIFY(QTest::qWaitFor([&] { return !settings.isEmpty(); }, 30000));
     QCOMPARE(settings.last().babbling.noise.sigma1, 0.05);
-    QVERIFY(QTest::qWaitFor([&] { return lastStatus(*status_).activity == RunStatus::Activity::Idle &&
-                                         steps_->count() >= 40; }, 60000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          return lastStatus(*status_).activity == RunStatus::Activity::Idle &&
+                 steps_->count() >= 40;
+        },
+        60000));
     bool found = false;
     for (const HistoryEntry& e : history.items) {
       if (e.event != "setting") continue;
@@ -176,7 +186,9 @@ class TestSessionWorker : public QObject {
     const QString bad = dir.filePath("bad.json");
     QFile f(bad);
     QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write("{\"format\": \"equilibria-project\", \"schema_version\": 1, \"policy\": {\"lambda\": -3}}");
+    f.write(
+        "{\"format\": \"equilibria-project\", \"schema_version\": 1, \"policy\": {\"lambda\": "
+        "-3}}");
     f.close();
     PairSpy failed(host_->worker(), &SessionWorker::loadFailed);
     host_->openProject(bad);
@@ -256,10 +268,12 @@ class TestSessionWorker : public QObject {
     r.delta_a << 0.1, 0, 0.1, 0, 0.1, 0;
     r.projections = 40;
     host_->nullspace(r);
-    QVERIFY(QTest::qWaitFor([&] {
-      const NullspaceState s = states.last();
-      return s.done && s.requested == 40;
-    }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          const NullspaceState s = states.last();
+          return s.done && s.requested == 40;
+        },
+        30000));
     const NullspaceState end = states.last();
     QCOMPARE(end.projections, 40);
     QVERIFY(end.u.sum() > start.u.sum() + 0.05);
@@ -277,10 +291,9 @@ class TestSessionWorker : public QObject {
       r.projections = level;
       host_->nullspace(r);
     }
-    QVERIFY(QTest::qWaitFor([&] {
-      return !states.isEmpty() && states.last().done &&
-             states.last().requested == 100;
-    }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return !states.isEmpty() && states.last().done && states.last().requested == 100; },
+        30000));
     int done = 0;
     for (const NullspaceState& s : states.items) done += s.done ? 1 : 0;
     QVERIFY(done <= 2);  // superseded requests do not finish
@@ -331,31 +344,39 @@ class TestSessionWorker : public QObject {
 
   void cancelStopsAComparison() {
     host_->compareMethods();
-    QVERIFY(QTest::qWaitFor([&] { return lastStatus(*status_).activity == RunStatus::Activity::Evaluating; }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return lastStatus(*status_).activity == RunStatus::Activity::Evaluating; }, 30000));
     host_->cancel();
     QVERIFY(QTest::qWaitFor([&] { return !failed_->isEmpty(); }, 60000));
     QVERIFY(failed_->last().contains("cancelled"));
-    QVERIFY(QTest::qWaitFor([&] { return lastStatus(*status_).activity == RunStatus::Activity::Idle; }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return lastStatus(*status_).activity == RunStatus::Activity::Idle; }, 30000));
   }
 
   void pauseHoldsTheRunAndResumeFinishesIt() {
     host_->runSteps(30);
     QVERIFY(QTest::qWaitFor([&] { return steps_->count() >= 2; }, 30000));
     host_->pause();
-    QVERIFY(QTest::qWaitFor([&] { return lastStatus(*status_).activity == RunStatus::Activity::Paused; }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return lastStatus(*status_).activity == RunStatus::Activity::Paused; }, 30000));
     const int at_pause = steps_->count();
     QTest::qWait(300);
     QCOMPARE(steps_->count(), at_pause);
     host_->resume();
-    QVERIFY(QTest::qWaitFor([&] { return steps_->count() == 30 &&
-                                         lastStatus(*status_).activity == RunStatus::Activity::Idle; }, 60000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          return steps_->count() == 30 &&
+                 lastStatus(*status_).activity == RunStatus::Activity::Idle;
+        },
+        60000));
   }
 
   void cancelStopsARunToTheBudget() {
     host_->runToBudget();
     QVERIFY(QTest::qWaitFor([&] { return steps_->count() >= 3; }, 30000));
     host_->cancel();
-    QVERIFY(QTest::qWaitFor([&] { return lastStatus(*status_).activity == RunStatus::Activity::Idle; }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return lastStatus(*status_).activity == RunStatus::Activity::Idle; }, 30000));
     const int n = steps_->count();
     QVERIFY(n < 199);
     QTest::qWait(200);

@@ -31,14 +31,22 @@ class TestSettingFields : public QObject {
     QTest::addColumn<QString>("key");
     QTest::addColumn<QString>("text");
     QTest::addColumn<bool>("ok");
-    QTest::newRow("number") << "policy.lambda" << "0.5" << true;
-    QTest::newRow("not a number") << "policy.lambda" << "abc" << false;
-    QTest::newRow("integer") << "model.training.epochs" << "10" << true;
-    QTest::newRow("fraction for an integer") << "model.training.epochs" << "2.5" << false;
-    QTest::newRow("list") << "model.hidden_sizes" << "64, 32" << true;
-    QTest::newRow("single layer list") << "model.hidden_sizes" << "64" << true;
-    QTest::newRow("two numbers for one") << "policy.lambda" << "1,2" << false;
-    QTest::newRow("empty") << "babbling.noise.sigma1" << "" << false;
+    QTest::newRow("number") << "policy.lambda"
+                            << "0.5" << true;
+    QTest::newRow("not a number") << "policy.lambda"
+                                  << "abc" << false;
+    QTest::newRow("integer") << "model.training.epochs"
+                             << "10" << true;
+    QTest::newRow("fraction for an integer") << "model.training.epochs"
+                                             << "2.5" << false;
+    QTest::newRow("list") << "model.hidden_sizes"
+                          << "64, 32" << true;
+    QTest::newRow("single layer list") << "model.hidden_sizes"
+                                       << "64" << true;
+    QTest::newRow("two numbers for one") << "policy.lambda"
+                                         << "1,2" << false;
+    QTest::newRow("empty") << "babbling.noise.sigma1"
+                           << "" << false;
   }
   void parseSettingText() {
     QFETCH(QString, key);
@@ -90,7 +98,8 @@ class TestSettingFields : public QObject {
 
   void crossFieldRuleIsChecked() {
     // n1 must not exceed n2
-    QVERIFY_EXCEPTION_THROWN(withSetting(base_, "babbling.noise.schedule_full_until", 5000.0), ProjectError);
+    QVERIFY_EXCEPTION_THROWN(withSetting(base_, "babbling.noise.schedule_full_until", 5000.0),
+                             ProjectError);
     // W needs one entry per muscle
     QVERIFY_EXCEPTION_THROWN(withSetting(base_, "policy.weights", QJsonArray{1, 1}), ProjectError);
   }
